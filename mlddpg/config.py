@@ -1,0 +1,207 @@
+"""params.yaml -> validated, frozen dataclasses, one per stage.
+
+Every value tagged [ours] in BENCHMARKS.md and every setting of PAPER.md section 4 lives in
+params.yaml; this module turns the YAML into typed objects and rejects unknown keys, wrong
+types and out-of-range values with one clear line (``ConfigError``, exit code 2 in the CLI).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal, get_args, get_origin
+
+import yaml
+
+from mlddpg.errors import ConfigError
+
+ENVS = ("arm2",)
+OBS_TYPES = ("unrelated", "redundant")
+DEFAULT_PARAMS = Path("params.yaml")
+
+
+def _positive(where: str, **values: float) -> None:
+    for name, value in values.items():
+        if not value > 0:
+            raise ConfigError(f"{where}.{name} must be > 0, got {value!r}")
+
+
+@dataclass(frozen=True)
+class OUConfig:
+    """Ornstein-Uhlenbeck exploration, per control step: x <- x + theta (mu - x) + sigma N(0, 1)."""
+
+    theta: float
+    sigma: float
+    mu: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not 0 < self.theta <= 1:
+            raise ConfigError(f"ou.theta must be in (0, 1], got {self.theta!r}")
+        _positive("ou", sigma=self.sigma)
+
+
+@dataclass(frozen=True)
+class Arm2Config:
+    """2-link arm, BENCHMARKS.md section 1 (every [ours] value of that table)."""
+
+    link_length: tuple[float, float] = (1.0, 1.0)
+    link_mass: tuple[float, float] = (0.5, 0.5)
+    gear: tuple[float, float] = (15.0, 7.5)
+    damping: tuple[float, float] = (1.0, 0.5)
+    gravity: float = 9.81
+    control_dt: float = 0.02
+    physics_dt: float = 0.002
+    episode_seconds: float = 20.0
+    reference_period: float = 3.0
+    reference_angle_range: float = 0.5
+    eval_reference_seed: int = 20160912
+    initial_angle_range: float = 0.0
+    velocity_weight: float = 0.05
+    n_noise: int = 12
+    angle_frames: int = 6
+    action_frames: int = 5
+    ou: OUConfig = field(default_factory=lambda: OUConfig(theta=0.6, sigma=0.3))
+
+    def __post_init__(self) -> None:
+        _positive("arm2", gravity=self.gravity, control_dt=self.control_dt,
+                  physics_dt=self.physics_dt, episode_seconds=self.episode_seconds,
+                  reference_period=self.reference_period, n_noise=self.n_noise,
+                  angle_frames=self.angle_frames, action_frames=self.action_frames)
+        for name in ("link_length", "link_mass", "gear", "damping"):
+            if any(v < 0 for v in getattr(self, name)) or (
+                name != "damping" and any(v == 0 for v in getattr(self, name))
+            ):
+                raise ConfigError(f"arm2.{name} must be positive, got {getattr(self, name)!r}")
+        ratio = self.control_dt / self.physics_dt
+        if abs(ratio - round(ratio)) > 1e-9:
+            raise ConfigError("arm2.control_dt must be a whole multiple of arm2.physics_dt")
+        if self.velocity_weight < 0 or self.reference_angle_range < 0:
+            raise ConfigError("arm2.velocity_weight and reference_angle_range must be >= 0")
+
+    @property
+    def substeps(self) -> int:
+        return round(self.control_dt / self.physics_dt)
+
+    @property
+    def episode_steps(self) -> int:
+        return round(self.episode_seconds / self.control_dt)
+
+    @property
+    def reference_steps(self) -> int:
+        return round(self.reference_period / self.control_dt)
+
+
+@dataclass(frozen=True)
+class CollectConfig:
+    """`mlddpg collect`: which plant, how many transitions, which seed, where."""
+
+    env: Literal["arm2"] = "arm2"
+    size: int = 90000
+    seed: int = 0
+    out: str = "data/erd/arm2-s0.npz"
+
+    def __post_init__(self) -> None:
+        if self.size <= 0:
+            raise ConfigError(f"collect.size must be > 0, got {self.size}")
+
+
+@dataclass(frozen=True)
+class Params:
+    """The whole params.yaml."""
+
+    arm2: Arm2Config = field(default_factory=Arm2Config)
+    collect: CollectConfig = field(default_factory=CollectConfig)
+
+    def env(self, name: str) -> Arm2Config:
+        if name not in ENVS:
+            raise ConfigError(f"unknown env {name!r}; choose one of {', '.join(ENVS)}")
+        return getattr(self, name)
+
+
+def _coerce(tp: Any, value: Any, where: str) -> Any:
+    origin = get_origin(tp)
+    if dataclasses.is_dataclass(tp):
+        if not isinstance(value, dict):
+            raise ConfigError(f"{where} must be a mapping, got {type(value).__name__}")
+        return build(tp, value, where)
+    if origin is Literal:
+        if value not in get_args(tp):
+            choices = ", ".join(map(str, get_args(tp)))
+            raise ConfigError(f"{where} must be one of {choices}, got {value!r}")
+        return value
+    if origin is tuple:
+        args = get_args(tp)
+        if not isinstance(value, (list, tuple)):
+            raise ConfigError(f"{where} must be a list, got {type(value).__name__}")
+        if len(args) == 2 and args[1] is Ellipsis:
+            args = (args[0],) * len(value)
+        if len(args) != len(value):
+            raise ConfigError(f"{where} must have {len(args)} entries, got {len(value)}")
+        return tuple(_coerce(a, v, f"{where}[{i}]") for i, (a, v) in enumerate(zip(args, value)))
+    if origin in (typing.Union, types.UnionType):
+        if value is None and type(None) in get_args(tp):
+            return None
+        inner = [a for a in get_args(tp) if a is not type(None)]
+        return _coerce(inner[0], value, where)
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"{where} must be true or false, got {value!r}")
+        return value
+    if tp is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{where} must be an integer, got {value!r}")
+        return value
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{where} must be a number, got {value!r}")
+        return float(value)
+    if tp is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"{where} must be a string, got {value!r}")
+        return value
+    raise TypeError(f"unsupported config type {tp!r} at {where}")
+
+
+def build(cls: type, raw: dict, where: str = "params") -> Any:
+    """Build dataclass ``cls`` from a mapping, rejecting unknown keys and wrong types."""
+    hints = typing.get_type_hints(cls)
+    names = {f.name for f in dataclasses.fields(cls)}
+    unknown = sorted(set(raw) - names)
+    if unknown:
+        raise ConfigError(f"unknown key {where}.{unknown[0]} (known: {', '.join(sorted(names))})")
+    kwargs = {k: _coerce(hints[k], v, f"{where}.{k}") for k, v in raw.items()}
+    try:
+        return cls(**kwargs)
+    except TypeError as exc:  # a missing required field
+        raise ConfigError(f"{where}: {exc}") from None
+
+
+def load_params(path: str | Path | None = None) -> Params:
+    """Read and validate a params file (default ``params.yaml`` in the working directory).
+
+    A missing default file gives the built-in defaults; a missing explicit file is an error.
+    """
+    p = Path(path) if path is not None else DEFAULT_PARAMS
+    if not p.exists():
+        if path is None:
+            return Params()
+        raise ConfigError(f"params file {p} does not exist")
+    try:
+        raw = yaml.safe_load(p.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"params file {p} is not valid YAML: {str(exc).splitlines()[0]}") from None
+    if not isinstance(raw, dict):
+        raise ConfigError(f"params file {p} must hold a mapping at the top level")
+    return build(Params, raw)
+
+
+def to_dict(obj: Any) -> Any:
+    """A dataclass (tree) as plain YAML/JSON-able values."""
+    if dataclasses.is_dataclass(obj):
+        return {f.name: to_dict(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+    if isinstance(obj, tuple):
+        return [to_dict(v) for v in obj]
+    return obj

@@ -1,0 +1,38 @@
+"""Plants and observation models; importing this registers the Gymnasium envs.
+
+``make_task`` and ``make_builders`` give the same interface for every plant, so the ERD
+collector and the evaluator never branch on the benchmark.
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+
+from mlddpg.config import Params
+from mlddpg.errors import ConfigError
+
+ENV_IDS = {"arm2": "mlddpg/TwoLinkArm-v0"}
+
+for _name, _id in ENV_IDS.items():
+    if _id not in gym.registry:
+        gym.register(id=_id, entry_point="mlddpg.envs.arm2:TwoLinkArm")
+
+
+def make_task(name: str, params: Params, reference: str = "train"):
+    """The plant + target + reward of benchmark ``name`` (no observation model)."""
+    cfg = params.env(name)
+    if name == "arm2":
+        from mlddpg.envs.arm2 import TwoLinkArmTask
+
+        return TwoLinkArmTask(cfg, reference)
+    raise ConfigError(f"unknown env {name!r}")
+
+
+def make_builders(name: str, params: Params) -> dict:
+    """Both observation builders of benchmark ``name``, keyed by observation type."""
+    cfg = params.env(name)
+    if name == "arm2":
+        from mlddpg.envs.arm2 import make_builders as arm2_builders
+
+        return arm2_builders(cfg)
+    raise ConfigError(f"unknown env {name!r}")

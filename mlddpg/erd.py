@@ -1,0 +1,193 @@
+"""The Experience Replay Database (PAPER.md section 1): collect, save/load, validate, prefix.
+
+One collection serves every experiment of a seed: each transition stores both observation
+types (o and o'), the action, the reward, the internal states s and s', and the episode
+boundaries. Smaller ERDs are prefixes of a larger one with the same seed, so all sizes are
+nested and paired.
+"""
+
+from __future__ import annotations
+
+import json
+import zipfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+import mlddpg
+from mlddpg.atomic import atomic_open
+from mlddpg.config import OBS_TYPES, Params, to_dict
+from mlddpg.envs import make_builders, make_task
+from mlddpg.errors import DataError, UserError
+from mlddpg.noise import OUNoise
+
+FORMAT, VERSION = "mlddpg-erd", 1
+
+
+def _fields(meta: dict) -> dict[str, tuple[type, tuple[int, ...]]]:
+    """Array name -> (dtype, trailing shape) for an ERD with this metadata."""
+    s, p, dims = meta["state_dim"], meta["action_dim"], meta["obs_dims"]
+    out: dict[str, tuple[type, tuple[int, ...]]] = {}
+    for obs in OBS_TYPES:
+        out[f"obs_{obs}"] = out[f"next_obs_{obs}"] = (np.float32, (dims[obs],))
+    out |= {"action": (np.float64, (p,)), "reward": (np.float64, ()),
+            "state": (np.float64, (s,)), "next_state": (np.float64, (s,)),
+            "episode": (np.int32, ()), "step": (np.int32, ()),
+            "terminated": (np.bool_, ()), "truncated": (np.bool_, ())}
+    return out
+
+
+def _action_stats(action: np.ndarray) -> tuple[list[float], list[float]]:
+    std = action.std(axis=0)
+    return action.mean(axis=0).tolist(), np.where(std > 0, std, 1.0).tolist()
+
+
+@dataclass(frozen=True)
+class ERD:
+    """Arrays of one ERD (rows = transitions) and its metadata."""
+
+    arrays: dict[str, np.ndarray]
+    meta: dict
+
+    @property
+    def size(self) -> int:
+        return len(self.arrays["reward"])
+
+    def obs(self, obs_type: str) -> tuple[np.ndarray, np.ndarray]:
+        """(o, o') for one observation type."""
+        if obs_type not in OBS_TYPES:
+            raise UserError(f"unknown obs {obs_type!r}; choose one of {', '.join(OBS_TYPES)}")
+        return self.arrays[f"obs_{obs_type}"], self.arrays[f"next_obs_{obs_type}"]
+
+    @property
+    def action_mean(self) -> np.ndarray:
+        return np.asarray(self.meta["action_mean"])
+
+    @property
+    def action_std(self) -> np.ndarray:
+        return np.asarray(self.meta["action_std"])
+
+    def prefix(self, n: int) -> ERD:
+        """The first n transitions; action statistics are recomputed on them."""
+        if not 0 < n <= self.size:
+            raise DataError(f"ERD prefix {n} out of range: the ERD holds {self.size} transitions")
+        arrays = {k: v[:n] for k, v in self.arrays.items()}
+        mean, std = _action_stats(arrays["action"])
+        meta = self.meta | {"size": n, "prefix_of": self.size, "action_mean": mean,
+                            "action_std": std}
+        return ERD(arrays, meta)
+
+
+def collect(params: Params, env: str, size: int, seed: int,
+            progress: Callable[[int], None] | None = None) -> ERD:
+    """Run the OU random policy for whole episodes until ``size`` transitions are stored.
+
+    Random streams (reference draws, observation noise, OU) are children of
+    ``np.random.SeedSequence(seed)``; the episodes are generated in order, so the first n
+    transitions of a collection do not depend on ``size``.
+    """
+    if size <= 0:
+        raise UserError(f"size must be > 0, got {size}")
+    cfg = params.env(env)
+    task = make_task(env, params, "train")
+    builders = make_builders(env, params)
+    task_ss, noise_ss, ou_ss = np.random.SeedSequence(seed).spawn(3)
+    task_rng, ou = np.random.default_rng(task_ss), None
+    noise_rngs = {k: np.random.default_rng(s) for k, s in zip(OBS_TYPES, noise_ss.spawn(2))}
+    ou = OUNoise(task.action_dim, cfg.ou.theta, cfg.ou.sigma, np.random.default_rng(ou_ss),
+                 mu=cfg.ou.mu)
+    meta = {"format": FORMAT, "version": VERSION, "env": env, "env_params": to_dict(cfg),
+            "seed": seed, "size": size, "mlddpg_version": mlddpg.__version__,
+            "obs_dims": {k: b.dim for k, b in builders.items()},
+            "state_dim": task.state_dim, "action_dim": task.action_dim,
+            "episode_steps": task.episode_steps}
+    a = {k: np.zeros((size, *shape), dtype) for k, (dtype, shape) in _fields(meta).items()}
+    lo, hi = task.action_low, task.action_high
+    i, episode = 0, 0
+    while i < size:
+        task.reset(task_rng)
+        ou.reset()
+        parts = task.parts()
+        obs = {k: b.reset(parts, noise_rngs[k]) for k, b in builders.items()}
+        state = task.state()
+        done = False
+        start = i
+        while not done and i < size:
+            u = np.clip(ou.sample(), lo, hi)
+            reward, terminated, truncated = task.step(u)
+            parts = task.parts()
+            nxt = {k: b.step(parts, u) for k, b in builders.items()}
+            next_state = task.state()
+            for k in OBS_TYPES:
+                a[f"obs_{k}"][i], a[f"next_obs_{k}"][i] = obs[k], nxt[k]
+            a["action"][i], a["reward"][i] = u, reward
+            a["state"][i], a["next_state"][i] = state, next_state
+            a["episode"][i], a["step"][i] = episode, i - start
+            a["terminated"][i], a["truncated"][i] = terminated, truncated
+            obs, state, done = nxt, next_state, terminated or truncated
+            i += 1
+            if progress is not None and i % 100 == 0:
+                progress(100)
+        a["truncated"][i - 1] |= not a["terminated"][i - 1]  # a cut final episode
+        episode += 1
+    if progress is not None and size % 100:
+        progress(size % 100)
+    meta["episodes"] = episode
+    meta["action_mean"], meta["action_std"] = _action_stats(a["action"])
+    return ERD(a, meta)
+
+
+def save(erd: ERD, path: str | Path) -> None:
+    """Write the ERD as an uncompressed .npz (byte-deterministic) atomically."""
+    with atomic_open(path) as f:
+        np.savez(f, meta=np.array(json.dumps(erd.meta, sort_keys=True)), **erd.arrays)
+
+
+def _check(path: Path, arrays: dict[str, np.ndarray], meta: dict) -> None:
+    if meta.get("format") != FORMAT:
+        raise DataError(f"{path}: not an mlddpg ERD (format {meta.get('format')!r})")
+    if meta.get("version") != VERSION:
+        raise DataError(f"{path}: ERD format version {meta.get('version')!r}, expected {VERSION}")
+    try:
+        fields = _fields(meta)
+        n = int(meta["size"])
+    except (KeyError, TypeError, ValueError) as exc:
+        raise DataError(f"{path}: ERD metadata lacks {exc}") from None
+    for name, (dtype, shape) in fields.items():
+        if name not in arrays:
+            raise DataError(f"{path}: ERD lacks array {name!r}")
+        x = arrays[name]
+        if x.dtype != dtype:
+            raise DataError(f"{path}: array {name!r} has dtype {x.dtype}, expected "
+                            f"{np.dtype(dtype)}")
+        if x.shape != (n, *shape):
+            raise DataError(f"{path}: array {name!r} has shape {x.shape}, expected {(n, *shape)}")
+        if x.dtype.kind == "f" and not np.isfinite(x).all():
+            raise DataError(f"{path}: array {name!r} holds non-finite values")
+    mean, std = _action_stats(arrays["action"])
+    if not (np.allclose(mean, meta["action_mean"]) and np.allclose(std, meta["action_std"])):
+        raise DataError(f"{path}: action statistics in the metadata do not match the actions")
+
+
+def load(path: str | Path) -> ERD:
+    """Load and validate an ERD; any problem is one ``DataError`` line naming the file."""
+    p = Path(path)
+    if not p.is_file():
+        raise DataError(f"{p}: ERD file not found")
+    try:
+        with np.load(p, allow_pickle=False) as z:
+            if "meta" not in z.files:
+                raise DataError(f"{p}: not an mlddpg ERD (no metadata)")
+            meta = json.loads(str(z["meta"]))
+            arrays = {k: z[k] for k in z.files if k != "meta"}
+    except DataError:
+        raise
+    except (zipfile.BadZipFile, ValueError, OSError, EOFError, json.JSONDecodeError) as exc:
+        raise DataError(f"{p}: unreadable ERD (truncated or not an .npz): "
+                        f"{str(exc).splitlines()[0] if str(exc) else type(exc).__name__}") from None
+    if not isinstance(meta, dict):
+        raise DataError(f"{p}: not an mlddpg ERD (metadata is not a mapping)")
+    _check(p, arrays, meta)
+    return ERD(arrays, meta)

@@ -1,0 +1,17 @@
+"""Errors a user can cause. The CLI prints them as one line and exits with code 2."""
+
+
+class UserError(Exception):
+    """Bad input: a parameter, a path, a data file. The message is one self-contained line."""
+
+
+class ConfigError(UserError):
+    """params.yaml (or an override) has an unknown key, a wrong type or a value out of range."""
+
+
+class DataError(UserError):
+    """A data file (ERD, model, run) is missing, truncated, foreign or inconsistent."""
+
+
+class SimulationError(RuntimeError):
+    """A physics simulation became unstable (MuJoCo warning counters or non-finite state)."""

@@ -1,0 +1,24 @@
+import os
+
+# rich draws boxes at 80 columns, which breaks substring asserts on error messages.
+os.environ.setdefault("TERMINAL_WIDTH", "200")
+os.environ.setdefault("_TYPER_FORCE_DISABLE_TERMINAL", "1")
+os.environ.setdefault("DVC_NO_ANALYTICS", "1")
+
+import pytest  # noqa: E402
+
+from mlddpg import erd  # noqa: E402
+from mlddpg.config import Params  # noqa: E402
+
+
+@pytest.fixture(scope="session")
+def arm_erd():
+    """3 episodes (3,000 transitions) of the arm, seed 0."""
+    return erd.collect(Params(), "arm2", 3000, seed=0)
+
+
+@pytest.fixture(scope="session")
+def arm_erd_file(arm_erd, tmp_path_factory):
+    path = tmp_path_factory.mktemp("erd") / "arm2-s0.npz"
+    erd.save(arm_erd, path)
+    return path

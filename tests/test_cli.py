@@ -1,0 +1,68 @@
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+from typer.testing import CliRunner
+
+from mlddpg import erd
+from mlddpg.cli import app
+
+runner = CliRunner()
+
+
+def test_collect_writes_valid_erd(tmp_path):
+    out = tmp_path / "sub" / "arm.npz"
+    r = runner.invoke(app, ["collect", "--size", "1200", "--seed", "3", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    data = erd.load(out)
+    assert data.size == 1200 and data.meta["seed"] == 3 and data.meta["episodes"] == 2
+    again = erd.collect(__import__("mlddpg.config").config.Params(), "arm2", 1200, 3)
+    np.testing.assert_array_equal(data.arrays["obs_unrelated"], again.arrays["obs_unrelated"])
+
+
+def test_defaults_come_from_params_file(tmp_path):
+    params = tmp_path / "p.yaml"
+    out = tmp_path / "from-params.npz"
+    params.write_text(f"collect: {{size: 250, seed: 4, out: {out}}}\narm2: {{velocity_weight: 0.2}}\n")
+    r = runner.invoke(app, ["collect", "--params", str(params)])
+    assert r.exit_code == 0, r.output
+    data = erd.load(out)
+    assert data.size == 250 and data.meta["seed"] == 4
+    assert data.meta["env_params"]["velocity_weight"] == 0.2
+
+
+def _keeps(path: Path, args):
+    before = path.read_bytes()
+    r = runner.invoke(app, args)
+    assert r.exit_code == 2, r.output
+    assert path.read_bytes() == before
+    assert len(r.stderr.strip().splitlines()) == 1, r.stderr
+    return r.stderr
+
+
+def test_bad_input_exit_2_and_nothing_overwritten(tmp_path):
+    existing = tmp_path / "keep.npz"
+    existing.write_bytes(b"precious")
+    base = ["collect", "--size", "100", "--out", str(existing)]
+    assert "unknown env 'mars'" in _keeps(existing, base + ["--env", "mars"])
+    assert "--size must be > 0" in _keeps(existing, ["collect", "--size", "-5", "--out",
+                                                     str(existing)])
+    bad_params = tmp_path / "bad.yaml"
+    bad_params.write_text("collect: {sise: 3}\n")
+    assert "unknown key params.collect.sise" in _keeps(existing, base + ["--params",
+                                                                         str(bad_params)])
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    r = runner.invoke(app, ["collect", "--size", "100", "--out", str(blocker / "x" / "a.npz")])
+    assert r.exit_code == 2 and "cannot create folder" in r.stderr
+
+
+def test_console_script_runs():
+    exe = Path(sys.executable).parent / "mlddpg"
+    r = subprocess.run([str(exe), "collect", "--env", "nope"], capture_output=True, text=True,
+                       env=os.environ | {"TERMINAL_WIDTH": "200"})
+    assert r.returncode == 2 and "unknown env" in r.stderr
+    r = subprocess.run([str(exe), "--help"], capture_output=True, text=True)
+    assert r.returncode == 0 and "collect" in r.stdout

@@ -1,0 +1,71 @@
+import numpy as np
+import pytest
+
+from mlddpg.config import build, load_params, Params
+from mlddpg.errors import ConfigError
+from mlddpg.noise import OUNoise, stationary_variance
+
+
+def test_ou_reproducible():
+    a = OUNoise(2, 0.6, 0.3, np.random.default_rng(7))
+    b = OUNoise(2, 0.6, 0.3, np.random.default_rng(7))
+    xa = np.array([a.sample() for _ in range(100)])
+    xb = np.array([b.sample() for _ in range(100)])
+    np.testing.assert_array_equal(xa, xb)
+    c = OUNoise(2, 0.6, 0.3, np.random.default_rng(8))
+    assert not np.allclose(xa, [c.sample() for _ in range(100)])
+
+
+def _var(theta, sigma, n=200_000):
+    ou = OUNoise(1, theta, sigma, np.random.default_rng(0))
+    x = np.array([ou.sample()[0] for _ in range(n)])[1000:]
+    return x.var()
+
+
+def test_ou_stationary_variance():
+    # exact discrete-time value sigma^2 / (2 theta - theta^2) at the arm's settings
+    assert _var(0.6, 0.3) == pytest.approx(stationary_variance(0.6, 0.3), rel=0.03)
+    # for small theta it is close to the continuous-time sigma^2 / (2 theta)
+    assert _var(0.02, 0.1) == pytest.approx(0.1**2 / (2 * 0.02), rel=0.1)
+
+
+def test_ou_mean_reverts_to_mu():
+    ou = OUNoise(3, 0.05, 0.15, np.random.default_rng(1), mu=0.5)
+    x = np.array([ou.sample() for _ in range(50_000)])
+    assert np.abs(x[1000:].mean(0) - 0.5).max() < 0.1
+
+
+def test_params_file_round_trip(tmp_path):
+    p = load_params("params.yaml")
+    assert p.arm2.gear == (15.0, 7.5) and p.arm2.substeps == 10 and p.arm2.episode_steps == 1000
+    assert p.collect.size == 90000 and p.arm2.ou.theta == 0.6
+
+
+@pytest.mark.parametrize("text,match", [
+    ("arm2: {gearz: [1, 2]}", "unknown key params.arm2.gearz"),
+    ("arm2: {gear: 3}", "params.arm2.gear must be a list"),
+    ("arm2: {n_noise: 1.5}", "params.arm2.n_noise must be an integer"),
+    ("collect: {size: -5}", "collect.size must be > 0"),
+    ("collect: {env: mars}", "params.collect.env must be one of arm2"),
+    ("arm2: {ou: {theta: 0, sigma: 0.3}}", "ou.theta must be in"),
+    ("arm2: {ou: {theta: 0.5}}", "missing 1 required"),
+    ("bogus: 1", "unknown key params.bogus"),
+    ("arm2: [1", "not valid YAML"),
+])
+def test_params_errors(tmp_path, text, match):
+    f = tmp_path / "p.yaml"
+    f.write_text(text)
+    with pytest.raises(ConfigError, match=match):
+        load_params(f)
+
+
+def test_missing_explicit_params_file(tmp_path):
+    with pytest.raises(ConfigError, match="does not exist"):
+        load_params(tmp_path / "nope.yaml")
+
+
+def test_build_is_frozen():
+    p = build(Params, {"arm2": {"velocity_weight": 0.1}})
+    assert p.arm2.velocity_weight == 0.1
+    with pytest.raises(Exception):
+        p.arm2.velocity_weight = 1.0
