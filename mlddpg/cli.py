@@ -9,13 +9,20 @@ from __future__ import annotations
 import contextlib
 import functools
 import sys
+from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Callable, Iterator, Optional
 
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, ProgressColumn, TextColumn
-from rich.progress import TimeElapsedColumn, TimeRemainingColumn
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    ProgressColumn,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
 from rich.text import Text
 
 from mlddpg.errors import SimulationError, UserError
@@ -82,10 +89,10 @@ def _params(path: Path):
 @app.command()
 @user_errors
 def collect(
-    env: Optional[str] = typer.Option(None, help="benchmark: arm2"),
-    size: Optional[int] = typer.Option(None, help="number of transitions"),
-    seed: Optional[int] = typer.Option(None, help="seed of every random stream"),
-    out: Optional[Path] = typer.Option(None, help="output .npz"),
+    env: str | None = typer.Option(None, help="benchmark: arm2"),
+    size: int | None = typer.Option(None, help="number of transitions"),
+    seed: int | None = typer.Option(None, help="seed of every random stream"),
+    out: Path | None = typer.Option(None, help="output .npz"),
     params: Path = ParamsOpt,
 ) -> None:
     """Collect an Experience Replay Database with the Ornstein-Uhlenbeck random policy."""

@@ -5,10 +5,10 @@ os.environ.setdefault("TERMINAL_WIDTH", "200")
 os.environ.setdefault("_TYPER_FORCE_DISABLE_TERMINAL", "1")
 os.environ.setdefault("DVC_NO_ANALYTICS", "1")
 
-import pytest  # noqa: E402
+import pytest
 
-from mlddpg import erd  # noqa: E402
-from mlddpg.config import Params  # noqa: E402
+from mlddpg import erd
+from mlddpg.config import Params
 
 
 @pytest.fixture(scope="session")

@@ -1,7 +1,9 @@
+import dataclasses
+
 import numpy as np
 import pytest
 
-from mlddpg.config import build, load_params, Params
+from mlddpg.config import Params, build, load_params
 from mlddpg.errors import ConfigError
 from mlddpg.noise import OUNoise, stationary_variance
 
@@ -67,5 +69,5 @@ def test_missing_explicit_params_file(tmp_path):
 def test_build_is_frozen():
     p = build(Params, {"arm2": {"velocity_weight": 0.1}})
     assert p.arm2.velocity_weight == 0.1
-    with pytest.raises(Exception):
+    with pytest.raises(dataclasses.FrozenInstanceError):
         p.arm2.velocity_weight = 1.0

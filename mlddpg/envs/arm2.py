@@ -13,7 +13,7 @@ import gymnasium as gym
 import mujoco
 import numpy as np
 
-from mlddpg.config import Arm2Config, OBS_TYPES
+from mlddpg.config import OBS_TYPES, Arm2Config
 from mlddpg.envs.observations import Parts, RedundantObservation, UnrelatedObservation
 from mlddpg.errors import ConfigError, SimulationError
 
