@@ -26,3 +26,43 @@ collect:
   size: 90000                  # [paper] the largest ERD; 15K and 30K are its prefixes
   seed: 0
   out: data/erd/arm2-s0.npz
+
+network:                       # PAPER.md section 3
+  hidden: 100                  # [paper] units in every hidden layer
+  batch_norm: true             # [ours] placement: on the observation input, part of layer 1
+  bn_momentum: 0.01            # [ours]
+
+pretrain:                      # model network, loss L_m (PAPER.md section 3)
+  data: data/erd/arm2-s0.npz
+  obs: unrelated
+  size: 30000
+  seeds: "0-4"
+  out: "data/models/{env}-{obs}-{size}.pt"
+  steps: 5000                  # [ours] M
+  batch_size: 64               # [ours]
+  lr: 0.001                    # [paper] alpha_m
+  reward_weight: 10.0          # [paper] lambda_m
+  target_gradient: false       # [ours] stop-gradient on the target s_{t+1}
+  log_interval: 100
+  threads: 1
+
+train:                         # DDPG / ML-DDPG (PAPER.md sections 2-4)
+  algo: mlddpg
+  data: data/erd/arm2-s0.npz
+  obs: unrelated
+  size: 30000
+  seeds: "0-4"
+  model: "data/models/{env}-{obs}-{size}.pt"
+  out: "data/runs/{env}-{obs}-{size}-{algo}"
+  steps: 40000                 # [paper]
+  batch_size: 64               # [ours]
+  actor_lr: 0.0001             # [paper]
+  critic_lr: 0.001             # [paper]
+  gamma: 0.99                  # [paper]
+  tau: 0.001                   # [paper]
+  critic_l2: 0.002             # [paper]
+  saturation_weight: 50.0      # [paper] lambda_a
+  saturation_bound: 5.0        # [paper]
+  eval_interval: 100           # [paper]
+  checkpoint_interval: 5000
+  threads: 1

@@ -25,7 +25,7 @@ from rich.progress import (
 )
 from rich.text import Text
 
-from mlddpg.errors import SimulationError, UserError
+from mlddpg.errors import SimulationError, TrainingDiverged, UserError
 
 app = typer.Typer(no_args_is_help=True, add_completion=False,
                   help="ML-DDPG (Munk, Kober, Babuska, CDC 2016) and DDPG on a fixed ERD.")
@@ -72,8 +72,8 @@ def user_errors(fn):
         except UserError as exc:
             err.print(f"[bold red]error:[/] {exc}", highlight=False, soft_wrap=True)
             raise typer.Exit(2) from None
-        except SimulationError as exc:
-            err.print(f"[bold red]simulation error:[/] {exc}", highlight=False, soft_wrap=True)
+        except (SimulationError, TrainingDiverged) as exc:
+            err.print(f"[bold red]{type(exc).__name__}:[/] {exc}", highlight=False, soft_wrap=True)
             raise typer.Exit(1) from None
 
     return wrapper
@@ -111,6 +111,138 @@ def collect(
         data = erd.collect(p, env, size, seed, progress=advance)
     erd.save(data, out)
     err.print(f"wrote {out}: {data.size} transitions, {data.meta['episodes']} episodes")
+
+
+def _template(text: str, **fields) -> Path:
+    return Path(str(text).format(**fields))
+
+
+def _load_prefix(data: Path, size: int):
+    from mlddpg import erd
+
+    if size <= 0:
+        raise UserError(f"--size must be > 0, got {size}")
+    return erd.load(data).prefix(size)
+
+
+ObsOpt = typer.Option(None, help="observation type: unrelated | redundant")
+SeedsOpt = typer.Option(None, help="seeds, e.g. 0-4 or 0,3,7 (a batch dimension)")
+
+
+def _obs(obs: str) -> str:
+    from mlddpg.config import OBS_TYPES
+
+    if obs not in OBS_TYPES:
+        raise UserError(f"unknown --obs {obs!r}; choose one of {', '.join(OBS_TYPES)}")
+    return obs
+
+
+@app.command()
+@user_errors
+def pretrain(
+    data: Path | None = typer.Option(None, help="ERD .npz"),
+    obs: str | None = ObsOpt,
+    size: int | None = typer.Option(None, help="ERD prefix size"),
+    seeds: str | None = SeedsOpt,
+    steps: int | None = typer.Option(None, help="pre-training steps M"),
+    out: Path | None = typer.Option(None, help="output model .pt (loss curve beside it)"),
+    params: Path = ParamsOpt,
+) -> None:
+    """Pre-train the model network with L_m (ML-DDPG step 1)."""
+    import dataclasses
+
+    import torch
+
+    from mlddpg import pretrain as pre
+    from mlddpg.atomic import ensure_parent
+    from mlddpg.seeding import parse_seeds
+
+    p = _params(params)
+    c = p.pretrain
+    c = dataclasses.replace(c, obs=_obs(obs or c.obs), size=c.size if size is None else size,
+                            steps=c.steps if steps is None else steps, seeds=seeds or c.seeds)
+    seed_list = parse_seeds(c.seeds)
+    data = Path(data or c.data)
+    erd_ = _load_prefix(data, c.size)
+    out = ensure_parent(out or _template(c.out, env=erd_.meta["env"], obs=c.obs, size=c.size))
+    torch.set_num_threads(c.threads)
+    with progress_bar(f"pretrain {c.obs} {c.size} seeds {c.seeds}", c.steps, "steps") as advance:
+        result = pre.fit(erd_, c.obs, seed_list, c, p.network, progress=advance)
+    pre.save(result, out, obs_type=c.obs, data=erd_, net=p.network, cfg=c, data_path=str(data))
+    last = result.curve[result.curve[:, 0] == result.curve[:, 0].max(), 2]
+    err.print(f"wrote {out} (final L_m mean over seeds {last.mean():.4g}) and "
+              f"{pre.loss_curve_path(out)}")
+
+
+@app.command()
+@user_errors
+def train(
+    algo: str | None = typer.Option(None, help="ddpg | mlddpg"),
+    obs: str | None = ObsOpt,
+    data: Path | None = typer.Option(None, help="ERD .npz"),
+    size: int | None = typer.Option(None, help="ERD prefix size"),
+    model: Path | None = typer.Option(None, help="pre-trained model .pt (mlddpg)"),
+    seeds: str | None = SeedsOpt,
+    steps: int | None = typer.Option(None, help="learning steps"),
+    eval_interval: int | None = typer.Option(None, help="learning steps between evaluations"),
+    checkpoint_interval: int | None = typer.Option(None, help="steps between checkpoints"),
+    out: Path | None = typer.Option(None, help="run folder"),
+    resume: bool = typer.Option(False, help="continue from the run folder's checkpoint"),
+    params: Path = ParamsOpt,
+) -> None:
+    """Train DDPG or ML-DDPG (one loop) on a fixed ERD; writes curve.csv and policy.pt."""
+    import dataclasses
+
+    import torch
+
+    from mlddpg import ddpg
+    from mlddpg import pretrain as pre
+    from mlddpg.atomic import ensure_parent
+    from mlddpg.replay import Transitions
+    from mlddpg.seeding import parse_seeds
+
+    p = _params(params)
+    c = p.train
+    if algo is not None and algo not in ("ddpg", "mlddpg"):
+        raise UserError(f"unknown --algo {algo!r}; choose ddpg or mlddpg")
+    c = dataclasses.replace(
+        c, algo=algo or c.algo, obs=_obs(obs or c.obs), size=c.size if size is None else size,
+        seeds=seeds or c.seeds, steps=c.steps if steps is None else steps,
+        eval_interval=eval_interval or c.eval_interval,
+        checkpoint_interval=checkpoint_interval or c.checkpoint_interval)
+    if min(c.steps, c.eval_interval, c.checkpoint_interval) <= 0:
+        raise UserError("--steps, --eval-interval and --checkpoint-interval must be > 0")
+    seed_list = parse_seeds(c.seeds)
+    data = Path(data or c.data)
+    erd_ = _load_prefix(data, c.size)
+    env = erd_.meta["env"]
+    fields = dict(env=env, obs=c.obs, size=c.size, algo=c.algo)
+    state_layer, model_path = None, None
+    if c.algo == "mlddpg":
+        model_path = Path(model or _template(c.model, **fields))
+        blob = pre.load(model_path)
+        if blob["obs_type"] != c.obs or blob["obs_dim"] != erd_.meta["obs_dims"][c.obs]:
+            raise UserError(f"{model_path}: model was pre-trained on {blob['obs_type']}, not {c.obs}")
+        state_layer = pre.state_layer(blob, seed_list, p.network, str(model_path))
+    out = Path(out or _template(c.out, **fields))
+    ensure_parent(out / "curve.csv")
+    spec = ddpg.RunSpec(env, c.algo, c.obs, seed_list, str(data), c.size,
+                        None if model_path is None else str(model_path), c, p.network)
+    torch.set_num_threads(c.threads)
+    tr = Transitions.from_erd(erd_, c.obs)
+    columns = [TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+               RateColumn("steps"), TextColumn("eval return {task.fields[ret]}"),
+               TimeElapsedColumn(), TimeRemainingColumn()]
+    with Progress(*columns, console=err) as bar:
+        task = bar.add_task(f"{c.algo} {c.obs} {c.size} seeds {c.seeds}", total=c.steps, ret="-")
+
+        def advance(n: int, ret: float | None) -> None:
+            bar.advance(task, n)
+            if ret is not None:
+                bar.update(task, ret=f"{ret:.1f}")
+
+        ddpg.train(spec, p, tr, out, state_layer, resume=resume, progress=advance)
+    err.print(f"wrote {out}/curve.csv, policy.pt, checkpoint.pt, run.json")
 
 
 def main() -> None:  # pragma: no cover - console entry

@@ -109,11 +109,93 @@ class CollectConfig:
 
 
 @dataclass(frozen=True)
+class NetworkConfig:
+    """PAPER.md section 3-4: hidden width 100 everywhere; ReLU and batch-norm placement [ours]."""
+
+    hidden: int = 100
+    batch_norm: bool = True      # on the observation input, part of layer 1
+    bn_momentum: float = 0.01    # running statistics: stat <- (1 - m) stat + m batch_stat
+
+    def __post_init__(self) -> None:
+        _positive("network", hidden=self.hidden)
+        if not 0 < self.bn_momentum <= 1:
+            raise ConfigError(f"network.bn_momentum must be in (0, 1], got {self.bn_momentum}")
+
+
+def _check_common(where: str, obj) -> None:
+    if obj.obs not in OBS_TYPES:
+        raise ConfigError(f"{where}.obs must be one of {', '.join(OBS_TYPES)}, got {obj.obs!r}")
+    for name in ("size", "steps", "batch_size"):
+        if getattr(obj, name) <= 0:
+            raise ConfigError(f"{where}.{name} must be > 0, got {getattr(obj, name)}")
+
+
+@dataclass(frozen=True)
+class PretrainConfig:
+    """`mlddpg pretrain`: the model loss L_m of PAPER.md section 3 fitted with Adam."""
+
+    data: str = "data/erd/arm2-s0.npz"
+    obs: str = "unrelated"
+    size: int = 30000
+    seeds: str = "0-4"
+    out: str = "data/models/{env}-{obs}-{size}.pt"
+    steps: int = 5000            # [ours] M, pre-training steps
+    batch_size: int = 64         # [ours]
+    lr: float = 1e-3             # [paper] alpha_m
+    reward_weight: float = 10.0  # [paper] lambda_m
+    target_gradient: bool = False  # [ours] gradient through the target s_{t+1}
+    log_interval: int = 100
+    threads: int = 1
+
+    def __post_init__(self) -> None:
+        _check_common("pretrain", self)
+        _positive("pretrain", lr=self.lr, log_interval=self.log_interval, threads=self.threads)
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """`mlddpg train`: DDPG / ML-DDPG on a fixed ERD (PAPER.md sections 2-4)."""
+
+    algo: Literal["ddpg", "mlddpg"] = "mlddpg"
+    data: str = "data/erd/arm2-s0.npz"
+    obs: str = "unrelated"
+    size: int = 30000
+    seeds: str = "0-4"
+    model: str = "data/models/{env}-{obs}-{size}.pt"
+    out: str = "data/runs/{env}-{obs}-{size}-{algo}"
+    steps: int = 40000           # [paper] learning steps (30,000 on the octopus)
+    batch_size: int = 64         # [ours] as in DDPG
+    actor_lr: float = 1e-4       # [paper] alpha_a
+    critic_lr: float = 1e-3      # [paper] alpha_c
+    gamma: float = 0.99          # [paper]
+    tau: float = 1e-3            # [paper] soft target updates
+    critic_l2: float = 0.002     # [paper] lambda_c, penalty (lambda_c / 2) sum ||W||^2
+    saturation_weight: float = 50.0  # [paper] lambda_a
+    saturation_bound: float = 5.0    # [paper] in standard deviations of the exploration data
+    eval_interval: int = 100     # [paper] T
+    checkpoint_interval: int = 5000
+    threads: int = 1
+
+    def __post_init__(self) -> None:
+        _check_common("train", self)
+        _positive("train", actor_lr=self.actor_lr, critic_lr=self.critic_lr,
+                  eval_interval=self.eval_interval, saturation_bound=self.saturation_bound,
+                  checkpoint_interval=self.checkpoint_interval, threads=self.threads)
+        if not 0 <= self.tau <= 1 or not 0 <= self.gamma < 1:
+            raise ConfigError("train.tau must be in [0, 1] and train.gamma in [0, 1)")
+        if self.critic_l2 < 0 or self.saturation_weight < 0:
+            raise ConfigError("train.critic_l2 and train.saturation_weight must be >= 0")
+
+
+@dataclass(frozen=True)
 class Params:
     """The whole params.yaml."""
 
     arm2: Arm2Config = field(default_factory=Arm2Config)
     collect: CollectConfig = field(default_factory=CollectConfig)
+    network: NetworkConfig = field(default_factory=NetworkConfig)
+    pretrain: PretrainConfig = field(default_factory=PretrainConfig)
+    train: TrainConfig = field(default_factory=TrainConfig)
 
     def env(self, name: str) -> Arm2Config:
         if name not in ENVS:

@@ -15,3 +15,7 @@ class DataError(UserError):
 
 class SimulationError(RuntimeError):
     """A physics simulation became unstable (MuJoCo warning counters or non-finite state)."""
+
+
+class TrainingDiverged(RuntimeError):
+    """A loss became NaN or infinite; the message names the seed and the learning step."""

@@ -1,0 +1,145 @@
+"""Batched networks: every parameter has a leading dimension K, one slice per seed.
+
+PAPER.md section 3: layer 1 maps the observation o to the learned state s (100 units); the
+actor continues 100 -> 100 -> p linear outputs, the critic [s, a] -> 100 -> 1, the model
+network [s, a] -> 100 -> two linear heads (next state, 100; reward, 1).
+
+Our choices (params.yaml ``network``): ReLU hidden units; batch normalisation on the
+observation input only, as part of layer 1 (so ML-DDPG copies and freezes it with the layer);
+fan-in uniform initialisation, and uniform +-3e-3 for the actor's and critic's output layers
+(as in DDPG). Inputs are (K, B, n) tensors; seed k only ever touches slice k.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import torch
+from torch import nn
+
+
+def _uniform(shape: tuple[int, ...], bound: float, gens: Sequence[torch.Generator]) -> torch.Tensor:
+    return torch.stack([(torch.rand(shape, generator=g) * 2 - 1) * bound for g in gens])
+
+
+class Linear(nn.Module):
+    """y_k = x_k W_k + b_k for each seed k; W (K, n_in, n_out), b (K, 1, n_out)."""
+
+    def __init__(self, n_in: int, n_out: int, gens: Sequence[torch.Generator],
+                 bound: float | None = None):
+        super().__init__()
+        bound = 1.0 / math.sqrt(n_in) if bound is None else bound
+        self.weight = nn.Parameter(_uniform((n_in, n_out), bound, gens))
+        self.bias = nn.Parameter(_uniform((1, n_out), bound, gens))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return torch.baddbmm(self.bias, x, self.weight)
+
+
+class BatchNorm(nn.Module):
+    """Batch normalisation over the batch axis (dim 1), separately per seed and feature.
+
+    Training mode normalises with the batch statistics and, when ``update_stats`` is on,
+    moves the running statistics by ``momentum``; evaluation mode uses the running ones.
+    """
+
+    def __init__(self, k: int, dim: int, momentum: float, eps: float = 1e-5):
+        super().__init__()
+        self.momentum, self.eps = momentum, eps
+        self.weight = nn.Parameter(torch.ones(k, 1, dim))
+        self.bias = nn.Parameter(torch.zeros(k, 1, dim))
+        self.register_buffer("running_mean", torch.zeros(k, 1, dim))
+        self.register_buffer("running_var", torch.ones(k, 1, dim))
+        self.update_stats = True
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        if self.training:
+            mean = x.mean(dim=1, keepdim=True)
+            var = (x - mean).square().mean(dim=1, keepdim=True)
+            if self.update_stats:
+                with torch.no_grad():
+                    n = x.shape[1]
+                    self.running_mean.lerp_(mean, self.momentum)
+                    self.running_var.lerp_(var * n / max(n - 1, 1), self.momentum)
+        else:
+            mean, var = self.running_mean, self.running_var
+        return (x - mean) * torch.rsqrt(var + self.eps) * self.weight + self.bias
+
+
+class StateLayer(nn.Module):
+    """Layer 1, o -> s = relu(W BN(o) + b): the learned state (100 units)."""
+
+    def __init__(self, k: int, obs_dim: int, hidden: int, gens, batch_norm: bool, momentum: float):
+        super().__init__()
+        self.norm = BatchNorm(k, obs_dim, momentum) if batch_norm else None
+        self.linear = Linear(obs_dim, hidden, gens)
+        self.frozen = False
+
+    def forward(self, o: torch.Tensor) -> torch.Tensor:
+        x = self.norm(o) if self.norm is not None else o
+        return torch.relu(self.linear(x))
+
+    def freeze(self) -> None:
+        """Fix the map o -> s: no gradients, and batch norm always on its running statistics."""
+        self.frozen = True
+        for p in self.parameters():
+            p.requires_grad_(False)
+        super().train(False)
+
+    def train(self, mode: bool = True):
+        return super().train(mode and not self.frozen)
+
+
+class Actor(nn.Module):
+    """pi(o) = W3 relu(W2 s + b2) + b3, s = layer 1 (o); outputs in the scaled action space."""
+
+    def __init__(self, k, obs_dim, act_dim, hidden, gens, batch_norm, momentum):
+        super().__init__()
+        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum)
+        self.hidden = Linear(hidden, hidden, gens)
+        self.out = Linear(hidden, act_dim, gens, bound=3e-3)
+
+    def forward(self, o: torch.Tensor) -> torch.Tensor:
+        return self.out(torch.relu(self.hidden(self.state(o))))
+
+
+class Critic(nn.Module):
+    """Q(o, a) = W3 relu(W2 [s, a] + b2) + b3, s = layer 1 (o)."""
+
+    def __init__(self, k, obs_dim, act_dim, hidden, gens, batch_norm, momentum):
+        super().__init__()
+        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum)
+        self.hidden = Linear(hidden + act_dim, hidden, gens)
+        self.out = Linear(hidden, 1, gens, bound=3e-3)
+
+    def forward(self, o: torch.Tensor, a: torch.Tensor) -> torch.Tensor:
+        h = torch.relu(self.hidden(torch.cat((self.state(o), a), dim=-1)))
+        return self.out(h).squeeze(-1)
+
+    def weights(self) -> list[torch.Tensor]:
+        """The weight matrices the L2 penalty acts on (not biases, not batch norm)."""
+        return [m.weight for m in (self.state.linear, self.hidden, self.out)
+                if m.weight.requires_grad]
+
+
+class ModelNetwork(nn.Module):
+    """ML-DDPG's model network (PAPER.md section 3): s = layer 1 (o),
+    h = relu(W2 [s, a] + b2), s_hat' = W_s h + b_s (100), r_hat = W_r h + b_r (1)."""
+
+    def __init__(self, k, obs_dim, act_dim, hidden, gens, batch_norm, momentum):
+        super().__init__()
+        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum)
+        self.hidden = Linear(hidden + act_dim, hidden, gens)
+        self.next_state = Linear(hidden, hidden, gens)
+        self.reward = Linear(hidden, 1, gens)
+
+    def forward(self, o: torch.Tensor, a: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        h = torch.relu(self.hidden(torch.cat((self.state(o), a), dim=-1)))
+        return self.next_state(h), self.reward(h).squeeze(-1)
+
+
+def select_seeds(module: nn.Module, index: Sequence[int]) -> dict[str, torch.Tensor]:
+    """State dict of the seeds at ``index`` (for the batch-independence test and exports)."""
+    idx = torch.as_tensor(list(index))
+    return {k: v.index_select(0, idx).clone() for k, v in module.state_dict().items()}

@@ -1,0 +1,146 @@
+"""ML-DDPG step (1): fit the model network with L_m (PAPER.md section 3).
+
+L_m = || s_{t+1} - s_hat_{t+1} ||^2 + lambda_m (r_{t+1} - r_hat_{t+1})^2, averaged over the
+mini-batch, with s_{t+1} = layer 1 of the current model applied to o_{t+1}. Whether the target
+carries gradient is our choice (``target_gradient``, default stop-gradient).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+import mlddpg
+from mlddpg.atomic import atomic_open, write_text
+from mlddpg.config import NetworkConfig, PretrainConfig, to_dict
+from mlddpg.erd import ERD
+from mlddpg.errors import DataError
+from mlddpg.nets import BatchNorm, ModelNetwork
+from mlddpg.replay import Transitions
+from mlddpg.seeding import torch_generator
+
+MODEL_FORMAT = "mlddpg-model"
+
+
+@contextlib.contextmanager
+def frozen_stats(module: torch.nn.Module):
+    """Batch norm inside uses batch statistics but leaves its running statistics alone."""
+    norms = [m for m in module.modules() if isinstance(m, BatchNorm)]
+    for m in norms:
+        m.update_stats = False
+    try:
+        yield
+    finally:
+        for m in norms:
+            m.update_stats = True
+
+
+def model_loss(model: ModelNetwork, o, a, r, o2, reward_weight: float, target_gradient: bool):
+    """Per-seed L_m (K,), and its state and reward terms (each (K,))."""
+    s_hat, r_hat = model(o, a)
+    with frozen_stats(model), torch.set_grad_enabled(target_gradient and torch.is_grad_enabled()):
+        target = model.state(o2)
+    state_term = (target - s_hat).square().sum(-1).mean(-1)
+    reward_term = (r - r_hat).square().mean(-1)
+    return state_term + reward_weight * reward_term, state_term, reward_term
+
+
+def build_model(k: int, obs_dim: int, act_dim: int, net: NetworkConfig,
+                seeds: Sequence[int]) -> ModelNetwork:
+    gens = [torch_generator(s, "model-init") for s in seeds]
+    return ModelNetwork(k, obs_dim, act_dim, net.hidden, gens, net.batch_norm, net.bn_momentum)
+
+
+@dataclass
+class PretrainResult:
+    model: ModelNetwork
+    seeds: tuple[int, ...]
+    curve: np.ndarray  # rows: step, seed, loss, state_term, reward_term
+
+
+def fit(data: ERD, obs_type: str, seeds: Sequence[int], cfg: PretrainConfig, net: NetworkConfig,
+        progress: Callable[[int], None] | None = None) -> PretrainResult:
+    """M Adam steps (alpha_m) on uniform mini-batches; each seed its own init and batches."""
+    tr = Transitions.from_erd(data, obs_type)
+    k = len(seeds)
+    model = build_model(k, tr.obs.shape[1], tr.action.shape[1], net, seeds)
+    model.train()
+    opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
+    gens = [torch_generator(s, "model-batches") for s in seeds]
+    rows = []
+    for step in range(1, cfg.steps + 1):
+        o, a, r, o2, _ = tr.batch(tr.indices(gens, cfg.batch_size))
+        loss, st, rt = model_loss(model, o, a, r, o2, cfg.reward_weight, cfg.target_gradient)
+        opt.zero_grad(set_to_none=True)
+        loss.sum().backward()
+        opt.step()
+        if step % cfg.log_interval == 0 or step == 1:
+            vals = torch.stack((loss, st, rt), 1).detach().numpy()
+            if not np.isfinite(vals).all():
+                bad = seeds[int(np.flatnonzero(~np.isfinite(vals).all(1))[0])]
+                raise FloatingPointError(f"model loss is not finite for seed {bad} at step {step}")
+            rows += [(step, s, *v) for s, v in zip(seeds, vals)]
+        if progress is not None:
+            progress(1)
+    return PretrainResult(model, tuple(seeds), np.array(rows, dtype=np.float64))
+
+
+def save(result: PretrainResult, path: str | Path, *, obs_type: str, data: ERD, net: NetworkConfig,
+         cfg: PretrainConfig, data_path: str) -> Path:
+    """The model (all seeds) as .pt and its loss curve as <stem>.loss.csv, both atomic."""
+    path = Path(path)
+    blob = {
+        "format": MODEL_FORMAT, "mlddpg_version": mlddpg.__version__,
+        "state_dict": result.model.state_dict(), "seeds": list(result.seeds),
+        "obs_type": obs_type, "obs_dim": data.meta["obs_dims"][obs_type],
+        "action_dim": data.meta["action_dim"], "env": data.meta["env"],
+        "network": to_dict(net), "pretrain": to_dict(cfg),
+        "erd": {"path": data_path, "size": data.size, "seed": data.meta["seed"]},
+    }
+    buf = io.BytesIO()
+    torch.save(blob, buf)
+    with atomic_open(path) as f:
+        f.write(buf.getvalue())
+    lines = ["step,seed,loss,state_loss,reward_loss"]
+    lines += [f"{int(s)},{int(k)},{v:.8g},{w:.8g},{x:.8g}" for s, k, v, w, x in result.curve]
+    write_text(loss_curve_path(path), "\n".join(lines) + "\n")
+    return path
+
+
+def loss_curve_path(model_path: str | Path) -> Path:
+    p = Path(model_path)
+    return p.with_name(p.stem + ".loss.csv")
+
+
+def load(path: str | Path) -> dict:
+    """Load a saved model file; one DataError line for anything wrong with it."""
+    p = Path(path)
+    if not p.is_file():
+        raise DataError(f"{p}: model file not found (run `mlddpg pretrain` first)")
+    try:
+        blob = torch.load(p, map_location="cpu", weights_only=True)
+    except Exception as exc:  # torch raises many kinds for truncated/foreign files
+        raise DataError(f"{p}: unreadable model file: {str(exc).splitlines()[0][:200]}") from None
+    if not isinstance(blob, dict) or blob.get("format") != MODEL_FORMAT:
+        raise DataError(f"{p}: not an mlddpg model file")
+    return blob
+
+
+def state_layer(blob: dict, seeds: Sequence[int], net: NetworkConfig,
+                source: str = "model") -> dict[str, torch.Tensor]:
+    """Layer-1 state dict (weights, bias and batch norm) of the given seeds from a model file."""
+    have = list(blob["seeds"])
+    missing = [s for s in seeds if s not in have]
+    if missing:
+        raise DataError(f"{source}: has no pre-trained model for seed {missing[0]} (has {have})")
+    if to_dict(net) != blob["network"]:
+        raise DataError(f"{source}: was trained with network {blob['network']}, not {to_dict(net)}")
+    idx = torch.tensor([have.index(s) for s in seeds])
+    return {k[len("state."):]: v.index_select(0, idx).clone()
+            for k, v in blob["state_dict"].items() if k.startswith("state.")}

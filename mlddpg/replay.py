@@ -1,0 +1,48 @@
+"""Mini-batches from a fixed ERD for learning, one independent index stream per seed.
+
+Actions are scaled to zero mean and unit standard deviation of the exploration data
+(PAPER.md section 2), using the statistics of the ERD prefix that is learned from.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from mlddpg.erd import ERD
+
+
+@dataclass(frozen=True)
+class Transitions:
+    obs: torch.Tensor        # (N, n) float32
+    action: torch.Tensor     # (N, p) float32, scaled
+    reward: torch.Tensor     # (N,)
+    next_obs: torch.Tensor   # (N, n)
+    terminal: torch.Tensor   # (N,) 1.0 where the episode terminated (not truncated)
+    action_mean: np.ndarray
+    action_std: np.ndarray
+
+    @classmethod
+    def from_erd(cls, erd: ERD, obs_type: str) -> Transitions:
+        o, o2 = erd.obs(obs_type)
+        mean, std = erd.action_mean, erd.action_std
+        a = (erd.arrays["action"] - mean) / std
+        f32 = lambda x: torch.from_numpy(np.ascontiguousarray(x, dtype=np.float32))  # noqa: E731
+        return cls(f32(o), f32(a), f32(erd.arrays["reward"]), f32(o2),
+                   f32(erd.arrays["terminated"]), mean, std)
+
+    def __len__(self) -> int:
+        return len(self.reward)
+
+    def indices(self, gens: Sequence[torch.Generator], batch_size: int) -> torch.Tensor:
+        """(K, B) uniform indices, row k drawn from seed k's own generator."""
+        n = len(self)
+        return torch.stack([torch.randint(n, (batch_size,), generator=g) for g in gens])
+
+    def batch(self, idx: torch.Tensor) -> tuple[torch.Tensor, ...]:
+        """(o, a, r, o', terminal) each with leading (K, B)."""
+        return (self.obs[idx], self.action[idx], self.reward[idx], self.next_obs[idx],
+                self.terminal[idx])
