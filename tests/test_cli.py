@@ -66,3 +66,41 @@ def test_console_script_runs():
     assert r.returncode == 2 and "unknown env" in r.stderr
     r = subprocess.run([str(exe), "--help"], capture_output=True, text=True)
     assert r.returncode == 0 and "collect" in r.stdout
+
+
+def test_pretrain_and_train_cli(arm_erd_file, tmp_path):
+    model = tmp_path / "models" / "m.pt"
+    r = runner.invoke(app, ["pretrain", "--data", str(arm_erd_file), "--obs", "redundant",
+                            "--size", "2000", "--seeds", "0-1", "--steps", "30", "--out", str(model)])
+    assert r.exit_code == 0, r.output
+    assert model.exists() and (tmp_path / "models" / "m.loss.csv").exists()
+    run = tmp_path / "run"
+    args = ["train", "--algo", "mlddpg", "--obs", "redundant", "--data", str(arm_erd_file),
+            "--size", "2000", "--model", str(model), "--seeds", "1", "--steps", "20",
+            "--eval-interval", "10", "--checkpoint-interval", "10", "--out", str(run)]
+    r = runner.invoke(app, args)
+    assert r.exit_code == 0, r.output
+    lines = (run / "curve.csv").read_text().splitlines()
+    assert lines[0] == ("step,seed,return,saturation_share,final_distance,mean_q,"
+                        "discounted_return")
+    assert [ln.split(",")[:2] for ln in lines[1:]] == [["10", "1"], ["20", "1"]]
+    assert json_load(run / "run.json")["status"] == "complete"
+    # bad inputs: one line, exit 2
+    for bad, msg in [(["--obs", "pixels"], "unknown --obs 'pixels'"),
+                     (["--seeds", "x"], "bad --seeds"),
+                     (["--seeds", "5"], "no pre-trained model for seed 5"),
+                     (["--size", "999999"], "out of range"),
+                     (["--obs", "unrelated"], "pre-trained on redundant"),
+                     (["--algo", "ppo"], "unknown --algo"),
+                     (["--model", str(tmp_path / "none.pt")], "model file not found"),
+                     (["--data", str(model)], "not an mlddpg ERD"),
+                     (["--model", str(arm_erd_file)], "unreadable model file")]:
+        r = runner.invoke(app, args + bad)
+        assert r.exit_code == 2, (bad, r.output)
+        assert msg in r.stderr and len(r.stderr.strip().splitlines()) == 1, (bad, r.stderr)
+
+
+def json_load(path):
+    import json
+
+    return json.loads(Path(path).read_text())

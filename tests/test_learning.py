@@ -1,0 +1,264 @@
+import dataclasses
+
+import numpy as np
+import pytest
+import torch
+
+from mlddpg import ddpg, pretrain
+from mlddpg.config import NetworkConfig, Params
+from mlddpg.errors import TrainingDiverged
+from mlddpg.nets import Actor, Critic, ModelNetwork, select_seeds
+from mlddpg.replay import Transitions
+from mlddpg.seeding import parse_seeds, torch_generator
+
+P = Params()
+NET = P.network
+
+
+def _cfg(**kw):
+    return dataclasses.replace(P.train, **kw)
+
+
+@pytest.fixture(scope="module")
+def tr(arm_erd):
+    return Transitions.from_erd(arm_erd, "redundant")
+
+
+def _gens(seeds):
+    return [torch_generator(s, "t") for s in seeds]
+
+
+def test_network_shapes_table1():
+    k, b = 3, 64
+    for obs_dim in (18, 24):
+        o, a = torch.randn(k, b, obs_dim), torch.randn(k, b, 2)
+        args = (k, obs_dim, 2, 100, _gens(range(k)), True, 0.01)
+        assert Actor(*args)(o).shape == (k, b, 2)
+        assert Critic(*args)(o, a).shape == (k, b)
+        s_next, r = ModelNetwork(*args)(o, a)
+        assert s_next.shape == (k, b, 100) and r.shape == (k, b)
+        assert Actor(*args).state.linear.weight.shape == (k, obs_dim, 100)
+
+
+def test_scaled_actions(arm_erd, tr):
+    a = tr.action.numpy()
+    np.testing.assert_allclose(a.mean(0), 0, atol=1e-5)
+    np.testing.assert_allclose(a.std(0), 1, atol=1e-4)
+
+
+def test_saturation_penalty():
+    a = torch.tensor([[[0.0, 4.99], [-5.0, 5.0], [6.0, -7.0], [-5.5, 8.0]]])
+    np.testing.assert_allclose(ddpg.saturation_penalty(a, 5.0).numpy(), [[0, 0, 1 + 4, 0.25 + 9]])
+    # in the actor loss it enters with lambda_a: loss(50) - loss(0) = 50 * mean penalty
+    k = 1
+    actor = Actor(k, 3, 2, 8, _gens([0]), False, 0.01)
+    critic = Critic(k, 3, 2, 8, _gens([1]), False, 0.01)
+    with torch.no_grad():
+        actor.out.bias[:] = torch.tensor([7.0, -5.0])
+        actor.out.weight.zero_()
+    o = torch.randn(1, 16, 3)
+    diff = ddpg.actor_loss(actor, critic, o, 50.0, 5.0) - ddpg.actor_loss(actor, critic, o, 0.0, 5.0)
+    assert diff.item() == pytest.approx(50 * 4.0, rel=1e-6)
+
+
+def test_soft_update_with_batch_norm_stats():
+    online = Critic(2, 5, 2, 16, _gens([0, 1]), True, 0.01)
+    target = Critic(2, 5, 2, 16, _gens([7, 8]), True, 0.01)
+    with torch.no_grad():
+        online.state.norm.running_mean.normal_()
+        online.state.norm.running_var.uniform_(0.5, 2)
+    before = {k: v.clone() for k, v in target.state_dict().items()}
+    ddpg.soft_update(target, online, 0.0)
+    for k, v in target.state_dict().items():
+        assert torch.equal(v, before[k]), k
+    ddpg.soft_update(target, online, 0.25)
+    for k, v in target.state_dict().items():
+        torch.testing.assert_close(v, 0.75 * before[k] + 0.25 * online.state_dict()[k])
+    ddpg.soft_update(target, online, 1.0)
+    for k, v in target.state_dict().items():
+        torch.testing.assert_close(v, online.state_dict()[k])
+    assert "state.norm.running_mean" in target.state_dict()
+
+
+def test_model_loss_falls(arm_erd):
+    cfg = dataclasses.replace(P.pretrain, steps=400, log_interval=50)
+    res = pretrain.fit(arm_erd, "unrelated", (0, 1), cfg, NET)
+    for seed in (0, 1):
+        c = res.curve[res.curve[:, 1] == seed]
+        assert c[-1, 2] < 0.3 * c[0, 2], c[:, 2]
+        assert c[-1, 4] < 0.2 * c[0, 4]  # the reward head learns too
+
+
+def test_model_target_gradient_parameter(arm_erd):
+    tr = Transitions.from_erd(arm_erd, "unrelated")
+    model = pretrain.build_model(1, 18, 2, NET, [0])
+    o, a, r, o2, _ = tr.batch(tr.indices(_gens([0]), 64))
+    grads = {}
+    for flag in (False, True):
+        model.zero_grad()
+        loss, _, _ = pretrain.model_loss(model, o, a, r, o2, 10.0, flag)
+        loss.sum().backward()
+        grads[flag] = model.state.linear.weight.grad.clone()
+    assert not torch.allclose(grads[False], grads[True])
+
+
+@pytest.fixture(scope="module")
+def model_blob(arm_erd):
+    cfg = dataclasses.replace(P.pretrain, steps=200)
+    res = pretrain.fit(arm_erd, "redundant", (0, 1, 2), cfg, NET)
+    return {"state_dict": res.model.state_dict(), "seeds": [0, 1, 2],
+            "network": dataclasses.asdict(NET)}
+
+
+def test_mlddpg_first_layer_copied_and_frozen(tr, model_blob):
+    layer = pretrain.state_layer(model_blob, [2, 0], NET)
+    cfg = _cfg(steps=30)
+    lr = ddpg.make_learner(24, 2, (2, 0), NET, cfg, layer)
+    for net in (lr.actor, lr.critic):
+        for k, v in net.state.state_dict().items():
+            assert torch.equal(v, layer[k]), k
+    # seed order follows the request: slice 0 is seed 2's model
+    torch.testing.assert_close(layer["linear.weight"][0],
+                               model_blob["state_dict"]["state.linear.weight"][2])
+    before = {n: {k: v.clone() for k, v in m.state_dict().items()} for n, m in lr.modules().items()}
+    for _ in range(30):
+        ddpg.learning_step(lr, tr, cfg)
+    for n, m in lr.modules().items():
+        after = m.state_dict()
+        for k in after:
+            if k.startswith("state."):
+                assert torch.equal(after[k], before[n][k]), (n, k)
+        for k in ("hidden.weight", "out.weight"):
+            assert not torch.equal(after[k], before[n][k]), (n, k)
+
+
+def test_ddpg_first_layer_learns(tr):
+    cfg = _cfg()
+    lr = ddpg.make_learner(24, 2, (0,), NET, cfg)
+    w = lr.critic.state.linear.weight.clone()
+    m = lr.critic.state.norm.running_mean.clone()
+    for _ in range(5):
+        ddpg.learning_step(lr, tr, cfg)
+    assert not torch.equal(w, lr.critic.state.linear.weight)
+    assert not torch.equal(m, lr.critic.state.norm.running_mean)
+
+
+def test_seed_alone_agrees_with_seed_in_batch(tr):
+    cfg = _cfg()
+    alone = ddpg.make_learner(24, 2, (3,), NET, cfg)
+    batch = ddpg.make_learner(24, 2, (1, 3, 5), NET, cfg)
+    for _ in range(5):
+        ddpg.learning_step(alone, tr, cfg)
+        ddpg.learning_step(batch, tr, cfg)
+    for name, m in alone.modules().items():
+        a, b = m.state_dict(), select_seeds(batch.modules()[name], [1])
+        for k in a:
+            torch.testing.assert_close(a[k], b[k], rtol=1e-5, atol=1e-6)
+    other = select_seeds(batch.actor, [0])
+    assert not torch.allclose(other["out.weight"], alone.actor.state_dict()["out.weight"])
+
+
+def _spec(cfg, seeds=(0, 1), algo="ddpg", obs="redundant"):
+    return ddpg.RunSpec("arm2", algo, obs, seeds, "erd.npz", 3000, None, cfg, NET)
+
+
+class Kill(Exception):
+    pass
+
+
+def test_kill_and_resume_is_bit_identical(tr, tmp_path):
+    cfg = _cfg(steps=50, eval_interval=10, checkpoint_interval=20)
+    ddpg.train(_spec(cfg), P, tr, tmp_path / "full")
+    done = [0]
+
+    def killer(n, ret):
+        done[0] += n
+        if done[0] == 47:
+            raise Kill
+
+    with pytest.raises(Kill):
+        ddpg.train(_spec(cfg), P, tr, tmp_path / "cut", progress=killer)
+    ck = torch.load(tmp_path / "cut" / "checkpoint.pt", weights_only=True)
+    assert ck["step"] == 40 and not (tmp_path / "cut" / "policy.pt").exists()
+    ddpg.train(_spec(cfg), P, tr, tmp_path / "cut", resume=True)
+    a = torch.load(tmp_path / "full" / "policy.pt", weights_only=True)
+    b = torch.load(tmp_path / "cut" / "policy.pt", weights_only=True)
+    for part in ("actor", "critic"):
+        for k in a[part]:
+            assert torch.equal(a[part][k], b[part][k]), (part, k)
+    assert (tmp_path / "full" / "curve.csv").read_text() == (tmp_path / "cut" / "curve.csv").read_text()
+    assert len((tmp_path / "full" / "curve.csv").read_text().splitlines()) == 1 + 5 * 2
+
+
+def test_resume_refuses_other_config(tr, tmp_path):
+    cfg = _cfg(steps=20, eval_interval=10, checkpoint_interval=10)
+    ddpg.train(_spec(cfg), P, tr, tmp_path)
+    from mlddpg.errors import DataError
+
+    with pytest.raises(DataError, match="different run configuration"):
+        ddpg.train(_spec(_cfg(steps=20, eval_interval=10, checkpoint_interval=10, tau=0.5)), P, tr,
+                   tmp_path, resume=True)
+
+
+def test_non_finite_loss_names_seed_and_step(tr, tmp_path, monkeypatch):
+    cfg = _cfg(steps=40, eval_interval=10, checkpoint_interval=10)
+    real, calls = ddpg.learning_step, [0]
+
+    def poisoned(lr, tr_, cfg_):
+        calls[0] += 1
+        if calls[0] == 25:
+            with torch.no_grad():
+                lr.critic.hidden.weight[1].fill_(float("nan"))
+        return real(lr, tr_, cfg_)
+
+    monkeypatch.setattr(ddpg, "learning_step", poisoned)
+    with pytest.raises(TrainingDiverged, match="seed 7 at learning step 25"):
+        ddpg.train(_spec(cfg, seeds=(4, 7)), P, tr, tmp_path)
+    ck = torch.load(tmp_path / "checkpoint.pt", weights_only=True)
+    assert ck["step"] == 20
+    assert all(torch.isfinite(v).all() for v in ck["learner"]["critic"].values())
+
+
+def test_parse_seeds():
+    assert parse_seeds("0-4") == (0, 1, 2, 3, 4)
+    assert parse_seeds("1,3, 7") == (1, 3, 7)
+    assert parse_seeds("0-2,9") == (0, 1, 2, 9)
+    from mlddpg.errors import UserError
+
+    for bad in ("a", "3-1", "1,1", "-1", ""):
+        with pytest.raises(UserError):
+            parse_seeds(bad)
+
+
+def test_network_config_mismatch_is_refused(model_blob):
+    from mlddpg.errors import DataError
+
+    with pytest.raises(DataError, match="network"):
+        pretrain.state_layer(model_blob, [0], NetworkConfig(hidden=50))
+    with pytest.raises(DataError, match="no pre-trained model for seed 9"):
+        pretrain.state_layer(model_blob, [0, 9], NET)
+
+
+@pytest.mark.parametrize("algo", ["ddpg", "mlddpg"])
+def test_short_run_learns(algo, tmp_path):
+    """A real learning test on a small budget: 10 episodes of data, 2,000 steps, tau = 1e-2."""
+    from mlddpg import erd
+    from mlddpg.evaluate import Evaluator
+
+    data = erd.collect(P, "arm2", 10000, seed=0)
+    tr = Transitions.from_erd(data, "unrelated")
+    seeds = (0, 1)
+    layer = None
+    if algo == "mlddpg":
+        res = pretrain.fit(data, "unrelated", seeds, dataclasses.replace(P.pretrain, steps=1000), NET)
+        layer = pretrain.state_layer({"state_dict": res.model.state_dict(), "seeds": list(seeds),
+                                      "network": dataclasses.asdict(NET)}, seeds, NET)
+    cfg = _cfg(steps=2000, eval_interval=500, checkpoint_interval=2000, tau=0.01, obs="unrelated")
+    untrained = ddpg.make_learner(18, 2, seeds, NET, cfg, layer)
+    ev = Evaluator("arm2", P, "unrelated", seeds, tr.action_mean, tr.action_std)
+    before = ev.rollout(untrained.actor).reward.sum(1)
+    ddpg.train(_spec(cfg, seeds, algo, "unrelated"), P, tr, tmp_path, layer)
+    curve = np.loadtxt(tmp_path / "curve.csv", delimiter=",", skiprows=1)
+    final = curve[curve[:, 0] == 2000, 2]
+    assert np.all(before < -450), before  # the untrained policy leaves the tip ~0.55 m off
+    assert final.mean() > 0.6 * before.mean(), (before, final)
