@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed-$(HASH)
 export DVC_NO_ANALYTICS := 1
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
 
-.PHONY: install repro test bench clean-venv
+.PHONY: install repro test bench bench-sb3-env clean-venv
 
 install: $(STAMP)
 
@@ -24,8 +24,14 @@ repro: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest -q
 
-bench: $(STAMP)
+bench: $(STAMP) bench-sb3-env
 	$(PY) benchmarks/bench.py
 
 clean-venv:
 	rm -rf $(VENV)
+
+# Stable-Baselines3 for the learning benchmark, in its own venv (not a project dependency).
+bench-sb3-env: benchmarks/.venv-sb3/bin/python
+benchmarks/.venv-sb3/bin/python:
+	$(PYTHON) -m venv benchmarks/.venv-sb3
+	benchmarks/.venv-sb3/bin/pip install -q torch==2.13.0 stable-baselines3==2.9.2 gymnasium==1.4.0

@@ -58,15 +58,86 @@ def bench_collect(repeats: int = 5) -> None:
           f" {'met' if c >= 10_000 else 'NOT met'}")
 
 
-SECTIONS = {"collect": bench_collect}
+def _ours_rate(k: int, threads: int, steps: int, repeats: int) -> float:
+    import dataclasses
+
+    import torch
+
+    from mlddpg import ddpg
+    from mlddpg.replay import Transitions
+
+    torch.set_num_threads(threads)
+    params = Params()
+    data = erd.collect(params, "arm2", 30_000, seed=0)
+    tr = Transitions.from_erd(data, "redundant")  # obs 24, act 2
+    cfg = dataclasses.replace(params.train, batch_size=64)
+    lr = ddpg.make_learner(24, 2, tuple(range(k)), params.network, cfg)
+    for _ in range(50):
+        ddpg.learning_step(lr, tr, cfg)
+    rates = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        for _ in range(steps):
+            ddpg.learning_step(lr, tr, cfg)
+        rates.append(k * steps / (time.perf_counter() - t))
+    return statistics.median(rates)
+
+
+def _sb3_rate() -> float | None:
+    import subprocess
+    from pathlib import Path
+
+    here = Path(__file__).parent
+    py = here / ".venv-sb3" / "bin" / "python"
+    if not py.exists():
+        print("(SB3 not installed: `make bench-sb3-env` creates benchmarks/.venv-sb3)")
+        return None
+    out = subprocess.run([str(py), str(here / "sb3_ddpg.py"), "1000", "3"], capture_output=True,
+                         text=True, check=True)
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def bench_learn(repeats: int = 3) -> None:
+    """Aggregate learning updates/s (seed-updates) at the paper's sizes beside SB3's DDPG."""
+    import torch
+
+    torch.set_flush_denormal(True)  # the L2 penalty drives weights subnormal
+    sb3_a = _sb3_rate()
+    k1 = _ours_rate(1, 1, 300, repeats)
+    k10 = _ours_rate(10, 1, 100, repeats)
+    sb3_b = _sb3_rate()
+
+    print("== learning updates (obs 24, act 2, hidden 100, batch 64) ==")
+    if sb3_a is not None:
+        sb3 = statistics.median([sb3_a, sb3_b])
+        print(f"SB3 DDPG train(), 1 thread : {sb3:10,.0f} updates/s (before {sb3_a:,.0f}, "
+              f"after {sb3_b:,.0f})")
+    print(f"mlddpg K = 1, 1 thread     : {k1:10,.0f} seed-updates/s")
+    print(f"mlddpg K = 10, 1 thread    : {k10:10,.0f} seed-updates/s")
+    if sb3_a is not None:
+        print(f"ratio K=10 / SB3           : {k10 / sb3:10.2f}    target >= 10: "
+              f"{'met' if k10 >= 10 * sb3 else 'NOT met'}")
+        print(f"ratio K=1 / SB3            : {k1 / sb3:10.2f}")
+
+
+_ALL_CORES = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else []
+
+
+def _pin() -> None:
+    """One core: the per-core figures the issues ask for."""
+    if _ALL_CORES:
+        os.sched_setaffinity(0, {_ALL_CORES[0]})
+
+
+
+SECTIONS = {"collect": bench_collect, "learn": bench_learn}
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("sections", nargs="*", choices=[[], *SECTIONS], default=[])
     args = ap.parse_args()
-    if hasattr(os, "sched_setaffinity"):
-        os.sched_setaffinity(0, {sorted(os.sched_getaffinity(0))[0]})
+    _pin()
     for name in args.sections or SECTIONS:
         SECTIONS[name]()
 

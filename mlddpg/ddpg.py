@@ -118,8 +118,8 @@ def make_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkC
     critic.train()
     trainable = lambda m: [p for p in m.parameters() if p.requires_grad]  # noqa: E731
     return Learner(tuple(seeds), actor, critic, actor_target, critic_target,
-                   torch.optim.Adam(trainable(actor), lr=cfg.actor_lr),
-                   torch.optim.Adam(trainable(critic), lr=cfg.critic_lr),
+                   torch.optim.Adam(trainable(actor), lr=cfg.actor_lr, fused=True),
+                   torch.optim.Adam(trainable(critic), lr=cfg.critic_lr, fused=True),
                    [torch_generator(s, "train-batches") for s in seeds])
 
 

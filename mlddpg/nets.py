@@ -55,6 +55,7 @@ class BatchNorm(nn.Module):
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         if self.training:
+            # two plain reductions: torch.var_mean over dim 1 is ~20x slower here
             mean = x.mean(dim=1, keepdim=True)
             var = (x - mean).square().mean(dim=1, keepdim=True)
             if self.update_stats:
