@@ -104,3 +104,31 @@ def json_load(path):
     import json
 
     return json.loads(Path(path).read_text())
+
+
+def test_sigkill_then_resume_matches_uninterrupted(arm_erd_file, tmp_path):
+    import signal
+    import time
+
+    import torch
+
+    exe = str(Path(sys.executable).parent / "mlddpg")
+    base = [exe, "train", "--algo", "ddpg", "--obs", "unrelated", "--data", str(arm_erd_file),
+            "--size", "3000", "--seeds", "0-1", "--steps", "400", "--eval-interval", "100",
+            "--checkpoint-interval", "50"]
+    full, cut = tmp_path / "full", tmp_path / "cut"
+    subprocess.run(base + ["--out", str(full)], check=True, capture_output=True)
+    proc = subprocess.Popen(base + ["--out", str(cut)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    deadline = time.time() + 60
+    while not (cut / "checkpoint.pt").exists() and time.time() < deadline:
+        time.sleep(0.01)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert not (cut / "policy.pt").exists(), "killed too late to test anything"
+    subprocess.run(base + ["--out", str(cut), "--resume"], check=True, capture_output=True)
+    a = torch.load(full / "policy.pt", weights_only=True)
+    b = torch.load(cut / "policy.pt", weights_only=True)
+    for part in ("actor", "critic"):
+        assert all(torch.equal(a[part][k], b[part][k]) for k in a[part]), part
+    assert (full / "curve.csv").read_text() == (cut / "curve.csv").read_text()
