@@ -1,0 +1,72 @@
+"""Learning-curve metrics of the paper's appendix (PAPER.md section 6), pure numpy.
+
+R_j is the evaluation return after j * T learning steps (j = 1..N), averaged over runs.
+- normalise so that min_j R_j = -1 (divide by |min_j R_j|);
+- final performance R_f: mean of the normalised R_j over the last c learning steps;
+- settling time tau_s = T * (last j with |R_f - R_j| >= eps |R_f|), 0 if there is none;
+- tau_p = T * (first j with (R_j - R_1) / (R_f - R_1) >= p / 100); rise time tau_90 - tau_10.
+A curve that never moves (R_f = R_1) has risen from the start: rise time 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class CurveMetrics:
+    rise_time: float       # learning steps
+    settling_time: float   # learning steps
+    final_return: float    # normalised R_f
+
+    def __getitem__(self, key: str) -> float:
+        return getattr(self, key)
+
+    def as_dict(self) -> dict[str, float]:
+        return {"rise_time": self.rise_time, "settling_time": self.settling_time,
+                "final_return": self.final_return}
+
+
+def normalise(returns: np.ndarray) -> np.ndarray:
+    """Divide by |min| so that the minimum is -1 (left as is when the minimum is 0)."""
+    r = np.asarray(returns, dtype=np.float64)
+    scale = abs(r.min())
+    return r / scale if scale > 0 else r.copy()
+
+
+def _first_reaching(ratio: np.ndarray, level: float) -> int:
+    hits = np.flatnonzero(ratio >= level - 1e-12)
+    return int(hits[0]) + 1 if len(hits) else len(ratio)
+
+
+def curve_metrics(returns, eval_interval: int = 100, c: int = 1000,
+                  eps: float = 0.05) -> CurveMetrics:
+    """Rise time, settling time (learning steps) and normalised final return of a curve.
+
+    ``returns``: [n_evals] or [n_runs, n_evals]; entry j is the evaluation after
+    (j + 1) * eval_interval learning steps. Runs are averaged first.
+    """
+    r = np.asarray(returns, dtype=np.float64)
+    if r.ndim == 2:
+        r = r.mean(axis=0)
+    if r.ndim != 1 or len(r) == 0 or not np.isfinite(r).all():
+        raise ValueError("returns must be a non-empty finite [n_evals] or [n_runs, n_evals] array")
+    n_final = max(1, int(round(c / eval_interval)))
+    if n_final > len(r):
+        raise ValueError(f"the curve has {len(r)} evaluations, fewer than the {n_final} that "
+                         f"c = {c} steps span")
+    rn = normalise(r)
+    r_f = float(rn[-n_final:].mean())
+    off = np.flatnonzero(np.abs(r_f - rn) >= eps * abs(r_f) - 1e-12 * abs(r_f))
+    if eps * abs(r_f) == 0:
+        off = np.flatnonzero(np.abs(r_f - rn) > 0)
+    settling = float(eval_interval * (off[-1] + 1)) if len(off) else 0.0
+    span = r_f - rn[0]
+    if span == 0:
+        rise = 0.0
+    else:
+        ratio = (rn - rn[0]) / span
+        rise = float(eval_interval * (_first_reaching(ratio, 0.9) - _first_reaching(ratio, 0.1)))
+    return CurveMetrics(rise, settling, r_f)
