@@ -25,7 +25,7 @@ def test_sigmoid():
     j = np.arange(1, 101)
     r = -10 + 9 / (1 + np.exp(-(j - 40) / 4.0))
     m = curve_metrics(r)
-    rn = r / 10
+    rn = r / abs(r.min())  # the minimum is R_1 = -10 + 9 sigma(-9.75)
     r_f = rn[-10:].mean()
     ratio = (rn - rn[0]) / (r_f - rn[0])
     t10, t90 = np.argmax(ratio >= 0.1) + 1, np.argmax(ratio >= 0.9) + 1
