@@ -113,6 +113,15 @@ def collect(
     err.print(f"wrote {out}: {data.size} transitions, {data.meta['episodes']} episodes")
 
 
+def _torch_setup(threads: int) -> None:
+    """Fixed thread count (bit-identical reruns) and flushed denormals: the L2 penalty drives
+    weights subnormal, which slows updates 2-3x on this CPU."""
+    import torch
+
+    torch.set_num_threads(threads)
+    torch.set_flush_denormal(True)
+
+
 def _template(text: str, **fields) -> Path:
     return Path(str(text).format(**fields))
 
@@ -151,8 +160,6 @@ def pretrain(
     """Pre-train the model network with L_m (ML-DDPG step 1)."""
     import dataclasses
 
-    import torch
-
     from mlddpg import pretrain as pre
     from mlddpg.atomic import ensure_parent
     from mlddpg.seeding import parse_seeds
@@ -165,7 +172,7 @@ def pretrain(
     data = Path(data or c.data)
     erd_ = _load_prefix(data, c.size)
     out = ensure_parent(out or _template(c.out, env=erd_.meta["env"], obs=c.obs, size=c.size))
-    torch.set_num_threads(c.threads)
+    _torch_setup(c.threads)
     with progress_bar(f"pretrain {c.obs} {c.size} seeds {c.seeds}", c.steps, "steps") as advance:
         result = pre.fit(erd_, c.obs, seed_list, c, p.network, progress=advance)
     pre.save(result, out, obs_type=c.obs, data=erd_, net=p.network, cfg=c, data_path=str(data))
@@ -193,8 +200,6 @@ def train(
     """Train DDPG or ML-DDPG (one loop) on a fixed ERD; writes curve.csv and policy.pt."""
     import dataclasses
 
-    import torch
-
     from mlddpg import ddpg
     from mlddpg import pretrain as pre
     from mlddpg.atomic import ensure_parent
@@ -208,8 +213,9 @@ def train(
     c = dataclasses.replace(
         c, algo=algo or c.algo, obs=_obs(obs or c.obs), size=c.size if size is None else size,
         seeds=seeds or c.seeds, steps=c.steps if steps is None else steps,
-        eval_interval=eval_interval or c.eval_interval,
-        checkpoint_interval=checkpoint_interval or c.checkpoint_interval)
+        eval_interval=c.eval_interval if eval_interval is None else eval_interval,
+        checkpoint_interval=c.checkpoint_interval if checkpoint_interval is None
+        else checkpoint_interval)
     if min(c.steps, c.eval_interval, c.checkpoint_interval) <= 0:
         raise UserError("--steps, --eval-interval and --checkpoint-interval must be > 0")
     seed_list = parse_seeds(c.seeds)
@@ -228,7 +234,7 @@ def train(
     ensure_parent(out / "curve.csv")
     spec = ddpg.RunSpec(env, c.algo, c.obs, seed_list, str(data), c.size,
                         None if model_path is None else str(model_path), c, p.network)
-    torch.set_num_threads(c.threads)
+    _torch_setup(c.threads)
     tr = Transitions.from_erd(erd_, c.obs)
     columns = [TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                RateColumn("steps"), TextColumn("eval return {task.fields[ret]}"),
