@@ -16,6 +16,10 @@ from typing import IO
 from mlddpg.errors import UserError
 
 
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
+
 def ensure_parent(path: str | Path) -> Path:
     """Create the parent folder of ``path`` or fail with one clear line."""
     p = Path(path)
@@ -41,6 +45,7 @@ def atomic_open(path: str | Path, mode: str = "wb") -> Iterator[IO]:
             yield f
             f.flush()
             os.fsync(f.fileno())
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the usual permissions
         os.replace(tmp, p)
     except BaseException:
         with contextlib.suppress(OSError):
