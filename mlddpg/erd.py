@@ -94,7 +94,7 @@ def collect(params: Params, env: str, size: int, seed: int,
     task = make_task(env, params, "train")
     builders = make_builders(env, params)
     task_ss, noise_ss, ou_ss = np.random.SeedSequence(seed).spawn(3)
-    task_rng, ou = np.random.default_rng(task_ss), None
+    task_rng = np.random.default_rng(task_ss)
     noise_rngs = {k: np.random.default_rng(s) for k, s in zip(OBS_TYPES, noise_ss.spawn(2))}
     ou = OUNoise(task.action_dim, cfg.ou.theta, cfg.ou.sigma, np.random.default_rng(ou_ss),
                  mu=cfg.ou.mu)

@@ -59,9 +59,8 @@ def curve_metrics(returns, eval_interval: int = 100, c: int = 1000,
                          f"c = {c} steps span")
     rn = normalise(r)
     r_f = float(rn[-n_final:].mean())
-    off = np.flatnonzero(np.abs(r_f - rn) >= eps * abs(r_f) - 1e-12 * abs(r_f))
-    if eps * abs(r_f) == 0:
-        off = np.flatnonzero(np.abs(r_f - rn) > 0)
+    dev, tol = np.abs(r_f - rn), eps * abs(r_f)
+    off = np.flatnonzero(dev >= tol * (1 - 1e-12) if tol > 0 else dev > 0)
     settling = float(eval_interval * (off[-1] + 1)) if len(off) else 0.0
     span = r_f - rn[0]
     if span == 0:
