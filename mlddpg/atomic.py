@@ -15,7 +15,6 @@ from typing import IO
 
 from mlddpg.errors import UserError
 
-
 _UMASK = os.umask(0)
 os.umask(_UMASK)
 
