@@ -58,18 +58,15 @@ def bench_collect(repeats: int = 5) -> None:
           f" {'met' if c >= 10_000 else 'NOT met'}")
 
 
-def _ours_rate(k: int, threads: int, steps: int, repeats: int) -> float:
+def _ours_rate(tr, k: int, threads: int, steps: int, repeats: int) -> float:
     import dataclasses
 
     import torch
 
     from mlddpg import ddpg
-    from mlddpg.replay import Transitions
 
     torch.set_num_threads(threads)
     params = Params()
-    data = erd.collect(params, "arm2", 30_000, seed=0)
-    tr = Transitions.from_erd(data, "redundant")  # obs 24, act 2
     cfg = dataclasses.replace(params.train, batch_size=64)
     lr = ddpg.make_learner(24, 2, tuple(range(k)), params.network, cfg)
     for _ in range(50):
@@ -101,10 +98,13 @@ def bench_learn(repeats: int = 3) -> None:
     """Aggregate learning updates/s (seed-updates) at the paper's sizes beside SB3's DDPG."""
     import torch
 
+    from mlddpg.replay import Transitions
+
     torch.set_flush_denormal(True)  # the L2 penalty drives weights subnormal
+    tr = Transitions.from_erd(erd.collect(Params(), "arm2", 30_000, seed=0), "redundant")  # 24, 2
     sb3_a = _sb3_rate()
-    k1 = _ours_rate(1, 1, 300, repeats)
-    k10 = _ours_rate(10, 1, 100, repeats)
+    k1 = _ours_rate(tr, 1, 1, 300, repeats)
+    k10 = _ours_rate(tr, 10, 1, 100, repeats)
     sb3_b = _sb3_rate()
 
     print("== learning updates (obs 24, act 2, hidden 100, batch 64) ==")

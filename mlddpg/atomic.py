@@ -52,6 +52,18 @@ def atomic_open(path: str | Path, mode: str = "wb") -> Iterator[IO]:
         raise
 
 
+def save_torch(obj, path: str | Path) -> None:
+    """torch.save, atomically (serialised in memory first, then written and renamed)."""
+    import io
+
+    import torch
+
+    buf = io.BytesIO()
+    torch.save(obj, buf)
+    with atomic_open(path) as f:
+        f.write(buf.getvalue())
+
+
 def write_text(path: str | Path, text: str) -> None:
     with atomic_open(path, "w") as f:
         f.write(text)

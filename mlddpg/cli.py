@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import contextlib
 import functools
-import sys
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
@@ -100,15 +99,14 @@ def collect(
     from mlddpg.atomic import ensure_parent
 
     p = _params(params)
-    c = p.collect
-    env, size, seed = env or c.env, c.size if size is None else size, c.seed if seed is None else seed
-    out = Path(out or c.out)
-    p.env(env)
-    if size <= 0:
+    if env is not None:
+        p.env(env)
+    if size is not None and size <= 0:
         raise UserError(f"--size must be > 0, got {size}")
-    ensure_parent(out)
-    with progress_bar(f"collect {env} seed {seed}", size, "transitions") as advance:
-        data = erd.collect(p, env, size, seed, progress=advance)
+    c = _override(p.collect, env=env, size=size, seed=seed, out=None if out is None else str(out))
+    out = ensure_parent(c.out)
+    with progress_bar(f"collect {c.env} seed {c.seed}", c.size, "transitions") as advance:
+        data = erd.collect(p, c.env, c.size, c.seed, progress=advance)
     erd.save(data, out)
     err.print(f"wrote {out}: {data.size} transitions, {data.meta['episodes']} episodes")
 
@@ -126,11 +124,17 @@ def _template(text: str, **fields) -> Path:
     return Path(str(text).format(**fields))
 
 
+def _override(cfg, **cli):
+    """The stage config with every option given on the command line replacing its default;
+    the stage's own validation runs again on the result."""
+    import dataclasses
+
+    return dataclasses.replace(cfg, **{k: v for k, v in cli.items() if v is not None})
+
+
 def _load_prefix(data: Path, size: int):
     from mlddpg import erd
 
-    if size <= 0:
-        raise UserError(f"--size must be > 0, got {size}")
     return erd.load(data).prefix(size)
 
 
@@ -158,16 +162,12 @@ def pretrain(
     params: Path = ParamsOpt,
 ) -> None:
     """Pre-train the model network with L_m (ML-DDPG step 1)."""
-    import dataclasses
-
     from mlddpg import pretrain as pre
     from mlddpg.atomic import ensure_parent
     from mlddpg.seeding import parse_seeds
 
     p = _params(params)
-    c = p.pretrain
-    c = dataclasses.replace(c, obs=_obs(obs or c.obs), size=c.size if size is None else size,
-                            steps=c.steps if steps is None else steps, seeds=seeds or c.seeds)
+    c = _override(p.pretrain, obs=obs and _obs(obs), size=size, steps=steps, seeds=seeds)
     seed_list = parse_seeds(c.seeds)
     data = Path(data or c.data)
     erd_ = _load_prefix(data, c.size)
@@ -198,8 +198,6 @@ def train(
     params: Path = ParamsOpt,
 ) -> None:
     """Train DDPG or ML-DDPG (one loop) on a fixed ERD; writes curve.csv and policy.pt."""
-    import dataclasses
-
     from mlddpg import ddpg
     from mlddpg import pretrain as pre
     from mlddpg.atomic import ensure_parent
@@ -207,17 +205,12 @@ def train(
     from mlddpg.seeding import parse_seeds
 
     p = _params(params)
-    c = p.train
     if algo is not None and algo not in ("ddpg", "mlddpg"):
         raise UserError(f"unknown --algo {algo!r}; choose ddpg or mlddpg")
-    c = dataclasses.replace(
-        c, algo=algo or c.algo, obs=_obs(obs or c.obs), size=c.size if size is None else size,
-        seeds=seeds or c.seeds, steps=c.steps if steps is None else steps,
-        eval_interval=c.eval_interval if eval_interval is None else eval_interval,
-        checkpoint_interval=c.checkpoint_interval if checkpoint_interval is None
-        else checkpoint_interval)
-    if min(c.steps, c.eval_interval, c.checkpoint_interval) <= 0:
+    if min(v for v in (steps, eval_interval, checkpoint_interval, 1) if v is not None) <= 0:
         raise UserError("--steps, --eval-interval and --checkpoint-interval must be > 0")
+    c = _override(p.train, algo=algo, obs=obs and _obs(obs), size=size, seeds=seeds, steps=steps,
+                  eval_interval=eval_interval, checkpoint_interval=checkpoint_interval)
     seed_list = parse_seeds(c.seeds)
     data = Path(data or c.data)
     erd_ = _load_prefix(data, c.size)
@@ -250,6 +243,3 @@ def train(
         ddpg.train(spec, p, tr, out, state_layer, resume=resume, progress=advance)
     err.print(f"wrote {out}/curve.csv, policy.pt, checkpoint.pt, run.json")
 
-
-def main() -> None:  # pragma: no cover - console entry
-    sys.exit(app())

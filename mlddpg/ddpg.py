@@ -8,7 +8,6 @@ and one actor update on one uniform mini-batch, then soft target updates.
 from __future__ import annotations
 
 import copy
-import io
 import json
 import time
 from collections.abc import Callable, Sequence
@@ -18,12 +17,11 @@ from pathlib import Path
 import torch
 
 import mlddpg
-from mlddpg.atomic import atomic_open, write_text
+from mlddpg.atomic import save_torch, write_text
 from mlddpg.config import NetworkConfig, Params, TrainConfig, to_dict
 from mlddpg.errors import DataError, TrainingDiverged
 from mlddpg.evaluate import CURVE_COLUMNS, Evaluator
-from mlddpg.nets import Actor, Critic
-from mlddpg.pretrain import frozen_stats
+from mlddpg.nets import Actor, Critic, frozen_stats
 from mlddpg.replay import Transitions
 from mlddpg.seeding import torch_generator
 
@@ -171,13 +169,6 @@ class RunSpec:
                 "model": self.model, "train": to_dict(self.train), "network": to_dict(self.network)}
 
 
-def _save_torch(obj, path: Path) -> None:
-    buf = io.BytesIO()
-    torch.save(obj, buf)
-    with atomic_open(path) as f:
-        f.write(buf.getvalue())
-
-
 def write_curve(rows: list, path: Path) -> None:
     lines = ["step,seed," + ",".join(CURVE_COLUMNS)]
     lines += [f"{int(r[0])},{int(r[1])}," + ",".join(f"{v:.8g}" for v in r[2:]) for r in rows]
@@ -217,12 +208,12 @@ def train(spec: RunSpec, params: Params, tr: Transitions, out: str | Path,
             rows += [[step, s, *v] for s, v in zip(spec.seeds, summary.tolist())]
             latest = float(summary[:, 0].mean())
         if step % cfg.checkpoint_interval == 0 or step == cfg.steps:
-            _save_torch({"format": CHECKPOINT_FORMAT, "spec": spec.as_dict(), "step": step,
+            save_torch({"format": CHECKPOINT_FORMAT, "spec": spec.as_dict(), "step": step,
                          "learner": lr.state(), "curve": rows}, ckpt_path)
             write_curve(rows, out / "curve.csv")
         if progress is not None:
             progress(1, latest)
-    _save_torch({"format": POLICY_FORMAT, "mlddpg_version": mlddpg.__version__,
+    save_torch({"format": POLICY_FORMAT, "mlddpg_version": mlddpg.__version__,
                  "spec": spec.as_dict(), "actor": lr.actor.state_dict(),
                  "critic": lr.critic.state_dict(), "action_mean": tr.action_mean.tolist(),
                  "action_std": tr.action_std.tolist(), "env_params": to_dict(params.env(spec.env)),

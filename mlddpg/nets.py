@@ -12,6 +12,7 @@ fan-in uniform initialisation, and uniform +-3e-3 for the actor's and critic's o
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Sequence
 
@@ -66,6 +67,19 @@ class BatchNorm(nn.Module):
         else:
             mean, var = self.running_mean, self.running_var
         return (x - mean) * torch.rsqrt(var + self.eps) * self.weight + self.bias
+
+
+@contextlib.contextmanager
+def frozen_stats(module: nn.Module):
+    """Batch norm inside uses batch statistics but leaves its running statistics alone."""
+    norms = [m for m in module.modules() if isinstance(m, BatchNorm)]
+    for m in norms:
+        m.update_stats = False
+    try:
+        yield
+    finally:
+        for m in norms:
+            m.update_stats = True
 
 
 class StateLayer(nn.Module):

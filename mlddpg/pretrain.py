@@ -7,8 +7,6 @@ carries gradient is our choice (``target_gradient``, default stop-gradient).
 
 from __future__ import annotations
 
-import contextlib
-import io
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -17,28 +15,15 @@ import numpy as np
 import torch
 
 import mlddpg
-from mlddpg.atomic import atomic_open, write_text
+from mlddpg.atomic import save_torch, write_text
 from mlddpg.config import NetworkConfig, PretrainConfig, to_dict
 from mlddpg.erd import ERD
 from mlddpg.errors import DataError
-from mlddpg.nets import BatchNorm, ModelNetwork
+from mlddpg.nets import ModelNetwork, frozen_stats
 from mlddpg.replay import Transitions
 from mlddpg.seeding import torch_generator
 
 MODEL_FORMAT = "mlddpg-model"
-
-
-@contextlib.contextmanager
-def frozen_stats(module: torch.nn.Module):
-    """Batch norm inside uses batch statistics but leaves its running statistics alone."""
-    norms = [m for m in module.modules() if isinstance(m, BatchNorm)]
-    for m in norms:
-        m.update_stats = False
-    try:
-        yield
-    finally:
-        for m in norms:
-            m.update_stats = True
 
 
 def model_loss(model: ModelNetwork, o, a, r, o2, reward_weight: float, target_gradient: bool):
@@ -103,10 +88,7 @@ def save(result: PretrainResult, path: str | Path, *, obs_type: str, data: ERD, 
         "network": to_dict(net), "pretrain": to_dict(cfg),
         "erd": {"path": data_path, "size": data.size, "seed": data.meta["seed"]},
     }
-    buf = io.BytesIO()
-    torch.save(blob, buf)
-    with atomic_open(path) as f:
-        f.write(buf.getvalue())
+    save_torch(blob, path)
     lines = ["step,seed,loss,state_loss,reward_loss"]
     lines += [f"{int(s)},{int(k)},{v:.8g},{w:.8g},{x:.8g}" for s, k, v, w, x in result.curve]
     write_text(loss_curve_path(path), "\n".join(lines) + "\n")
