@@ -243,3 +243,44 @@ def train(
         ddpg.train(spec, p, tr, out, state_layer, resume=resume, progress=advance)
     err.print(f"wrote {out}/curve.csv, policy.pt, checkpoint.pt, run.json")
 
+
+
+@app.command("eval")
+@user_errors
+def eval_(
+    run_dir: Path = typer.Argument(..., help="run folder (holds policy.pt)"),
+    rrd: Path | None = typer.Option(None, help="Rerun recording (default OUT/eval.rrd)"),
+    out: Path | None = typer.Option(None, help="folder for eval.json and fig4.png (default RUN_DIR)"),
+    record: bool | None = typer.Option(None, "--record/--no-record", help="write the .rrd"),
+    params: Path = ParamsOpt,
+) -> None:
+    """Roll out each seed's final policy on the evaluation reference; Rerun .rrd, Fig. 4, JSON."""
+    from mlddpg.evaluate import evaluate_run
+
+    p = _params(params)
+    c = _override(p.eval, record=record)
+    _torch_setup(c.threads)
+    result = evaluate_run(run_dir, p, out=out, rrd=rrd, record=c.record)
+    where = Path(out or run_dir)
+    err.print(f"mean return {result['mean_return']:.1f} over seeds {[s['seed'] for s in result['seeds']]} "
+              f"(zero action {result['zero_action_return']:.1f}); wrote {where}/eval.json, fig4.png"
+              + (f", {result['recording']}" if "recording" in result else ""))
+
+
+@app.command()
+@user_errors
+def report(
+    runs: Path | None = typer.Option(None, help="folder of run folders"),
+    out: Path | None = typer.Option(None, help="report folder"),
+    probe: bool | None = typer.Option(None, "--probe/--no-probe", help="representation probe"),
+    params: Path = ParamsOpt,
+) -> None:
+    """Table II beside the paper, paired comparison, Fig. 3, the probe: report.md + PNG + JSON."""
+    from mlddpg.report import build_report
+
+    p = _params(params)
+    c = _override(p.report, runs=None if runs is None else str(runs),
+                  out=None if out is None else str(out), probe=probe)
+    _torch_setup(1)
+    build_report(c.runs, c.out, p, c, probe=c.probe)
+    err.print(f"wrote {c.out}/report.md, metrics.json and figures")

@@ -188,6 +188,35 @@ class TrainConfig:
 
 
 @dataclass(frozen=True)
+class EvalConfig:
+    """`mlddpg eval`: the final policy on the evaluation reference, recorded for Rerun."""
+
+    record: bool = True          # write the .rrd (recordings are not byte-deterministic)
+    threads: int = 1
+
+    def __post_init__(self) -> None:
+        _positive("eval", threads=self.threads)
+
+
+@dataclass(frozen=True)
+class ReportConfig:
+    """`mlddpg report`: Table II and friends over every run in ``runs``."""
+
+    runs: str = "data/runs"
+    out: str = "data/report"
+    final_steps: int = 1000      # [paper] c, the window of the final performance
+    settle_eps: float = 0.05     # [paper] settling band
+    bootstrap_samples: int = 10000
+    seed: int = 0                # of the bootstrap streams
+    probe: bool = True
+    probe_samples: int = 4000    # ERD transitions for the representation probe (half fit, half test)
+
+    def __post_init__(self) -> None:
+        _positive("report", final_steps=self.final_steps, settle_eps=self.settle_eps,
+                  bootstrap_samples=self.bootstrap_samples, probe_samples=self.probe_samples)
+
+
+@dataclass(frozen=True)
 class Params:
     """The whole params.yaml."""
 
@@ -196,6 +225,8 @@ class Params:
     network: NetworkConfig = field(default_factory=NetworkConfig)
     pretrain: PretrainConfig = field(default_factory=PretrainConfig)
     train: TrainConfig = field(default_factory=TrainConfig)
+    eval: EvalConfig = field(default_factory=EvalConfig)
+    report: ReportConfig = field(default_factory=ReportConfig)
 
     def env(self, name: str) -> Arm2Config:
         if name not in ENVS:

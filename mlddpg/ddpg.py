@@ -20,12 +20,12 @@ import mlddpg
 from mlddpg.atomic import save_torch, write_text
 from mlddpg.config import NetworkConfig, Params, TrainConfig, to_dict
 from mlddpg.errors import DataError, TrainingDiverged
-from mlddpg.evaluate import CURVE_COLUMNS, Evaluator
+from mlddpg.evaluate import CURVE_COLUMNS, POLICY_FORMAT, Evaluator
 from mlddpg.nets import Actor, Critic, frozen_stats
 from mlddpg.replay import Transitions
 from mlddpg.seeding import torch_generator
 
-CHECKPOINT_FORMAT, POLICY_FORMAT = "mlddpg-checkpoint", "mlddpg-policy"
+CHECKPOINT_FORMAT = "mlddpg-checkpoint"
 
 
 def saturation_penalty(a: torch.Tensor, bound: float) -> torch.Tensor:

@@ -7,17 +7,22 @@ learning curve measures changes of the policy only.
 
 from __future__ import annotations
 
+import dataclasses
+import json
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import torch
 
-from mlddpg.config import Params
+from mlddpg.config import NetworkConfig, Params, build
 from mlddpg.envs import make_builders, make_task
+from mlddpg.errors import DataError
 from mlddpg.nets import Actor, Critic
 from mlddpg.seeding import numpy_rng
 
+POLICY_FORMAT = "mlddpg-policy"
 CURVE_COLUMNS = ("return", "saturation_share", "final_distance", "mean_q", "discounted_return")
 
 
@@ -33,6 +38,10 @@ class Rollout:
     distance: np.ndarray    # tip/target distance after each action
     valid: np.ndarray
     q: np.ndarray           # critic's Q(o_t, a_t) along the rollout
+    features: np.ndarray | None = None  # learned state s = layer 1 (o_t): (K, T, hidden)
+
+    def lengths(self) -> np.ndarray:
+        return self.valid.sum(axis=1)
 
     def summary(self, gamma: float, bound: float) -> np.ndarray:
         """(K, 5) rows of CURVE_COLUMNS."""
@@ -60,7 +69,7 @@ class Evaluator:
         self.std = np.asarray(action_std, dtype=np.float64)
 
     @torch.no_grad()
-    def rollout(self, actor: Actor, critic: Critic | None = None) -> Rollout:
+    def rollout(self, actor: Actor, critic: Critic | None = None, features: bool = False) -> Rollout:
         was_training = actor.training
         actor.eval()
         k, tasks, builders = len(self.seeds), self.tasks, self.builders
@@ -100,5 +109,103 @@ class Evaluator:
             critic.eval()
             q = critic(torch.from_numpy(obs), torch.from_numpy(act)).numpy().astype(np.float64)
             critic.train(critic_training)
+        feats = actor.state(torch.from_numpy(obs)).numpy() if features else None
         actor.train(was_training)
-        return Rollout(obs, act, ctrl, rew, state, dist, valid, q)
+        return Rollout(obs, act, ctrl, rew, state, dist, valid, q, feats)
+
+
+def zero_action_return(env: str, params: Params) -> float:
+    """Undiscounted return of u = 0 on the evaluation reference: the do-nothing baseline."""
+    task = make_task(env, params, "eval")
+    task.reset(numpy_rng(0, "eval-noise"))
+    total, done = 0.0, False
+    while not done:
+        r, terminated, truncated = task.step(np.zeros(task.action_dim))
+        total, done = total + r, terminated or truncated
+    return total
+
+
+@dataclass
+class Policy:
+    """A trained run's final actor and critic (all its seeds) and what they were trained on."""
+
+    spec: dict
+    params: Params          # the run's params with the plant exactly as it was trained on
+    actor: Actor
+    critic: Critic
+    action_mean: np.ndarray
+    action_std: np.ndarray
+
+    @property
+    def seeds(self) -> list[int]:
+        return list(self.spec["seeds"])
+
+    def evaluator(self) -> Evaluator:
+        return Evaluator(self.spec["env"], self.params, self.spec["obs_type"], self.seeds,
+                         self.action_mean, self.action_std)
+
+
+def load_policy(run_dir: str | Path, params: Params) -> Policy:
+    """Read ``RUN_DIR/policy.pt``; one DataError line for a missing or foreign file."""
+    path = Path(run_dir) / "policy.pt"
+    if not path.is_file():
+        raise DataError(f"{path}: no final policy (finish `mlddpg train` for this run first)")
+    try:
+        blob = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as exc:  # truncated or foreign file
+        raise DataError(f"{path}: unreadable policy file: {str(exc).splitlines()[0][:200]}") from None
+    if not isinstance(blob, dict) or blob.get("format") != POLICY_FORMAT:
+        raise DataError(f"{path}: not an mlddpg policy file")
+    spec, env = blob["spec"], blob["spec"]["env"]
+    net = build(NetworkConfig, spec["network"], "policy.network")
+    env_cfg = build(type(params.env(env)), blob["env_params"], f"policy.{env}")
+    k = len(spec["seeds"])
+    gens = [torch.Generator().manual_seed(0) for _ in range(k)]  # overwritten by the weights
+    args = (k, blob["obs_dim"], blob["action_dim"], net.hidden, gens, net.batch_norm, net.bn_momentum)
+    actor, critic = Actor(*args), Critic(*args)
+    actor.load_state_dict(blob["actor"])
+    critic.load_state_dict(blob["critic"])
+    return Policy(spec, dataclasses.replace(params, **{env: env_cfg}), actor.eval(), critic.eval(),
+                  np.asarray(blob["action_mean"]), np.asarray(blob["action_std"]))
+
+
+def episode_numbers(roll: Rollout, seeds: Sequence[int], gamma: float, bound: float) -> list[dict]:
+    """Per-seed numbers of one evaluation episode (the eval JSON)."""
+    out = []
+    for k, row in enumerate(roll.summary(gamma, bound)):
+        n = int(roll.lengths()[k])
+        out.append({"seed": int(seeds[k]), "steps": n, **dict(zip(CURVE_COLUMNS, map(float, row))),
+                    "mean_distance": float(roll.distance[k, :n].mean()),
+                    "max_abs_action": float(np.abs(roll.action[k, :n]).max())})
+    return out
+
+
+def evaluate_run(run_dir: str | Path, params: Params, out: str | Path | None = None,
+                 rrd: str | Path | None = None, record: bool = True) -> dict:
+    """`mlddpg eval`: roll out every seed's final policy once on the evaluation reference;
+    write ``eval.json`` and the Fig. 4 PNG into ``out`` (default the run folder) and the
+    Rerun recording to ``rrd`` (default ``out/eval.rrd``). Returns the JSON content."""
+    from mlddpg import recording
+    from mlddpg.atomic import write_text
+    from mlddpg.report import fig4
+
+    run_dir = Path(run_dir)
+    out = Path(out) if out is not None else run_dir
+    policy = load_policy(run_dir, params)
+    spec, tr = policy.spec, policy.spec["train"]
+    evaluator = policy.evaluator()
+    roll = evaluator.rollout(policy.actor, policy.critic, features=True)
+    name = f"{spec['env']} o_{spec['obs_type']} {spec['size'] // 1000}K {spec['algo']}"
+    result = {"run": str(run_dir), "env": spec["env"], "algo": spec["algo"], "obs_type": spec["obs_type"],
+              "size": spec["size"], "steps": tr["steps"],
+              "zero_action_return": zero_action_return(spec["env"], policy.params),
+              "seeds": episode_numbers(roll, policy.seeds, tr["gamma"], tr["saturation_bound"])}
+    result["mean_return"] = float(np.mean([s["return"] for s in result["seeds"]]))
+    if record:
+        rrd = Path(rrd) if rrd is not None else out / "eval.rrd"
+        recording.write(rrd, roll, evaluator.tasks[0], policy.seeds, tr["saturation_bound"],
+                        recording_id=f"mlddpg-eval-{run_dir.name}")
+        result["recording"] = str(rrd)
+    fig4(roll, evaluator.tasks[0], policy.seeds, f"Fig. 4: {name}", out / "fig4.png")
+    write_text(out / "eval.json", json.dumps(result, indent=2) + "\n")
+    return result

@@ -156,6 +156,27 @@ class TwoLinkArmTask:
         """The 6-dim internal state [theta (2), thetadot (2), p_ref (2)]."""
         return np.concatenate((self.plant.theta, self.plant.thetadot, self.p_ref))
 
+    @property
+    def control_dt(self) -> float:
+        return self.cfg.control_dt
+
+    def series(self, states: np.ndarray) -> dict[str, tuple[list[str], np.ndarray]]:
+        """Time series of a state trajectory (T, 6) for plots: entity -> (names, (T, n))."""
+        theta, thetadot, ref = states[:, :2], states[:, 2:4], states[:, 4:6]
+        tip = forward_kinematics(theta, self.cfg.link_length)
+        return {"joints/angle": (["theta_1", "theta_2"], theta),
+                "joints/velocity": (["thetadot_1", "thetadot_2"], thetadot),
+                "tip/x": (["x", "x_ref"], np.stack((tip[:, 0], ref[:, 0]), 1)),
+                "tip/y": (["y", "y_ref"], np.stack((tip[:, 1], ref[:, 1]), 1))}
+
+    def drawing(self, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The arm as a polyline base-elbow-tip (T, 3, 2) and the reference point (T, 2)."""
+        l1, _ = self.cfg.link_length
+        t1 = states[:, 0]
+        elbow = np.stack((l1 * np.sin(t1), -l1 * np.cos(t1)), 1)
+        tip = forward_kinematics(states[:, :2], self.cfg.link_length)
+        return np.stack((np.zeros_like(elbow), elbow, tip), 1), states[:, 4:6].copy()
+
     def parts(self) -> Parts:
         theta = self.plant.theta.copy()
         return Parts(np.concatenate((theta, self.plant.thetadot)), theta, self.p_ref.copy())
