@@ -60,10 +60,7 @@ def write(path: str | Path, roll, task, seeds: Sequence[int], bound: float,
     ``drawing`` and ``control_dt`` for the plant.
     """
     path = Path(path)
-    try:
-        ensure_parent(path)
-    except OSError as exc:
-        raise UserError(f"cannot write the recording {path}: {exc.strerror or exc}") from None
+    ensure_parent(path)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     rec = rr.RecordingStream("mlddpg", recording_id=recording_id)
     rec.set_log_time_enabled(False)

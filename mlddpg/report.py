@@ -176,14 +176,17 @@ def paired(numbers: dict, cfg: ReportConfig, key: tuple) -> dict | None:
 
 # ----------------------------------------------------------------------------- probe
 
-def r_squared(features: np.ndarray, target: np.ndarray) -> np.ndarray:
+def r_squared(features: np.ndarray, target: np.ndarray, block: int = 50) -> np.ndarray:
     """Linear probe (PAPER.md section 8, "what representation is learned"): least squares of
-    ``target`` on [features, 1] fitted on the first half, R^2 per target column on the second."""
-    n = len(features) // 2
+    ``target`` on [features, 1], fitted on alternate blocks of ``block`` consecutive rows and
+    scored (R^2 per target column) on the blocks in between, so both halves span the same
+    episodes and neighbouring, nearly equal rows rarely straddle the split."""
+    fit = (np.arange(len(features)) // block) % 2 == 0
     x = np.hstack((features, np.ones((len(features), 1))))
-    coef, *_ = np.linalg.lstsq(x[:n], target[:n], rcond=None)
-    resid = target[n:] - x[n:] @ coef
-    total = ((target[n:] - target[n:].mean(axis=0)) ** 2).sum(axis=0)
+    coef, *_ = np.linalg.lstsq(x[fit], target[fit], rcond=None)
+    test = target[~fit]
+    resid = test - x[~fit] @ coef
+    total = ((test - test.mean(axis=0)) ** 2).sum(axis=0)
     return 1 - (resid ** 2).sum(axis=0) / np.maximum(total, 1e-300)
 
 
@@ -295,10 +298,12 @@ def _markdown(table: dict, zero: dict, probes: dict, figures: list[str], cfg: Re
     for key, algos in table.items():
         for algo, n in algos["algos"].items():
             paper = PAPER_TABLE2.get(key, {}).get(algo)
-            cell = lambda ours, i, d=2: _fmt(ours, d) + (f" / {paper[i]:g}" if paper else "")  # noqa: E731
+            cells = [_fmt(n["rise_time"] / 1000, 1), _fmt(n["settling_time"] / 1000, 1),
+                     _fmt(n["final_return"], 2)]
+            if paper:
+                cells = [f"{c} / {v:g}" for c, v in zip(cells, paper)]
             lines.append(f"| {key[0]} | {key[1]} | {key[2] // 1000}K | {ALGO_NAMES[algo]} | {n['n_seeds']} | "
-                         f"{cell(n['rise_time'] / 1000, 0, 1)} | {cell(n['settling_time'] / 1000, 1, 1)} | "
-                         f"{cell(n['final_return'], 2)} |")
+                         + " | ".join(cells) + " |")
     lines += ["", "## Beyond the paper's normalisation", "",
               "The paper divides each curve by its own worst value, which rewards a run that collapses "
               "early. Here also: the raw final return (mean +- std over seeds), the final tip distance, "
@@ -306,7 +311,8 @@ def _markdown(table: dict, zero: dict, probes: dict, figures: list[str], cfg: Re
               "doing nothing, 0 = perfect), the share of actions beyond the saturation bound and the "
               "critic's overestimation (mean Q minus realised discounted return), all over the last "
               f"{cfg.final_steps} steps.", "",
-              "| env | obs | ERD | algo | raw R | tip distance [m] | R / abs(R_zero) | saturated | overestimation |",
+              "| env | obs | ERD | algo | raw R | tip distance [m] | R / abs(R_zero) | saturated "
+              "| overestimation |",
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for key, algos in table.items():
         for algo, n in algos["algos"].items():
@@ -326,8 +332,8 @@ def _markdown(table: dict, zero: dict, probes: dict, figures: list[str], cfg: Re
         if p is None:
             continue
         c = lambda m: f"{m['mean']:+.3g} [{m['ci_low']:+.3g}, {m['ci_high']:+.3g}]"  # noqa: E731
-        lines.append(f"| {key[0]} | {key[1]} | {key[2] // 1000}K | {p['n_pairs']} | {c(p['raw_final_return'])} | "
-                     f"{c(p['final_return'])} | {c(p['final_distance'])} |")
+        lines.append(f"| {key[0]} | {key[1]} | {key[2] // 1000}K | {p['n_pairs']} | "
+                     f"{c(p['raw_final_return'])} | {c(p['final_return'])} | {c(p['final_distance'])} |")
     lines += ["", "## Representation probe", "",
               "R^2 of a linear fit from the learned first-layer state to the true internal state "
               "(mean over state dimensions and seeds) on ERD transitions outside the training "
@@ -337,8 +343,9 @@ def _markdown(table: dict, zero: dict, probes: dict, figures: list[str], cfg: Re
               "| env | obs | ERD | algo | actor R^2 | critic R^2 | noise weight share | held out |",
               "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for (key, algo), pr in probes.items():
-        lines.append(f"| {key[0]} | {key[1]} | {key[2] // 1000}K | {ALGO_NAMES[algo]} | {pr['actor_r2']:.3f} | "
-                     f"{pr['critic_r2']:.3f} | {_fmt(pr.get('noise_weight_share'), 3)} | "
+        lines.append(f"| {key[0]} | {key[1]} | {key[2] // 1000}K | {ALGO_NAMES[algo]} | "
+                     f"{pr['actor_r2']:.3f} | {pr['critic_r2']:.3f} | "
+                     f"{_fmt(pr.get('noise_weight_share'), 3)} | "
                      f"{'yes' if pr['held_out'] else 'no (prefix tail)'} |")
     lines += ["", "## Figures", ""] + [f"![{f}]({f})" for f in figures] + [""]
     return "\n".join(lines)

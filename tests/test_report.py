@@ -1,0 +1,182 @@
+"""`mlddpg eval` (recording round trip) and `mlddpg report` on hand-computed runs."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from typer.testing import CliRunner
+
+from mlddpg import report
+from mlddpg.cli import app
+from mlddpg.config import Params
+from mlddpg.envs import make_builders
+from mlddpg.evaluate import CURVE_COLUMNS, zero_action_return
+from mlddpg.nets import StateLayer
+
+runner = CliRunner()
+
+# ramp R_j, j = 1..20: normalised by 10 -> R_f = -0.2, tau_10 = 300, tau_90 = 700, tau_s = 600
+RAMP = np.array([-10, -10, -9, -7, -5, -3] + [-2] * 14, dtype=float)
+STEP_DDPG = {0: np.array([-10] * 5 + [-2] * 15, float), 1: np.array([-10] * 5 + [-4] * 15, float)}
+STEP_MLDDPG = {0: RAMP + 1, 1: RAMP - 1}
+
+
+def _write_run(root: Path, algo: str, curves: dict, size: int = 30000, lengths=None) -> Path:
+    d = root / f"arm2-unrelated-{size}-{algo}"
+    d.mkdir(parents=True)
+    spec = {"env": "arm2", "algo": algo, "obs_type": "unrelated", "seeds": list(curves),
+            "data": "unused.npz", "size": size, "status": "complete"}
+    (d / "run.json").write_text(json.dumps(spec))
+    rows = ["step,seed," + ",".join(CURVE_COLUMNS)]
+    for seed, ret in curves.items():
+        n = len(ret) if lengths is None else lengths[seed]
+        for j in range(n):
+            # final distance 0.1 * seed, Q overestimates the discounted return by 3
+            rows.append(f"{(j + 1) * 100},{seed},{ret[j]},0.0,{0.1 * (seed + 1)},{5.0},{2.0}")
+    (d / "curve.csv").write_text("\n".join(rows) + "\n")
+    return d
+
+
+def test_report_reproduces_hand_computed_cells(tmp_path):
+    runs = tmp_path / "runs"
+    _write_run(runs, "ddpg", STEP_DDPG)
+    _write_run(runs, "mlddpg", STEP_MLDDPG)
+    out = tmp_path / "report"
+    r = runner.invoke(app, ["report", "--runs", str(runs), "--out", str(out), "--no-probe"])
+    assert r.exit_code == 0, r.output
+    m = json.loads((out / "metrics.json").read_text())["arm2"]["unrelated"]["30000"]
+    d, ml = m["ddpg"], m["mlddpg"]
+    # DDPG mean curve [-10]*5 + [-3]*15: R_f = -0.3, settles after evaluation 5, jumps at once
+    assert d["final_return"] == pytest.approx(-0.3)
+    assert d["settling_time"] == 500 and d["rise_time"] == 0
+    assert ml["final_return"] == pytest.approx(-0.2)
+    assert ml["rise_time"] == 400 and ml["settling_time"] == 600
+    assert d["raw_final_return"] == pytest.approx(-3) and ml["raw_final_return"] == pytest.approx(-2)
+    assert ml["raw_final_return_std"] == pytest.approx(1.0)
+    zero = zero_action_return("arm2", Params())
+    assert ml["zero_normalised_return"] == pytest.approx(-2 / abs(zero))
+    assert d["final_distance"] == pytest.approx(0.15) and d["overestimation"] == pytest.approx(3.0)
+    p = m["paired"]
+    # raw finals: ML-DDPG (-1, -3) vs DDPG (-2, -4): +1 for both seeds, an interval of width 0
+    assert p["raw_final_return"] == pytest.approx({"mean": 1.0, "ci_low": 1.0, "ci_high": 1.0})
+    # each seed's own normalisation: ML-DDPG -1/9, -3/11 against DDPG -0.2, -0.4
+    per_seed = np.array([-1 / 9 + 0.2, -3 / 11 + 0.4])
+    assert p["final_return"]["mean"] == pytest.approx(per_seed.mean())
+    assert per_seed.min() - 1e-12 <= p["final_return"]["ci_low"] <= p["final_return"]["ci_high"] \
+        <= per_seed.max() + 1e-12
+    md = (out / "report.md").read_text()
+    assert "| arm2 | unrelated | 30K | ML-DDPG | 2 | 0.4 / 2.8 | 0.6 / 3.8 | -0.20 / -0.16 |" in md
+    assert "| arm2 | unrelated | 30K | DDPG | 2 | 0.0 / 3 | 0.5 / 8.6 | -0.30 / -0.24 |" in md
+    png = (out / "fig3-arm2.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_paired_bootstrap_interval_covers_the_mean():
+    rng = np.random.default_rng(1)
+    diff = rng.normal(2.0, 1.0, size=10)
+    mean, lo, hi = report.paired_bootstrap(diff, np.random.default_rng(0), samples=4000)
+    assert mean == pytest.approx(diff.mean())
+    se = diff.std(ddof=1) / np.sqrt(len(diff))
+    assert lo < mean < hi and hi - lo == pytest.approx(2 * 1.96 * se, rel=0.3)
+
+
+@pytest.mark.parametrize("case", ["no_curve", "ragged", "empty"])
+def test_report_bad_input_exit_2_nothing_lost(tmp_path, case):
+    runs = tmp_path / "runs"
+    runs.mkdir()
+    if case == "no_curve":
+        (_write_run(runs, "ddpg", STEP_DDPG) / "curve.csv").unlink()
+        msg = "has no curve.csv"
+    elif case == "ragged":
+        _write_run(runs, "ddpg", STEP_DDPG, lengths={0: 20, 1: 15})
+        msg = "different lengths across seeds"
+    else:
+        msg = "holds no runs"
+    out = tmp_path / "report"
+    out.mkdir()
+    (out / "report.md").write_text("earlier report")
+    r = runner.invoke(app, ["report", "--runs", str(runs), "--out", str(out), "--no-probe"])
+    assert r.exit_code == 2, r.output
+    assert msg in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
+    assert (out / "report.md").read_text() == "earlier report"
+    assert sorted(p.name for p in out.iterdir()) == ["report.md"]
+
+
+def _layer_reading(index, obs_dim: int, bias: float) -> StateLayer:
+    layer = StateLayer(1, obs_dim, 100, [torch.Generator().manual_seed(3)], False, 0.01)
+    with torch.no_grad():
+        w = torch.zeros(obs_dim, 100)
+        w[list(index)] = torch.randn(len(index), 100, generator=torch.Generator().manual_seed(4))
+        layer.linear.weight.copy_(w.unsqueeze(0))
+        layer.linear.bias.fill_(bias)
+    return layer.eval()
+
+
+def test_probe_recovers_a_linear_state_and_not_noise(arm_erd):
+    obs, _ = arm_erd.obs("unrelated")
+    state = arm_erd.arrays["state"]
+    b = make_builders("arm2", Params())["unrelated"]
+    noise = list(range(b.core_dim, b.core_dim + b.n_noise))
+    informative = [i for i in range(b.dim) if i not in noise]  # theta, thetadot, p_ref = the state
+    x = torch.from_numpy(np.asarray(obs, np.float32)).unsqueeze(0)
+    with torch.no_grad():
+        # a large bias keeps every ReLU active: the features are an affine map of the state
+        linear = _layer_reading(informative, b.dim, 100.0)(x)[0].numpy().astype(np.float64)
+        noisy = _layer_reading(noise, b.dim, 100.0)(x)[0].numpy().astype(np.float64)
+    assert report.r_squared(linear, state).min() > 0.999
+    assert abs(report.r_squared(noisy, state)).max() < 0.15  # nothing beyond chance
+    assert report.input_weight_share(_layer_reading(informative, b.dim, 0.0), noise)[0] == 0
+    assert report.input_weight_share(_layer_reading(noise, b.dim, 0.0), noise)[0] == pytest.approx(1)
+
+
+@pytest.fixture(scope="module")
+def trained_run(arm_erd_file, tmp_path_factory):
+    run = tmp_path_factory.mktemp("eval") / "run"
+    r = runner.invoke(app, ["train", "--algo", "ddpg", "--obs", "unrelated", "--data", str(arm_erd_file),
+                            "--size", "2000", "--seeds", "0-1", "--steps", "100", "--eval-interval", "50",
+                            "--out", str(run)])
+    assert r.exit_code == 0, r.output
+    return run
+
+
+def test_eval_recording_round_trip(trained_run, tmp_path):
+    from rerun.chunk import RrdReader
+
+    rrd = tmp_path / "rec" / "episode.rrd"
+    r = runner.invoke(app, ["eval", str(trained_run), "--rrd", str(rrd), "--out", str(tmp_path)])
+    assert r.exit_code == 0, r.output
+    rows: dict[str, int] = {}
+    timelines: dict[str, list] = {}
+    for chunk in RrdReader(rrd).stream():
+        if not chunk.is_static:
+            rows[chunk.entity_path] = rows.get(chunk.entity_path, 0) + chunk.num_rows
+            timelines[chunk.entity_path] = sorted(chunk.timeline_names)
+    t = Params().arm2.episode_steps
+    for seed in (0, 1):
+        for name in ("joints/angle", "joints/velocity", "tip/x", "tip/y", "arm/links", "arm/reference"):
+            assert rows[f"/seed_{seed}/{name}"] == t + 1, name
+        for name in ("action", "control", "reward", "learned_state"):
+            assert rows[f"/seed_{seed}/{name}"] == t, name
+    assert timelines["/seed_0/action"] == ["step", "time"]
+    assert len(RrdReader(rrd).blueprints()) == 1
+    result = json.loads((tmp_path / "eval.json").read_text())
+    # the final policy is the one evaluated at the last step of the curve, on the same episode
+    curve = report.read_curve(trained_run / "curve.csv")[2]["return"][:, -1]
+    np.testing.assert_allclose([s["return"] for s in result["seeds"]], curve, rtol=1e-6)
+    assert result["zero_action_return"] == pytest.approx(zero_action_return("arm2", Params()))
+    assert (tmp_path / "fig4.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_eval_bad_recording_path_exit_2(trained_run, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    r = runner.invoke(app, ["eval", str(trained_run), "--rrd", str(blocker / "a.rrd"),
+                            "--out", str(tmp_path)])
+    assert r.exit_code == 2 and "cannot create folder" in r.stderr, r.output
+    assert not (tmp_path / "eval.json").exists() and blocker.read_text() == "x"
+    r = runner.invoke(app, ["eval", str(trained_run), "--rrd", str(tmp_path), "--out", str(tmp_path)])
+    assert r.exit_code == 2 and "is a folder" in r.stderr, r.output
+    r = runner.invoke(app, ["eval", str(tmp_path / "nowhere")])
+    assert r.exit_code == 2 and "no final policy" in r.stderr
