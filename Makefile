@@ -6,9 +6,15 @@ PY     := $(VENV)/bin/python
 HASH   := $(shell sha256sum pyproject.toml | cut -c1-16)
 STAMP  := $(VENV)/.installed-$(HASH)
 export DVC_NO_ANALYTICS := 1
+export DVC_SITE_CACHE_DIR ?= $(CURDIR)/.dvc/site-cache
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
+export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 
-.PHONY: install repro test bench bench-sb3-env clean-venv
+# The paper's protocol (PAPER.md section 4): every [quick] value of params.yaml back to the paper.
+PAPER_SET := -S 'grid.size=[15000,30000,90000]' -S grid.seeds=0-4 -S collect.size=90000 \
+	-S pretrain.steps=5000 -S train.steps=40000 -S train.tau=0.001
+
+.PHONY: install repro paper test bench bench-sb3-env clean-venv
 
 install: $(STAMP)
 
@@ -18,8 +24,13 @@ $(STAMP): pyproject.toml
 	@rm -f $(VENV)/.installed-*
 	@touch $@
 
+# The whole pipeline on params.yaml (the quick default); cached stages are skipped.
 repro: $(STAMP)
-	$(VENV)/bin/mlddpg collect
+	dvc repro
+
+# The paper's protocol as a DVC experiment; it leaves its values in params.yaml (README).
+paper: $(STAMP)
+	dvc exp run $(PAPER_SET)
 
 test: $(STAMP)
 	$(PY) -m pytest -q

@@ -1,4 +1,13 @@
-# mlddpg parameters. [paper] = stated in the paper, [ours] = our choice (see BENCHMARKS.md).
+# mlddpg parameters. [paper] = stated in the paper, [ours] = our choice (see BENCHMARKS.md),
+# [quick] = the quick default of `dvc repro` / `make repro` (minutes on 2 cores); the paper's
+# protocol overrides exactly these (README: `make paper`, or params/paper.yaml's values).
+grid:                          # the experiment grid of dvc.yaml (seeds batched inside a stage)
+  env: [arm2]
+  obs: [unrelated, redundant]
+  size: [15000, 30000]         # [quick] paper: [15000, 30000, 90000] (prefixes of one ERD)
+  algo: [ddpg, mlddpg]
+  seeds: "0-2"                 # [quick] paper: 0-4
+
 arm2:                          # 2-link arm, BENCHMARKS.md section 1
   link_length: [1.0, 1.0]      # [ours] m
   link_mass: [0.5, 0.5]        # [ours] kg
@@ -23,7 +32,7 @@ arm2:                          # 2-link arm, BENCHMARKS.md section 1
 
 collect:
   env: arm2
-  size: 90000                  # [paper] the largest ERD; 15K and 30K are its prefixes
+  size: 30000                  # [quick] paper: 90000, the largest ERD; 15K and 30K are prefixes
   seed: 0
   out: data/erd/arm2-s0.npz
 
@@ -38,7 +47,7 @@ pretrain:                      # model network, loss L_m (PAPER.md section 3)
   size: 30000
   seeds: "0-4"
   out: "data/models/{env}-{obs}-{size}.pt"
-  steps: 5000                  # [ours] M
+  steps: 1000                  # [quick] paper protocol: 5000 [ours] M
   batch_size: 64               # [ours]
   lr: 0.001                    # [paper] alpha_m
   reward_weight: 10.0          # [paper] lambda_m
@@ -54,15 +63,30 @@ train:                         # DDPG / ML-DDPG (PAPER.md sections 2-4)
   seeds: "0-4"
   model: "data/models/{env}-{obs}-{size}.pt"
   out: "data/runs/{env}-{obs}-{size}-{algo}"
-  steps: 40000                 # [paper]
+  steps: 3000                  # [quick] paper: 40000
   batch_size: 64               # [ours]
   actor_lr: 0.0001             # [paper]
   critic_lr: 0.001             # [paper]
   gamma: 0.99                  # [paper]
-  tau: 0.001                   # [paper]
+  tau: 0.01                    # [quick] paper: 0.001 (too slow for 3000 steps)
   critic_l2: 0.002             # [paper]
   saturation_weight: 50.0      # [paper] lambda_a
   saturation_bound: 5.0        # [paper]
   eval_interval: 100           # [paper]
   checkpoint_interval: 5000
   threads: 1
+
+eval:                          # `mlddpg eval RUN_DIR`
+  record: true                 # write the Rerun .rrd
+  threads: 1
+
+report:                        # `mlddpg report`
+  runs: data/runs
+  evals: data/eval             # final-policy evaluations (optional)
+  out: data/report
+  final_steps: 1000            # [paper] c
+  settle_eps: 0.05             # [paper] epsilon
+  bootstrap_samples: 10000
+  seed: 0
+  probe: true
+  probe_samples: 4000

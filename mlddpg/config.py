@@ -203,6 +203,7 @@ class ReportConfig:
     """`mlddpg report`: Table II and friends over every run in ``runs``."""
 
     runs: str = "data/runs"
+    evals: str = "data/eval"     # `mlddpg eval` outputs, one folder per run (optional)
     out: str = "data/report"
     final_steps: int = 1000      # [paper] c, the window of the final performance
     settle_eps: float = 0.05     # [paper] settling band
@@ -217,6 +218,25 @@ class ReportConfig:
 
 
 @dataclass(frozen=True)
+class GridConfig:
+    """The experiment grid that dvc.yaml's ``matrix:`` stages run over (seeds batched inside)."""
+
+    env: tuple[str, ...] = ("arm2",)
+    obs: tuple[str, ...] = OBS_TYPES
+    size: tuple[int, ...] = (15000, 30000, 90000)
+    algo: tuple[str, ...] = ("ddpg", "mlddpg")
+    seeds: str = "0-4"
+
+    def __post_init__(self) -> None:
+        for name, allowed in (("env", ENVS), ("obs", OBS_TYPES), ("algo", ("ddpg", "mlddpg"))):
+            bad = [v for v in getattr(self, name) if v not in allowed]
+            if bad:
+                raise ConfigError(f"grid.{name} has {bad[0]!r}; choose from {', '.join(allowed)}")
+        if any(v <= 0 for v in self.size):
+            raise ConfigError(f"grid.size must be > 0, got {list(self.size)}")
+
+
+@dataclass(frozen=True)
 class Params:
     """The whole params.yaml."""
 
@@ -227,6 +247,7 @@ class Params:
     train: TrainConfig = field(default_factory=TrainConfig)
     eval: EvalConfig = field(default_factory=EvalConfig)
     report: ReportConfig = field(default_factory=ReportConfig)
+    grid: GridConfig = field(default_factory=GridConfig)
 
     def env(self, name: str) -> Arm2Config:
         if name not in ENVS:

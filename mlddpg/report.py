@@ -288,7 +288,17 @@ def _fmt(v: float | None, digits: int = 2) -> str:
     return "-" if v is None or not np.isfinite(v) else f"{v:.{digits}f}"
 
 
-def _markdown(table: dict, zero: dict, probes: dict, figures: list[str], cfg: ReportConfig) -> str:
+def load_evals(evals_dir: str | Path) -> dict[tuple, dict]:
+    """`mlddpg eval` results (``*/eval.json``) keyed like the table: ((env, obs, size), algo)."""
+    root, out = Path(evals_dir), {}
+    for path in sorted(root.glob("*/eval.json")) if root.is_dir() else []:
+        e = json.loads(path.read_text())
+        out[((e["env"], e["obs_type"], int(e["size"])), e["algo"])] = e
+    return out
+
+
+def _markdown(table: dict, zero: dict, probes: dict, evals: dict, figures: list[str],
+              cfg: ReportConfig) -> str:
     lines = ["# mlddpg report", "",
              f"Metrics of PAPER.md section 6 (c = {cfg.final_steps} steps, eps = {cfg.settle_eps}); "
              "times in thousands of learning steps; `ours / paper`.", "",
@@ -334,6 +344,18 @@ def _markdown(table: dict, zero: dict, probes: dict, figures: list[str], cfg: Re
         c = lambda m: f"{m['mean']:+.3g} [{m['ci_low']:+.3g}, {m['ci_high']:+.3g}]"  # noqa: E731
         lines.append(f"| {key[0]} | {key[1]} | {key[2] // 1000}K | {p['n_pairs']} | "
                      f"{c(p['raw_final_return'])} | {c(p['final_return'])} | {c(p['final_distance'])} |")
+    if evals:
+        lines += ["", "## Final policies (`mlddpg eval`)", "",
+                  "One greedy episode per seed on the evaluation reference after the last learning step "
+                  "(Fig. 4 and the Rerun recording of each are beside its eval.json).", "",
+                  "| env | obs | ERD | algo | seeds | return (mean, min, max) | tip distance at the end |",
+                  "| --- | --- | --- | --- | --- | --- | --- |"]
+        for (key, algo), e in sorted(evals.items(), key=lambda kv: (kv[0][0][0], kv[0][0][1] != "unrelated",
+                                                                    kv[0][0][2], kv[0][1])):
+            r = [s["return"] for s in e["seeds"]]
+            dist = np.mean([s["final_distance"] for s in e["seeds"]])
+            lines.append(f"| {key[0]} | {key[1]} | {key[2] // 1000}K | {ALGO_NAMES[algo]} | {len(r)} | "
+                         f"{np.mean(r):.1f} ({min(r):.1f}, {max(r):.1f}) | {dist:.3f} |")
     lines += ["", "## Representation probe", "",
               "R^2 of a linear fit from the learned first-layer state to the true internal state "
               "(mean over state dimensions and seeds) on ERD transitions outside the training "
@@ -373,7 +395,7 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     probes: dict = {}
     if probe:
         cache: dict = {}
-        for r in sorted(runs, key=lambda r: (r.key, r.algo)):
+        for r in sorted(runs, key=lambda r: (r.key[0], r.key[1] != "unrelated", r.key[2], r.algo)):
             data_path = r.spec["data"]
             if data_path not in cache:
                 cache[data_path] = erd_mod.load(data_path)
@@ -392,5 +414,6 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
         if entry["paired"] is not None:
             node["paired"] = entry["paired"]
     write_text(out / "metrics.json", json.dumps(metrics, indent=2) + "\n")
-    write_text(out / "report.md", _markdown(table, zero, probes, figures, cfg))
+    evals = load_evals(cfg.evals)
+    write_text(out / "report.md", _markdown(table, zero, probes, evals, figures, cfg))
     return metrics

@@ -1,0 +1,160 @@
+# The whole experiment: collect -> pretrain -> ddpg / mlddpg -> eval -> report over params.yaml's
+# grid (benchmark x observation type x ERD size x algorithm); the seeds of grid.seeds are a batch
+# dimension inside each stage. Code dependencies list the modules a stage runs (config.py and
+# cli.py are shared plumbing and left out, so editing them reruns nothing).
+# .rrd recordings are outputs only: they are not byte-deterministic.
+stages:
+  collect:
+    matrix:
+      env: ${grid.env}
+    cmd: mlddpg collect --env ${item.env} --out data/erd/${item.env}-s${collect.seed}.npz
+    deps:
+      - mlddpg/envs
+      - mlddpg/erd.py
+      - mlddpg/noise.py
+    params:
+      - ${item.env}
+      - collect.size
+      - collect.seed
+    outs:
+      - data/erd/${item.env}-s${collect.seed}.npz
+
+  pretrain:
+    matrix:
+      env: ${grid.env}
+      obs: ${grid.obs}
+      size: ${grid.size}
+    cmd: >-
+      mlddpg pretrain --data data/erd/${item.env}-s${collect.seed}.npz --obs ${item.obs}
+      --size ${item.size} --seeds ${grid.seeds}
+      --out data/models/${item.env}-${item.obs}-${item.size}.pt
+    deps:
+      - data/erd/${item.env}-s${collect.seed}.npz
+      - mlddpg/pretrain.py
+      - mlddpg/nets.py
+      - mlddpg/replay.py
+    params:
+      - grid.seeds
+      - network
+      - pretrain.steps
+      - pretrain.batch_size
+      - pretrain.lr
+      - pretrain.reward_weight
+      - pretrain.target_gradient
+      - pretrain.log_interval
+      - pretrain.threads
+    outs:
+      - data/models/${item.env}-${item.obs}-${item.size}.pt
+    plots:
+      - data/models/${item.env}-${item.obs}-${item.size}.loss.csv:
+          x: step
+          y: loss
+
+  ddpg:
+    matrix:
+      env: ${grid.env}
+      obs: ${grid.obs}
+      size: ${grid.size}
+    cmd: >-
+      mlddpg train --algo ddpg --data data/erd/${item.env}-s${collect.seed}.npz --obs ${item.obs}
+      --size ${item.size} --seeds ${grid.seeds}
+      --out data/runs/${item.env}-${item.obs}-${item.size}-ddpg
+    deps:
+      - data/erd/${item.env}-s${collect.seed}.npz
+      - mlddpg/ddpg.py
+      - mlddpg/nets.py
+      - mlddpg/replay.py
+      - mlddpg/evaluate.py
+      - mlddpg/envs
+    params: &train_params
+      - ${item.env}
+      - grid.seeds
+      - network
+      - train.steps
+      - train.batch_size
+      - train.actor_lr
+      - train.critic_lr
+      - train.gamma
+      - train.tau
+      - train.critic_l2
+      - train.saturation_weight
+      - train.saturation_bound
+      - train.eval_interval
+      - train.checkpoint_interval
+      - train.threads
+    outs:
+      - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/policy.pt
+      - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/checkpoint.pt
+      - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/run.json
+    plots:
+      - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/curve.csv:
+          x: step
+          y: return
+
+  mlddpg:
+    matrix:
+      env: ${grid.env}
+      obs: ${grid.obs}
+      size: ${grid.size}
+    cmd: >-
+      mlddpg train --algo mlddpg --data data/erd/${item.env}-s${collect.seed}.npz --obs ${item.obs}
+      --size ${item.size} --seeds ${grid.seeds}
+      --model data/models/${item.env}-${item.obs}-${item.size}.pt
+      --out data/runs/${item.env}-${item.obs}-${item.size}-mlddpg
+    deps:
+      - data/erd/${item.env}-s${collect.seed}.npz
+      - data/models/${item.env}-${item.obs}-${item.size}.pt
+      - mlddpg/ddpg.py
+      - mlddpg/nets.py
+      - mlddpg/replay.py
+      - mlddpg/evaluate.py
+      - mlddpg/envs
+    params: *train_params
+    outs:
+      - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/policy.pt
+      - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/checkpoint.pt
+      - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/run.json
+    plots:
+      - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/curve.csv:
+          x: step
+          y: return
+
+  eval:
+    matrix:
+      env: ${grid.env}
+      obs: ${grid.obs}
+      size: ${grid.size}
+      algo: ${grid.algo}
+    cmd: >-
+      mlddpg eval data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}
+      --out data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}
+    deps:
+      - data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
+      - mlddpg/evaluate.py
+      - mlddpg/recording.py
+      - mlddpg/envs
+    params:
+      - eval
+    outs:
+      - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/eval.rrd
+    metrics:
+      - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/eval.json
+    plots:
+      - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/fig4.png
+
+  report:
+    cmd: mlddpg report --runs data/runs --out data/report
+    deps:
+      - data/runs
+      - data/eval
+      - data/erd
+      - mlddpg/report.py
+      - mlddpg/metrics.py
+    params:
+      - report
+    outs:
+      - data/report/report.md
+    metrics:
+      - data/report/metrics.json
+    plots:
+      - data/report/fig3-arm2.png
