@@ -1,0 +1,88 @@
+"""The DVC pipeline on tiny params: it builds the report, caches every stage and reruns only
+what a changed parameter feeds."""
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+BIN = Path(sys.executable).parent
+
+TINY = {
+    "grid": {"obs": ["unrelated"], "size": [1000], "seeds": "0-1"},
+    "collect": {"size": 1500},
+    "pretrain": {"steps": 40},
+    "train": {"steps": 200, "eval_interval": 20, "checkpoint_interval": 100},
+    "report": {"final_steps": 100, "bootstrap_samples": 500, "probe_samples": 400},
+}
+
+
+def _merge(base: dict, over: dict) -> dict:
+    out = dict(base)
+    for k, v in over.items():
+        out[k] = _merge(base.get(k, {}), v) if isinstance(v, dict) else v
+    return out
+
+
+def _repro(repo: Path) -> tuple[set[str], set[str]]:
+    env = os.environ | {"PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}",
+                        "DVC_NO_ANALYTICS": "1", "DVC_SITE_CACHE_DIR": str(repo / ".dvc" / "site-cache")}
+    r = subprocess.run([str(BIN / "dvc"), "repro"], cwd=repo, env=env, capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    ran = set(re.findall(r"Running stage '([^']+)'", r.stdout))
+    skipped = set(re.findall(r"Stage '([^']+)' didn't change, skipping", r.stdout))
+    return ran, skipped
+
+
+def _set(repo: Path, section: str, key: str, value) -> None:
+    p = repo / "params.yaml"
+    params = yaml.safe_load(p.read_text())
+    params[section][key] = value
+    p.write_text(yaml.safe_dump(params, sort_keys=False))
+
+
+@pytest.mark.skipif(shutil.which("dvc", path=str(BIN)) is None, reason="dvc is in the dev extra")
+def test_dvc_repro_caches_and_reruns_only_dependants(tmp_path):
+    repo = tmp_path / "repo"
+    repo.mkdir()
+    for name in ("dvc.yaml", ".dvcignore", ".gitignore"):
+        shutil.copy(ROOT / name, repo / name)
+    (repo / ".dvc").mkdir()
+    for name in ("config", ".gitignore"):
+        shutil.copy(ROOT / ".dvc" / name, repo / ".dvc" / name)
+    shutil.copytree(ROOT / "mlddpg", repo / "mlddpg", ignore=shutil.ignore_patterns("__pycache__"))
+    params = _merge(yaml.safe_load((ROOT / "params.yaml").read_text()), TINY)
+    (repo / "params.yaml").write_text(yaml.safe_dump(params, sort_keys=False))
+    subprocess.run(["git", "init", "-q"], cwd=repo, check=True)
+
+    ran, _ = _repro(repo)
+    every = {"collect@arm2", "pretrain@arm2-unrelated-1000", "ddpg@arm2-unrelated-1000",
+             "mlddpg@arm2-unrelated-1000", "eval@arm2-unrelated-1000-ddpg",
+             "eval@arm2-unrelated-1000-mlddpg", "report"}
+    assert ran == every
+    metrics = json.loads((repo / "data/report/metrics.json").read_text())
+    cell = metrics["arm2"]["unrelated"]["1000"]
+    assert set(cell) == {"ddpg", "mlddpg", "paired"} and cell["mlddpg"]["n_seeds"] == 2
+    assert "| arm2 | unrelated | 1K | ML-DDPG | 2 |" in (repo / "data/report/report.md").read_text()
+    assert (repo / "data/eval/arm2-unrelated-1000-mlddpg/eval.rrd").stat().st_size > 0
+    assert (repo / "dvc.lock").exists()
+
+    ran, skipped = _repro(repo)
+    assert ran == set() and skipped == every
+
+    _set(repo, "train", "actor_lr", 2e-4)
+    ran, _ = _repro(repo)
+    assert ran == {"ddpg@arm2-unrelated-1000", "mlddpg@arm2-unrelated-1000",
+                   "eval@arm2-unrelated-1000-ddpg", "eval@arm2-unrelated-1000-mlddpg", "report"}
+
+    _set(repo, "pretrain", "steps", 30)
+    ran, _ = _repro(repo)
+    assert ran == {"pretrain@arm2-unrelated-1000", "mlddpg@arm2-unrelated-1000",
+                   "eval@arm2-unrelated-1000-mlddpg", "report"}
