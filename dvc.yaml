@@ -157,4 +157,4 @@ stages:
     metrics:
       - data/report/metrics.json
     plots:
-      - data/report/fig3-arm2.png
+      - data/report/figures

@@ -30,11 +30,25 @@ arm2:                          # 2-link arm, BENCHMARKS.md section 1
     sigma: 0.3
     mu: 0.0
 
+octopus:                       # octopus arm, BENCHMARKS.md section 2 (found constants: envs/octopus.py)
+  food: [10.0, -1.0]           # [ours] fixed per run, not in the state
+  episode_actions: 100         # [ours] data episodes (end earlier on touch)
+  eval_actions: 50             # [paper/ours] from the straight arm at rest
+  random_actions: 20           # [paper] generalisation test: 2 s of random excitation first
+  control_dt: 0.1              # [inferred] seconds per action
+  n_noise: 96                  # [paper] white-noise inputs of o_unrelated (192 = 96 + 96)
+  frames: 4                    # [ours] o_redundant: 4 frames of 50 ...
+  action_frames: 3             # [ours] ... plus the 3 last actions: 4 x 50 + 3 x 36 = 308
+  ou:                          # [ours] OU around 0.5 on each activation, clipped to [0, 1]
+    theta: 0.05
+    sigma: 0.15
+    mu: 0.5
+
 collect:
   env: arm2
   size: 30000                  # [quick] paper: 90000, the largest ERD; 15K and 30K are prefixes
   seed: 0
-  out: data/erd/arm2-s0.npz
+  out: "data/erd/{env}-s{seed}.npz"
 
 network:                       # PAPER.md section 3
   hidden: 100                  # [paper] units in every hidden layer

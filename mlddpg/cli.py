@@ -88,7 +88,7 @@ def _params(path: Path):
 @app.command()
 @user_errors
 def collect(
-    env: str | None = typer.Option(None, help="benchmark: arm2"),
+    env: str | None = typer.Option(None, help="benchmark: arm2 | octopus"),
     size: int | None = typer.Option(None, help="number of transitions"),
     seed: int | None = typer.Option(None, help="seed of every random stream"),
     out: Path | None = typer.Option(None, help="output .npz"),
@@ -104,7 +104,7 @@ def collect(
     if size is not None and size <= 0:
         raise UserError(f"--size must be > 0, got {size}")
     c = _override(p.collect, env=env, size=size, seed=seed, out=None if out is None else str(out))
-    out = ensure_parent(c.out)
+    out = ensure_parent(_template(c.out, env=c.env, seed=c.seed))
     with progress_bar(f"collect {c.env} seed {c.seed}", c.size, "transitions") as advance:
         data = erd.collect(p, c.env, c.size, c.seed, progress=advance)
     erd.save(data, out)

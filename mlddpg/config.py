@@ -18,7 +18,7 @@ import yaml
 
 from mlddpg.errors import ConfigError
 
-ENVS = ("arm2",)
+ENVS = ("arm2", "octopus")
 OBS_TYPES = ("unrelated", "redundant")
 DEFAULT_PARAMS = Path("params.yaml")
 
@@ -95,13 +95,39 @@ class Arm2Config:
 
 
 @dataclass(frozen=True)
+class OctopusConfig:
+    """Octopus arm, BENCHMARKS.md section 2: the [ours] values (the simulator's found constants
+    live in mlddpg/envs/octopus.py, in one block)."""
+
+    food: tuple[float, float] = (10.0, -1.0)
+    episode_actions: int = 100   # data episodes (end earlier on touch)
+    eval_actions: int = 50       # evaluation episodes from the straight arm at rest
+    random_actions: int = 20     # generalisation test: this many random actions (2 s) first
+    control_dt: float = 0.1      # [inferred] seconds one action stands for
+    n_noise: int = 96            # [paper] white-noise inputs of o_unrelated
+    frames: int = 4              # o_redundant: q_t .. q_{t-3}
+    action_frames: int = 3       # o_redundant: a_{t-1} .. a_{t-3}
+    ou: OUConfig = field(default_factory=lambda: OUConfig(theta=0.05, sigma=0.15, mu=0.5))
+
+    def __post_init__(self) -> None:
+        _positive("octopus", episode_actions=self.episode_actions, eval_actions=self.eval_actions,
+                  control_dt=self.control_dt, n_noise=self.n_noise, frames=self.frames)
+        if self.random_actions < 0 or self.action_frames < 0:
+            raise ConfigError("octopus.random_actions and octopus.action_frames must be >= 0")
+
+    @property
+    def episode_steps(self) -> int:
+        return self.episode_actions
+
+
+@dataclass(frozen=True)
 class CollectConfig:
     """`mlddpg collect`: which plant, how many transitions, which seed, where."""
 
-    env: Literal["arm2"] = "arm2"
+    env: Literal["arm2", "octopus"] = "arm2"
     size: int = 90000
     seed: int = 0
-    out: str = "data/erd/arm2-s0.npz"
+    out: str = "data/erd/{env}-s{seed}.npz"
 
     def __post_init__(self) -> None:
         if self.size <= 0:
@@ -241,6 +267,7 @@ class Params:
     """The whole params.yaml."""
 
     arm2: Arm2Config = field(default_factory=Arm2Config)
+    octopus: OctopusConfig = field(default_factory=OctopusConfig)
     collect: CollectConfig = field(default_factory=CollectConfig)
     network: NetworkConfig = field(default_factory=NetworkConfig)
     pretrain: PretrainConfig = field(default_factory=PretrainConfig)
@@ -249,7 +276,7 @@ class Params:
     report: ReportConfig = field(default_factory=ReportConfig)
     grid: GridConfig = field(default_factory=GridConfig)
 
-    def env(self, name: str) -> Arm2Config:
+    def env(self, name: str) -> Arm2Config | OctopusConfig:
         if name not in ENVS:
             raise ConfigError(f"unknown env {name!r}; choose one of {', '.join(ENVS)}")
         return getattr(self, name)

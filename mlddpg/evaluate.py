@@ -39,6 +39,8 @@ class Rollout:
     valid: np.ndarray
     q: np.ndarray           # critic's Q(o_t, a_t) along the rollout
     features: np.ndarray | None = None  # learned state s = layer 1 (o_t): (K, T, hidden)
+    terminated: np.ndarray | None = None  # (K,) the episode ended on the task's own terms
+    warmup: int = 0                        # the first steps were random actions, not the policy
 
     def lengths(self) -> np.ndarray:
         return self.valid.sum(axis=1)
@@ -58,12 +60,20 @@ class Rollout:
 
 
 class Evaluator:
-    """Rolls out K policies at once on K copies of the task (``reference='eval'``)."""
+    """Rolls out K policies at once on K copies of the task (``reference='eval'``).
+
+    With ``warmup`` > 0 (the octopus generalisation test of PAPER.md section 7) the first
+    ``warmup`` actions are uniform random activations from the stream "eval-warmup", then the
+    policy acts for the task's usual episode length.
+    """
 
     def __init__(self, env: str, params: Params, obs_type: str, seeds: Sequence[int],
-                 action_mean: np.ndarray, action_std: np.ndarray, reference: str = "eval"):
-        self.seeds = list(seeds)
+                 action_mean: np.ndarray, action_std: np.ndarray, reference: str = "eval",
+                 warmup: int = 0):
+        self.seeds, self.warmup = list(seeds), warmup
         self.tasks = [make_task(env, params, reference) for _ in self.seeds]
+        for task in self.tasks:
+            task.episode_steps += warmup
         self.builders = [make_builders(env, params)[obs_type] for _ in self.seeds]
         self.mean = np.asarray(action_mean, dtype=np.float64)
         self.std = np.asarray(action_std, dtype=np.float64)
@@ -82,6 +92,8 @@ class Evaluator:
         state = np.zeros((k, t_max + 1, tasks[0].state_dim))
         valid = np.zeros((k, t_max), bool)
         current = np.zeros((k, builders[0].dim), np.float32)
+        ended = np.zeros(k, bool)
+        warm = [numpy_rng(seed, "eval-warmup") for seed in self.seeds]
         for i, (seed, task, b) in enumerate(zip(self.seeds, tasks, builders)):
             rng = numpy_rng(seed, "eval-noise")
             task.reset(rng)
@@ -90,9 +102,13 @@ class Evaluator:
         alive = np.ones(k, bool)
         for t in range(t_max):
             obs[:, t] = current
-            a = actor(torch.from_numpy(current).unsqueeze(1)).squeeze(1).numpy()
+            if t < self.warmup:
+                u = np.stack([g.uniform(lo, hi, p) for g in warm])
+                a = ((u - self.mean) / self.std).astype(np.float32)
+            else:
+                a = actor(torch.from_numpy(current).unsqueeze(1)).squeeze(1).numpy()
+                u = np.clip(self.mean + self.std * a, lo, hi)
             act[:, t] = a
-            u = np.clip(self.mean + self.std * a, lo, hi)
             ctrl[:, t] = u
             for i in np.flatnonzero(alive):
                 task = tasks[i]
@@ -100,7 +116,7 @@ class Evaluator:
                 rew[i, t], dist[i, t], valid[i, t] = r, task.distance(), True
                 current[i] = builders[i].step(task.parts(), u[i])
                 state[i, t + 1] = task.state()
-                alive[i] = not (terminated or truncated)
+                alive[i], ended[i] = not (terminated or truncated), terminated
             if not alive.any():
                 break
         q = np.zeros((k, t_max))
@@ -111,7 +127,7 @@ class Evaluator:
             critic.train(critic_training)
         feats = actor.state(torch.from_numpy(obs)).numpy() if features else None
         actor.train(was_training)
-        return Rollout(obs, act, ctrl, rew, state, dist, valid, q, feats)
+        return Rollout(obs, act, ctrl, rew, state, dist, valid, q, feats, ended, self.warmup)
 
 
 def zero_action_return(env: str, params: Params) -> float:
@@ -174,9 +190,12 @@ def episode_numbers(roll: Rollout, seeds: Sequence[int], gamma: float, bound: fl
     out = []
     for k, row in enumerate(roll.summary(gamma, bound)):
         n = int(roll.lengths()[k])
+        w = roll.warmup
         out.append({"seed": int(seeds[k]), "steps": n, **dict(zip(CURVE_COLUMNS, map(float, row))),
+                    "terminated": bool(roll.terminated[k]) if roll.terminated is not None else False,
+                    "policy_return": float(roll.reward[k, w:n].sum()),
                     "mean_distance": float(roll.distance[k, :n].mean()),
-                    "max_abs_action": float(np.abs(roll.action[k, :n]).max())})
+                    "max_abs_action": float(np.abs(roll.action[k, w:n]).max()) if n > w else 0.0})
     return out
 
 
@@ -201,9 +220,18 @@ def evaluate_run(run_dir: str | Path, params: Params, out: str | Path | None = N
               "zero_action_return": zero_action_return(spec["env"], policy.params),
               "seeds": episode_numbers(roll, policy.seeds, tr["gamma"], tr["saturation_bound"])}
     result["mean_return"] = float(np.mean([s["return"] for s in result["seeds"]]))
+    episodes = [("", roll)]
+    warmup = getattr(policy.params.env(spec["env"]), "random_actions", 0)
+    if warmup:  # the generalisation test: random excitation first, then the policy
+        gen = Evaluator(spec["env"], policy.params, spec["obs_type"], policy.seeds, policy.action_mean,
+                        policy.action_std, warmup=warmup).rollout(policy.actor, policy.critic, features=True)
+        result["generalisation"] = {
+            "random_actions": warmup,
+            "seeds": episode_numbers(gen, policy.seeds, tr["gamma"], tr["saturation_bound"])}
+        episodes.append(("generalisation/", gen))
     if record:
         rrd = Path(rrd) if rrd is not None else out / "eval.rrd"
-        recording.write(rrd, roll, evaluator.tasks[0], policy.seeds, tr["saturation_bound"],
+        recording.write(rrd, episodes, evaluator.tasks[0], policy.seeds, tr["saturation_bound"],
                         recording_id=f"mlddpg-eval-{run_dir.name}")
         result["recording"] = str(rrd)
     fig4(roll, evaluator.tasks[0], policy.seeds, f"Fig. 4: {name}", out / "fig4.png")

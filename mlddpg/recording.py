@@ -52,11 +52,12 @@ def _blueprint(seed_path: str, series: Sequence[str]) -> rrb.Blueprint:
     )
 
 
-def write(path: str | Path, roll, task, seeds: Sequence[int], bound: float,
-          recording_id: str = "mlddpg-eval") -> Path:
+def write(path: str | Path, episodes: Sequence[tuple[str, object]], task, seeds: Sequence[int],
+          bound: float, recording_id: str = "mlddpg-eval") -> Path:
     """Write one ``.rrd`` with every seed's episode; atomic (temp file, then rename).
 
-    ``roll`` is an ``evaluate.Rollout`` (features included); ``task`` supplies ``series``,
+    ``episodes``: (entity prefix, ``evaluate.Rollout``) pairs, the first with prefix "" (the
+    octopus adds its generalisation test as "generalisation/"); ``task`` supplies ``series``,
     ``drawing`` and ``control_dt`` for the plant.
     """
     path = Path(path)
@@ -64,16 +65,16 @@ def write(path: str | Path, roll, task, seeds: Sequence[int], bound: float,
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     rec = rr.RecordingStream("mlddpg", recording_id=recording_id)
     rec.set_log_time_enabled(False)
-    views = [*task.series(roll.state[0, :1]), "action", "reward"]
+    views = [*task.series(episodes[0][1].state[0, :1]), "action", "reward"]
     try:
         try:
             rec.save(tmp, default_blueprint=_blueprint(f"seed_{seeds[0]}", views))
         except Exception as exc:  # rerun reports unwritable paths with its own exception types
             raise UserError(f"cannot write the recording {path}: {exc}") from None
         dt = task.control_dt
-        for k, seed in enumerate(seeds):
+        for k, seed, (prefix, roll) in ((k, s, e) for e in episodes for k, s in enumerate(seeds)):
             n = int(roll.valid[k].sum())
-            root = f"seed_{seed}"
+            root = f"{prefix}seed_{seed}"
             s_steps, a_steps = np.arange(n + 1), np.arange(n)
             plant = task.series(roll.state[k, : n + 1])
             for name, (names, values) in plant.items():

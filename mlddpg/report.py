@@ -403,7 +403,9 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
             noise = (range(b.core_dim, b.core_dim + b.n_noise) if r.key[1] == "unrelated" else ())
             probes[(r.key, r.algo)] = probe_run(load_policy(r.path, params), cache[data_path], r.key[1],
                                                 r.key[2], cfg.probe_samples, noise)
-    figures = [fig3(runs, env, out / f"fig3-{env}.png").name for env in envs]
+    figures = [f"figures/fig3-{env}.png" for env in envs]
+    for env, name in zip(envs, figures):
+        fig3(runs, env, out / name)
     metrics: dict = {"zero_action_return": zero}
     for key, entry in table.items():
         node = metrics.setdefault(key[0], {}).setdefault(key[1], {}).setdefault(str(key[2]), {})

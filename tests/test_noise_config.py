@@ -3,7 +3,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-from mlddpg.config import Params, build, load_params
+from mlddpg.config import OUConfig, Params, build, load_params
 from mlddpg.errors import ConfigError
 from mlddpg.noise import OUNoise, stationary_variance
 
@@ -40,7 +40,11 @@ def test_ou_mean_reverts_to_mu():
 def test_params_file_round_trip(tmp_path):
     p = load_params("params.yaml")
     assert p.arm2.gear == (15.0, 7.5) and p.arm2.substeps == 10 and p.arm2.episode_steps == 1000
-    assert p.collect.size == 90000 and p.arm2.ou.theta == 0.6
+    assert p.arm2.ou.theta == 0.6 and p.octopus.ou == OUConfig(theta=0.05, sigma=0.15, mu=0.5)
+    # the plants in params.yaml are the built-in defaults; the quick protocol differs from the
+    # paper's only where params.yaml says [quick]
+    assert p.arm2 == Params().arm2 and p.octopus == Params().octopus
+    assert p.collect.size == 30000 and p.train.steps == 3000 and p.grid.size == (15000, 30000)
 
 
 @pytest.mark.parametrize("text,match", [
@@ -48,7 +52,8 @@ def test_params_file_round_trip(tmp_path):
     ("arm2: {gear: 3}", "params.arm2.gear must be a list"),
     ("arm2: {n_noise: 1.5}", "params.arm2.n_noise must be an integer"),
     ("collect: {size: -5}", "collect.size must be > 0"),
-    ("collect: {env: mars}", "params.collect.env must be one of arm2"),
+    ("collect: {env: mars}", "params.collect.env must be one of arm2, octopus"),
+    ("grid: {obs: [pixels]}", "grid.obs has 'pixels'"),
     ("arm2: {ou: {theta: 0, sigma: 0.3}}", "ou.theta must be in"),
     ("arm2: {ou: {theta: 0.5}}", "missing 1 required"),
     ("bogus: 1", "unknown key params.bogus"),

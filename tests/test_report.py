@@ -69,7 +69,7 @@ def test_report_reproduces_hand_computed_cells(tmp_path):
     md = (out / "report.md").read_text()
     assert "| arm2 | unrelated | 30K | ML-DDPG | 2 | 0.4 / 2.8 | 0.6 / 3.8 | -0.20 / -0.16 |" in md
     assert "| arm2 | unrelated | 30K | DDPG | 2 | 0.0 / 3 | 0.5 / 8.6 | -0.30 / -0.24 |" in md
-    png = (out / "fig3-arm2.png").read_bytes()
+    png = (out / "figures" / "fig3-arm2.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
 
 

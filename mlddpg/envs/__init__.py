@@ -11,11 +11,12 @@ import gymnasium as gym
 from mlddpg.config import Params
 from mlddpg.errors import ConfigError
 
-ENV_IDS = {"arm2": "mlddpg/TwoLinkArm-v0"}
+ENV_IDS = {"arm2": "mlddpg/TwoLinkArm-v0", "octopus": "mlddpg/OctopusArm-v0"}
+_ENTRY = {"arm2": "mlddpg.envs.arm2:TwoLinkArm", "octopus": "mlddpg.envs.octopus:OctopusArm"}
 
 for _name, _id in ENV_IDS.items():
     if _id not in gym.registry:
-        gym.register(id=_id, entry_point="mlddpg.envs.arm2:TwoLinkArm")
+        gym.register(id=_id, entry_point=_ENTRY[_name])
 
 
 def make_task(name: str, params: Params, reference: str = "train"):
@@ -25,6 +26,10 @@ def make_task(name: str, params: Params, reference: str = "train"):
         from mlddpg.envs.arm2 import TwoLinkArmTask
 
         return TwoLinkArmTask(cfg, reference)
+    if name == "octopus":
+        from mlddpg.envs.octopus import OctopusTask
+
+        return OctopusTask(cfg, reference)
     raise ConfigError(f"unknown env {name!r}")
 
 
@@ -35,4 +40,8 @@ def make_builders(name: str, params: Params) -> dict:
         from mlddpg.envs.arm2 import make_builders as arm2_builders
 
         return arm2_builders(cfg)
+    if name == "octopus":
+        from mlddpg.envs.octopus import make_builders as octopus_builders
+
+        return octopus_builders(cfg)
     raise ConfigError(f"unknown env {name!r}")
