@@ -6,7 +6,7 @@
 stages:
   collect:
     matrix:
-      env: ${grid.env}
+      env: [arm2]
     cmd: mlddpg collect --env ${item.env} --out data/erd/${item.env}-s${collect.seed}.npz
     deps:
       - mlddpg/envs
@@ -21,7 +21,7 @@ stages:
 
   pretrain:
     matrix:
-      env: ${grid.env}
+      env: [arm2]
       obs: ${grid.obs}
       size: ${grid.size}
     cmd: >-
@@ -52,7 +52,7 @@ stages:
 
   ddpg:
     matrix:
-      env: ${grid.env}
+      env: [arm2]
       obs: ${grid.obs}
       size: ${grid.size}
     cmd: >-
@@ -93,7 +93,7 @@ stages:
 
   mlddpg:
     matrix:
-      env: ${grid.env}
+      env: [arm2]
       obs: ${grid.obs}
       size: ${grid.size}
     cmd: >-
@@ -121,10 +121,149 @@ stages:
 
   eval:
     matrix:
-      env: ${grid.env}
+      env: [arm2]
       obs: ${grid.obs}
       size: ${grid.size}
       algo: ${grid.algo}
+    cmd: >-
+      mlddpg eval data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}
+      --out data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}
+    deps:
+      - data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
+      - mlddpg/evaluate.py
+      - mlddpg/recording.py
+      - mlddpg/envs
+    params:
+      - eval
+    outs:
+      - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/eval.rrd
+    metrics:
+      - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/eval.json
+    plots:
+      - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/fig4.png
+
+  # The octopus arm (BENCHMARKS.md section 2): its own grid (one ERD size), steps and seeds.
+  octopus-collect:
+    cmd: >-
+      mlddpg collect --env octopus --size ${octopus_grid.collect_size}
+      --out data/erd/octopus-s${collect.seed}.npz
+    deps:
+      - mlddpg/envs
+      - mlddpg/erd.py
+      - mlddpg/noise.py
+    params:
+      - octopus
+      - octopus_grid.collect_size
+      - collect.seed
+    outs:
+      - data/erd/octopus-s${collect.seed}.npz
+
+  octopus-pretrain:
+    matrix:
+      env: [octopus]
+      obs: ${octopus_grid.obs}
+      size: ${octopus_grid.size}
+    cmd: >-
+      mlddpg pretrain --data data/erd/octopus-s${collect.seed}.npz --obs ${item.obs}
+      --size ${item.size} --seeds ${octopus_grid.seeds}
+      --out data/models/${item.env}-${item.obs}-${item.size}.pt
+    deps:
+      - data/erd/octopus-s${collect.seed}.npz
+      - mlddpg/pretrain.py
+      - mlddpg/nets.py
+      - mlddpg/replay.py
+    params:
+      - octopus_grid.seeds
+      - network
+      - pretrain.steps
+      - pretrain.batch_size
+      - pretrain.lr
+      - pretrain.reward_weight
+      - pretrain.target_gradient
+      - pretrain.log_interval
+      - pretrain.threads
+    outs:
+      - data/models/${item.env}-${item.obs}-${item.size}.pt
+    plots:
+      - data/models/${item.env}-${item.obs}-${item.size}.loss.csv:
+          x: step
+          y: loss
+
+  octopus-ddpg:
+    matrix:
+      env: [octopus]
+      obs: ${octopus_grid.obs}
+      size: ${octopus_grid.size}
+    cmd: >-
+      mlddpg train --algo ddpg --data data/erd/octopus-s${collect.seed}.npz --obs ${item.obs}
+      --size ${item.size} --seeds ${octopus_grid.seeds} --steps ${octopus_grid.steps}
+      --out data/runs/${item.env}-${item.obs}-${item.size}-ddpg
+    deps:
+      - data/erd/octopus-s${collect.seed}.npz
+      - mlddpg/ddpg.py
+      - mlddpg/nets.py
+      - mlddpg/replay.py
+      - mlddpg/evaluate.py
+      - mlddpg/envs
+    params: &octopus_train_params
+      - ${item.env}
+      - octopus_grid.seeds
+      - network
+      - octopus_grid.steps
+      - train.batch_size
+      - train.actor_lr
+      - train.critic_lr
+      - train.gamma
+      - train.tau
+      - train.critic_l2
+      - train.saturation_weight
+      - train.saturation_bound
+      - train.eval_interval
+      - train.checkpoint_interval
+      - train.threads
+    outs:
+      - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/policy.pt
+      - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/checkpoint.pt
+      - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/run.json
+    plots:
+      - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/curve.csv:
+          x: step
+          y: return
+
+  octopus-mlddpg:
+    matrix:
+      env: [octopus]
+      obs: ${octopus_grid.obs}
+      size: ${octopus_grid.size}
+    cmd: >-
+      mlddpg train --algo mlddpg --data data/erd/octopus-s${collect.seed}.npz --obs ${item.obs}
+      --size ${item.size} --seeds ${octopus_grid.seeds}
+      --model data/models/${item.env}-${item.obs}-${item.size}.pt --steps ${octopus_grid.steps}
+      --out data/runs/${item.env}-${item.obs}-${item.size}-mlddpg
+    deps:
+      - data/erd/octopus-s${collect.seed}.npz
+      - data/models/${item.env}-${item.obs}-${item.size}.pt
+      - mlddpg/ddpg.py
+      - mlddpg/nets.py
+      - mlddpg/replay.py
+      - mlddpg/evaluate.py
+      - mlddpg/envs
+    params: *octopus_train_params
+    outs:
+      - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/policy.pt
+      - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/checkpoint.pt
+      - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/run.json
+    plots:
+      - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/curve.csv:
+          x: step
+          y: return
+
+  octopus-eval:
+    matrix:
+      env: [octopus]
+      obs: ${octopus_grid.obs}
+      size: ${octopus_grid.size}
+      algo: ${octopus_grid.algo}
     cmd: >-
       mlddpg eval data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}
       --out data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}

@@ -1,12 +1,19 @@
 # mlddpg parameters. [paper] = stated in the paper, [ours] = our choice (see BENCHMARKS.md),
 # [quick] = the quick default of `dvc repro` / `make repro` (minutes on 2 cores); the paper's
 # protocol overrides exactly these (README: `make paper`, or params/paper.yaml's values).
-grid:                          # the experiment grid of dvc.yaml (seeds batched inside a stage)
-  env: [arm2]
+grid:                          # the 2-link arm's grid in dvc.yaml (seeds batched inside a stage)
   obs: [unrelated, redundant]
   size: [15000, 30000]         # [quick] paper: [15000, 30000, 90000] (prefixes of one ERD)
   algo: [ddpg, mlddpg]
   seeds: "0-2"                 # [quick] paper: 0-4
+
+octopus_grid:                  # the octopus's grid (PAPER.md section 7: one ERD size)
+  obs: [unrelated, redundant]
+  size: [3000]                 # [quick] paper: [90000] (prefix of the collected ERD)
+  algo: [ddpg, mlddpg]
+  seeds: "0-1"                 # [quick] paper: 0-2
+  steps: 1000                  # [quick] paper: 30000 learning steps
+  collect_size: 3000           # [quick] paper: 90000 (about 2 minutes here)
 
 arm2:                          # 2-link arm, BENCHMARKS.md section 1
   link_length: [1.0, 1.0]      # [ours] m

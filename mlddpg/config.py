@@ -245,21 +245,40 @@ class ReportConfig:
 
 @dataclass(frozen=True)
 class GridConfig:
-    """The experiment grid that dvc.yaml's ``matrix:`` stages run over (seeds batched inside)."""
+    """The 2-link arm's grid that dvc.yaml's ``matrix:`` stages run over (seeds batched inside)."""
 
-    env: tuple[str, ...] = ("arm2",)
     obs: tuple[str, ...] = OBS_TYPES
     size: tuple[int, ...] = (15000, 30000, 90000)
     algo: tuple[str, ...] = ("ddpg", "mlddpg")
     seeds: str = "0-4"
 
     def __post_init__(self) -> None:
-        for name, allowed in (("env", ENVS), ("obs", OBS_TYPES), ("algo", ("ddpg", "mlddpg"))):
-            bad = [v for v in getattr(self, name) if v not in allowed]
-            if bad:
-                raise ConfigError(f"grid.{name} has {bad[0]!r}; choose from {', '.join(allowed)}")
-        if any(v <= 0 for v in self.size):
-            raise ConfigError(f"grid.size must be > 0, got {list(self.size)}")
+        _check_grid("grid", self)
+
+
+def _check_grid(where: str, grid) -> None:
+    for name, allowed in (("obs", OBS_TYPES), ("algo", ("ddpg", "mlddpg"))):
+        bad = [v for v in getattr(grid, name) if v not in allowed]
+        if bad:
+            raise ConfigError(f"{where}.{name} has {bad[0]!r}; choose from {', '.join(allowed)}")
+    if any(v <= 0 for v in grid.size):
+        raise ConfigError(f"{where}.size must be > 0, got {list(grid.size)}")
+
+
+@dataclass(frozen=True)
+class OctopusGridConfig:
+    """The octopus arm's own grid (PAPER.md section 7: one ERD size, 30,000 learning steps)."""
+
+    obs: tuple[str, ...] = OBS_TYPES
+    size: tuple[int, ...] = (90000,)
+    algo: tuple[str, ...] = ("ddpg", "mlddpg")
+    seeds: str = "0-2"
+    steps: int = 30000
+    collect_size: int = 90000
+
+    def __post_init__(self) -> None:
+        _check_grid("octopus_grid", self)
+        _positive("octopus_grid", steps=self.steps, collect_size=self.collect_size)
 
 
 @dataclass(frozen=True)
@@ -275,6 +294,7 @@ class Params:
     eval: EvalConfig = field(default_factory=EvalConfig)
     report: ReportConfig = field(default_factory=ReportConfig)
     grid: GridConfig = field(default_factory=GridConfig)
+    octopus_grid: OctopusGridConfig = field(default_factory=OctopusGridConfig)
 
     def env(self, name: str) -> Arm2Config | OctopusConfig:
         if name not in ENVS:

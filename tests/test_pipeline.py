@@ -17,6 +17,7 @@ BIN = Path(sys.executable).parent
 
 TINY = {
     "grid": {"obs": ["unrelated"], "size": [1000], "seeds": "0-1"},
+    "octopus_grid": {"obs": ["redundant"], "size": [200], "seeds": "0", "steps": 200, "collect_size": 200},
     "collect": {"size": 1500},
     "pretrain": {"steps": 40},
     "train": {"steps": 200, "eval_interval": 20, "checkpoint_interval": 100},
@@ -31,10 +32,13 @@ def _merge(base: dict, over: dict) -> dict:
     return out
 
 
+def _env(repo: Path) -> dict:
+    return os.environ | {"PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}",
+                         "DVC_NO_ANALYTICS": "1", "DVC_SITE_CACHE_DIR": str(repo / ".dvc" / "site-cache")}
+
+
 def _repro(repo: Path) -> tuple[set[str], set[str]]:
-    env = os.environ | {"PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}",
-                        "DVC_NO_ANALYTICS": "1", "DVC_SITE_CACHE_DIR": str(repo / ".dvc" / "site-cache")}
-    r = subprocess.run([str(BIN / "dvc"), "repro"], cwd=repo, env=env, capture_output=True, text=True)
+    r = subprocess.run([str(BIN / "dvc"), "repro"], cwd=repo, env=_env(repo), capture_output=True, text=True)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     ran = set(re.findall(r"Running stage '([^']+)'", r.stdout))
     skipped = set(re.findall(r"Stage '([^']+)' didn't change, skipping", r.stdout))
@@ -63,13 +67,18 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tmp_path):
     subprocess.run(["git", "init", "-q"], cwd=repo, check=True)
 
     ran, _ = _repro(repo)
-    every = {"collect@arm2", "pretrain@arm2-unrelated-1000", "ddpg@arm2-unrelated-1000",
-             "mlddpg@arm2-unrelated-1000", "eval@arm2-unrelated-1000-ddpg",
-             "eval@arm2-unrelated-1000-mlddpg", "report"}
+    arm, octo = "arm2-unrelated-1000", "octopus-redundant-200"
+    training = {f"ddpg@{arm}", f"mlddpg@{arm}", f"eval@{arm}-ddpg", f"eval@{arm}-mlddpg",
+                f"octopus-ddpg@{octo}", f"octopus-mlddpg@{octo}", f"octopus-eval@{octo}-ddpg",
+                f"octopus-eval@{octo}-mlddpg", "report"}
+    every = training | {"collect@arm2", f"pretrain@{arm}", "octopus-collect", f"octopus-pretrain@{octo}"}
     assert ran == every
     metrics = json.loads((repo / "data/report/metrics.json").read_text())
     cell = metrics["arm2"]["unrelated"]["1000"]
     assert set(cell) == {"ddpg", "mlddpg", "paired"} and cell["mlddpg"]["n_seeds"] == 2
+    assert metrics["octopus"]["redundant"]["200"]["ddpg"]["n_seeds"] == 1
+    gen = json.loads((repo / f"data/eval/{octo}-mlddpg/eval.json").read_text())["generalisation"]
+    assert gen["random_actions"] == 20 and gen["seeds"][0]["steps"] <= 70
     assert "| arm2 | unrelated | 1K | ML-DDPG | 2 |" in (repo / "data/report/report.md").read_text()
     assert (repo / "data/eval/arm2-unrelated-1000-mlddpg/eval.rrd").stat().st_size > 0
     assert (repo / "dvc.lock").exists()
@@ -79,10 +88,11 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tmp_path):
 
     _set(repo, "train", "actor_lr", 2e-4)
     ran, _ = _repro(repo)
-    assert ran == {"ddpg@arm2-unrelated-1000", "mlddpg@arm2-unrelated-1000",
-                   "eval@arm2-unrelated-1000-ddpg", "eval@arm2-unrelated-1000-mlddpg", "report"}
+    assert ran == training
 
+    # a model parameter: only the pre-training stages are out of date (their dependants follow
+    # when they rerun), never the collection
     _set(repo, "pretrain", "steps", 30)
-    ran, _ = _repro(repo)
-    assert ran == {"pretrain@arm2-unrelated-1000", "mlddpg@arm2-unrelated-1000",
-                   "eval@arm2-unrelated-1000-mlddpg", "report"}
+    r = subprocess.run([str(BIN / "dvc"), "status", "--json"], cwd=repo, env=_env(repo),
+                       capture_output=True, text=True, check=True)
+    assert set(json.loads(r.stdout)) == {f"pretrain@{arm}", f"octopus-pretrain@{octo}"}
