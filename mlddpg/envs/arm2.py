@@ -7,6 +7,7 @@ so the tip is at (l1 sin t1 + l2 sin(t1 + t2), -l1 cos t1 - l2 cos(t1 + t2)).
 
 from __future__ import annotations
 
+import math
 from importlib import resources
 
 import gymnasium as gym
@@ -64,8 +65,9 @@ class TwoLinkArmPlant:
         self._act = np.array([m.actuator(a).id for a in ACTUATORS])
         self._tip = m.site("tip").id
         self._mocap = m.body("reference").mocapid[0]
-        self._warnings = [mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
-                          mujoco.mjtWarning.mjWARN_BADQVEL]
+        self._warnings = np.array([int(mujoco.mjtWarning.mjWARN_BADQACC),
+                                   int(mujoco.mjtWarning.mjWARN_BADQPOS),
+                                   int(mujoco.mjtWarning.mjWARN_BADQVEL)])
 
     def reset(self, theta: np.ndarray) -> None:
         mujoco.mj_resetData(self.model, self.data)
@@ -80,7 +82,7 @@ class TwoLinkArmPlant:
         d.ctrl[self._act] = u
         mujoco.mj_step(self.model, d, nstep=nstep)
         mujoco.mj_kinematics(self.model, d)  # site positions for the new qpos
-        if any(d.warning[w].number for w in self._warnings) or not np.isfinite(d.qpos).all():
+        if d.warning.number[self._warnings].any() or not np.isfinite(d.qpos).all():
             raise SimulationError(f"arm2 simulation unstable at t={d.time:.3f}s")
 
     @property
@@ -140,12 +142,15 @@ class TwoLinkArmTask:
         self.plant.set_reference(self.p_ref)
 
     def distance(self) -> float:
-        return float(np.linalg.norm(self.plant.tip - self.p_ref))
+        """Tip distance to the current reference."""
+        tip = self.plant.tip
+        return math.hypot(tip[0] - self.p_ref[0], tip[1] - self.p_ref[1])
 
     def step(self, u: np.ndarray) -> tuple[float, bool, bool]:
         """Apply u for one control period; returns (reward, terminated, truncated)."""
         self.plant.step(u, self.cfg.substeps)
-        reward = -(self.distance() + self.cfg.velocity_weight * np.linalg.norm(self.plant.thetadot))
+        v = self.plant.thetadot
+        reward = -(self.distance() + self.cfg.velocity_weight * math.hypot(v[0], v[1]))
         self.t += 1
         if self.t % self.cfg.reference_steps == 0 and self.t < self.episode_steps:
             self.p_ref = self._next_reference()
