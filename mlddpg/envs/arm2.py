@@ -10,11 +10,11 @@ from __future__ import annotations
 import math
 from importlib import resources
 
-import gymnasium as gym
 import mujoco
 import numpy as np
 
-from mlddpg.config import OBS_TYPES, Arm2Config
+from mlddpg.config import Arm2Config
+from mlddpg.envs.gymenv import TaskEnv, check_obs_type
 from mlddpg.envs.observations import Parts, RedundantObservation, UnrelatedObservation
 from mlddpg.errors import ConfigError, SimulationError
 
@@ -197,35 +197,15 @@ def make_builders(cfg: Arm2Config) -> dict:
     }
 
 
-class TwoLinkArm(gym.Env):
+class TwoLinkArm(TaskEnv):
     """Gymnasium env ``mlddpg/TwoLinkArm-v0``: obs_type in {"unrelated", "redundant"},
-    reference in {"train", "eval"}; info["state"] carries the internal state."""
-
-    metadata = {"render_modes": []}
+    reference in {"train", "eval"}; info carries the internal state, the tip and its distance."""
 
     def __init__(self, obs_type: str = "unrelated", reference: str = "train",
                  params: Arm2Config | None = None):
-        if obs_type not in OBS_TYPES:
-            raise ConfigError(f"unknown obs_type {obs_type!r}; choose one of {', '.join(OBS_TYPES)}")
         self.cfg = params if params is not None else Arm2Config()
-        self.obs_type = obs_type
-        self.task = TwoLinkArmTask(self.cfg, reference)
-        self.builder = make_builders(self.cfg)[obs_type]
-        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (self.builder.dim,), np.float32)
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+        self.obs_type = check_obs_type(obs_type)
+        super().__init__(TwoLinkArmTask(self.cfg, reference), make_builders(self.cfg)[obs_type])
 
     def _info(self) -> dict:
-        return {"state": self.task.state(), "tip": self.task.plant.tip.copy(),
-                "distance": self.task.distance()}
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
-        self.task.reset(self.np_random)
-        obs = self.builder.reset(self.task.parts(), self.np_random)
-        return obs.astype(np.float32), self._info()
-
-    def step(self, action):
-        u = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
-        reward, terminated, truncated = self.task.step(u)
-        obs = self.builder.step(self.task.parts(), u)
-        return obs.astype(np.float32), reward, terminated, truncated, self._info()
+        return super()._info() | {"tip": self.task.plant.tip.copy()}

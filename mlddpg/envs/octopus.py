@@ -14,12 +14,12 @@ from __future__ import annotations
 
 from importlib import resources
 
-import gymnasium as gym
 import mujoco
 import numba
 import numpy as np
 
-from mlddpg.config import OBS_TYPES, OctopusConfig
+from mlddpg.config import OctopusConfig
+from mlddpg.envs.gymenv import TaskEnv, check_obs_type
 from mlddpg.envs.observations import Parts, RedundantObservation, UnrelatedObservation
 from mlddpg.errors import ConfigError, SimulationError
 
@@ -324,36 +324,16 @@ def make_builders(cfg: OctopusConfig) -> dict:
     }
 
 
-class OctopusArm(gym.Env):
+class OctopusArm(TaskEnv):
     """Gymnasium env ``mlddpg/OctopusArm-v0``: obs_type in {"unrelated", "redundant"},
     reference in {"train", "eval"}; actions in [0, 1]^36 ordered per compartment (dorsal,
     transversal, ventral) from base to tip; info["state"] is the 96-dim internal state."""
 
-    metadata = {"render_modes": []}
-
     def __init__(self, obs_type: str = "unrelated", reference: str = "train",
                  params: OctopusConfig | None = None):
-        if obs_type not in OBS_TYPES:
-            raise ConfigError(f"unknown obs_type {obs_type!r}; choose one of {', '.join(OBS_TYPES)}")
         self.cfg = params if params is not None else OctopusConfig()
-        self.obs_type = obs_type
-        self.task = OctopusTask(self.cfg, reference)
-        self.builder = make_builders(self.cfg)[obs_type]
-        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (self.builder.dim,), np.float32)
-        self.action_space = gym.spaces.Box(0.0, 1.0, (OctopusTask.action_dim,), np.float32)
+        self.obs_type = check_obs_type(obs_type)
+        super().__init__(OctopusTask(self.cfg, reference), make_builders(self.cfg)[obs_type])
 
     def _info(self) -> dict:
-        return {"state": self.task.state(), "distance": self.task.distance(),
-                "touched": self.task.touched}
-
-    def reset(self, *, seed: int | None = None, options: dict | None = None):
-        super().reset(seed=seed)
-        self.task.reset(self.np_random)
-        obs = self.builder.reset(self.task.parts(), self.np_random)
-        return obs.astype(np.float32), self._info()
-
-    def step(self, action):
-        u = np.clip(np.asarray(action, dtype=np.float64), 0.0, 1.0)
-        reward, terminated, truncated = self.task.step(u)
-        obs = self.builder.step(self.task.parts(), u)
-        return obs.astype(np.float32), reward, terminated, truncated, self._info()
+        return super()._info() | {"touched": self.task.touched}
