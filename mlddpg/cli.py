@@ -138,15 +138,15 @@ def _load_prefix(data: Path, size: int):
     return erd.load(data).prefix(size)
 
 
-ObsOpt = typer.Option(None, help="observation type: unrelated | redundant")
+ObsOpt = typer.Option(None, help="observation type: unrelated | redundant (| state, a control)")
 SeedsOpt = typer.Option(None, help="seeds, e.g. 0-4 or 0,3,7 (a batch dimension)")
 
 
 def _obs(obs: str) -> str:
-    from mlddpg.config import OBS_TYPES
+    from mlddpg.config import INPUT_TYPES
 
-    if obs not in OBS_TYPES:
-        raise UserError(f"unknown --obs {obs!r}; choose one of {', '.join(OBS_TYPES)}")
+    if obs not in INPUT_TYPES:
+        raise UserError(f"unknown --obs {obs!r}; choose one of {', '.join(INPUT_TYPES)}")
     return obs
 
 
@@ -184,7 +184,7 @@ def pretrain(
 @app.command()
 @user_errors
 def train(
-    algo: str | None = typer.Option(None, help="ddpg | mlddpg"),
+    algo: str | None = typer.Option(None, help="ddpg | mlddpg | mlddpg-random (control)"),
     obs: str | None = ObsOpt,
     data: Path | None = typer.Option(None, help="ERD .npz"),
     size: int | None = typer.Option(None, help="ERD prefix size"),
@@ -205,8 +205,10 @@ def train(
     from mlddpg.seeding import parse_seeds
 
     p = _params(params)
-    if algo is not None and algo not in ("ddpg", "mlddpg"):
-        raise UserError(f"unknown --algo {algo!r}; choose ddpg or mlddpg")
+    from mlddpg.config import ALGOS
+
+    if algo is not None and algo not in ALGOS:
+        raise UserError(f"unknown --algo {algo!r}; choose one of {', '.join(ALGOS)}")
     if min(v for v in (steps, eval_interval, checkpoint_interval, 1) if v is not None) <= 0:
         raise UserError("--steps, --eval-interval and --checkpoint-interval must be > 0")
     c = _override(p.train, algo=algo, obs=obs and _obs(obs), size=size, seeds=seeds, steps=steps,
@@ -220,9 +222,11 @@ def train(
     if c.algo == "mlddpg":
         model_path = Path(model or _template(c.model, **fields))
         blob = pre.load(model_path)
-        if blob["obs_type"] != c.obs or blob["obs_dim"] != erd_.meta["obs_dims"][c.obs]:
+        if blob["obs_type"] != c.obs or blob["obs_dim"] != erd_.obs(c.obs)[0].shape[1]:
             raise UserError(f"{model_path}: model was pre-trained on {blob['obs_type']}, not {c.obs}")
         state_layer = pre.state_layer(blob, seed_list, p.network, str(model_path))
+    elif c.algo == "mlddpg-random":
+        state_layer = pre.random_state_layer(erd_, c.obs, seed_list, p.network)
     out = Path(out or _template(c.out, **fields))
     ensure_parent(out / "curve.csv")
     spec = ddpg.RunSpec(env, c.algo, c.obs, seed_list, str(data), c.size,

@@ -19,7 +19,9 @@ import yaml
 from mlddpg.errors import ConfigError
 
 ENVS = ("arm2", "octopus")
-OBS_TYPES = ("unrelated", "redundant")
+OBS_TYPES = ("unrelated", "redundant")      # stored in every ERD
+INPUT_TYPES = (*OBS_TYPES, "state")          # what the networks may learn from ("state": a control)
+ALGOS = ("ddpg", "mlddpg", "mlddpg-random")   # mlddpg-random: a frozen random layer 1 (a control)
 DEFAULT_PARAMS = Path("params.yaml")
 
 
@@ -149,8 +151,8 @@ class NetworkConfig:
 
 
 def _check_common(where: str, obj) -> None:
-    if obj.obs not in OBS_TYPES:
-        raise ConfigError(f"{where}.obs must be one of {', '.join(OBS_TYPES)}, got {obj.obs!r}")
+    if obj.obs not in INPUT_TYPES:
+        raise ConfigError(f"{where}.obs must be one of {', '.join(INPUT_TYPES)}, got {obj.obs!r}")
     for name in ("size", "steps", "batch_size"):
         if getattr(obj, name) <= 0:
             raise ConfigError(f"{where}.{name} must be > 0, got {getattr(obj, name)}")
@@ -182,7 +184,7 @@ class PretrainConfig:
 class TrainConfig:
     """`mlddpg train`: DDPG / ML-DDPG on a fixed ERD (PAPER.md sections 2-4)."""
 
-    algo: Literal["ddpg", "mlddpg"] = "mlddpg"
+    algo: Literal["ddpg", "mlddpg", "mlddpg-random"] = "mlddpg"
     data: str = "data/erd/arm2-s0.npz"
     obs: str = "unrelated"
     size: int = 30000
@@ -257,7 +259,7 @@ class GridConfig:
 
 
 def _check_grid(where: str, grid) -> None:
-    for name, allowed in (("obs", OBS_TYPES), ("algo", ("ddpg", "mlddpg"))):
+    for name, allowed in (("obs", INPUT_TYPES), ("algo", ALGOS)):
         bad = [v for v in getattr(grid, name) if v not in allowed]
         if bad:
             raise ConfigError(f"{where}.{name} has {bad[0]!r}; choose from {', '.join(allowed)}")

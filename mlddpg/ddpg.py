@@ -185,7 +185,7 @@ def train(spec: RunSpec, params: Params, tr: Transitions, out: str | Path,
     checkpoint_interval steps), policy.pt and run.json at the end.
     """
     cfg, out = spec.train, Path(out)
-    if (spec.algo == "mlddpg") != (state_layer is not None):
+    if (spec.algo != "ddpg") != (state_layer is not None):
         raise ValueError("ML-DDPG needs a state layer and DDPG must not get one")
     lr = make_learner(tr.obs.shape[1], tr.action.shape[1], spec.seeds, spec.network, cfg, state_layer)
     evaluator = Evaluator(spec.env, params, spec.obs_type, spec.seeds, tr.action_mean, tr.action_std)

@@ -56,9 +56,11 @@ class ERD:
         return len(self.arrays["reward"])
 
     def obs(self, obs_type: str) -> tuple[np.ndarray, np.ndarray]:
-        """(o, o') for one observation type."""
+        """(o, o') for one observation type; "state" gives the internal states (s, s')."""
+        if obs_type == "state":
+            return self.arrays["state"], self.arrays["next_state"]
         if obs_type not in OBS_TYPES:
-            raise UserError(f"unknown obs {obs_type!r}; choose one of {', '.join(OBS_TYPES)}")
+            raise UserError(f"unknown obs {obs_type!r}; choose one of {', '.join(OBS_TYPES)}, state")
         return self.arrays[f"obs_{obs_type}"], self.arrays[f"next_obs_{obs_type}"]
 
     @property
@@ -92,7 +94,7 @@ def collect(params: Params, env: str, size: int, seed: int,
         raise UserError(f"size must be > 0, got {size}")
     cfg = params.env(env)
     task = make_task(env, params, "train")
-    builders = make_builders(env, params)
+    builders = {k: b for k, b in make_builders(env, params).items() if k in OBS_TYPES}
     task_ss, noise_ss, ou_ss = np.random.SeedSequence(seed).spawn(3)
     task_rng = np.random.default_rng(task_ss)
     noise_rngs = {k: np.random.default_rng(s) for k, s in zip(OBS_TYPES, noise_ss.spawn(2))}

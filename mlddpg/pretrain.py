@@ -19,7 +19,7 @@ from mlddpg.atomic import save_torch, write_text
 from mlddpg.config import NetworkConfig, PretrainConfig, to_dict
 from mlddpg.erd import ERD
 from mlddpg.errors import DataError
-from mlddpg.nets import ModelNetwork, frozen_stats
+from mlddpg.nets import ModelNetwork, StateLayer, frozen_stats
 from mlddpg.replay import Transitions
 from mlddpg.seeding import torch_generator
 
@@ -126,3 +126,19 @@ def state_layer(blob: dict, seeds: Sequence[int], net: NetworkConfig,
     idx = torch.tensor([have.index(s) for s in seeds])
     return {k[len("state."):]: v.index_select(0, idx).clone()
             for k, v in blob["state_dict"].items() if k.startswith("state.")}
+
+
+def random_state_layer(data: ERD, obs_type: str, seeds: Sequence[int],
+                       net: NetworkConfig) -> dict[str, torch.Tensor]:
+    """The control "ML-DDPG with a random frozen layer 1": a freshly initialised layer (stream
+    "random-state-layer", not the model's) whose batch-norm statistics are the ERD prefix's
+    own input mean and variance, so it differs from ML-DDPG's layer only in not being trained."""
+    obs = torch.as_tensor(np.asarray(data.obs(obs_type)[0], dtype=np.float32))
+    gens = [torch_generator(s, "random-state-layer") for s in seeds]
+    layer = StateLayer(len(seeds), obs.shape[1], net.hidden, gens, net.batch_norm, net.bn_momentum)
+    state = layer.state_dict()
+    if layer.norm is not None:
+        k = len(seeds)
+        state["norm.running_mean"] = obs.mean(0).expand(k, 1, -1).clone()
+        state["norm.running_var"] = obs.var(0).expand(k, 1, -1).clone()
+    return state

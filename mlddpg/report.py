@@ -27,8 +27,8 @@ from mlddpg.evaluate import CURVE_COLUMNS  # noqa: E402
 from mlddpg.metrics import curve_metrics  # noqa: E402
 from mlddpg.seeding import numpy_rng  # noqa: E402
 
-ALGOS = ("ddpg", "mlddpg")
-ALGO_NAMES = {"ddpg": "DDPG", "mlddpg": "ML-DDPG"}
+ALGOS = ("ddpg", "mlddpg")  # the pair the paired comparison subtracts
+ALGO_NAMES = {"ddpg": "DDPG", "mlddpg": "ML-DDPG", "mlddpg-random": "ML-DDPG, random layer 1"}
 
 # PAPER.md section 7, Table II (2-link arm): (tau_rise [1000 steps], tau_s [1000 steps], R_f)
 PAPER_TABLE2 = {

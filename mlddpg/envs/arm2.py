@@ -15,7 +15,12 @@ import numpy as np
 
 from mlddpg.config import Arm2Config
 from mlddpg.envs.gymenv import TaskEnv, check_obs_type
-from mlddpg.envs.observations import Parts, RedundantObservation, UnrelatedObservation
+from mlddpg.envs.observations import (
+    Parts,
+    RedundantObservation,
+    StateObservation,
+    UnrelatedObservation,
+)
 from mlddpg.errors import ConfigError, SimulationError
 
 ASSET = "arm2.xml"
@@ -194,6 +199,7 @@ def make_builders(cfg: Arm2Config) -> dict:
         "unrelated": UnrelatedObservation(t.core_dim, t.tail_dim, cfg.n_noise),
         "redundant": RedundantObservation(t.frame_dim, t.action_dim, t.tail_dim,
                                           cfg.angle_frames, cfg.action_frames),
+        "state": StateObservation(t.core_dim, t.tail_dim),
     }
 
 

@@ -10,13 +10,13 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
-from mlddpg.config import OBS_TYPES
+from mlddpg.config import INPUT_TYPES
 from mlddpg.errors import ConfigError
 
 
 def check_obs_type(obs_type: str) -> str:
-    if obs_type not in OBS_TYPES:
-        raise ConfigError(f"unknown obs_type {obs_type!r}; choose one of {', '.join(OBS_TYPES)}")
+    if obs_type not in INPUT_TYPES:
+        raise ConfigError(f"unknown obs_type {obs_type!r}; choose one of {', '.join(INPUT_TYPES)}")
     return obs_type
 
 

@@ -32,6 +32,19 @@ class ObservationBuilder(Protocol):
     def step(self, parts: Parts, action: np.ndarray) -> np.ndarray: ...
 
 
+class StateObservation:
+    """[core, tail]: the internal state itself (the control "DDPG on the state")."""
+
+    def __init__(self, core_dim: int, tail_dim: int):
+        self.dim = core_dim + tail_dim
+
+    def reset(self, parts: Parts, rng: np.random.Generator) -> np.ndarray:
+        return np.concatenate((parts.core, parts.tail))
+
+    def step(self, parts: Parts, action: np.ndarray) -> np.ndarray:
+        return np.concatenate((parts.core, parts.tail))
+
+
 class UnrelatedObservation:
     """[core, n_noise white-noise inputs, tail]: the full state plus task-unrelated inputs."""
 

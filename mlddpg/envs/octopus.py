@@ -20,7 +20,12 @@ import numpy as np
 
 from mlddpg.config import OctopusConfig
 from mlddpg.envs.gymenv import TaskEnv, check_obs_type
-from mlddpg.envs.observations import Parts, RedundantObservation, UnrelatedObservation
+from mlddpg.envs.observations import (
+    Parts,
+    RedundantObservation,
+    StateObservation,
+    UnrelatedObservation,
+)
 from mlddpg.errors import ConfigError, SimulationError
 
 ASSET = "octopus.xml"
@@ -321,6 +326,7 @@ def make_builders(cfg: OctopusConfig) -> dict:
         "unrelated": UnrelatedObservation(t.core_dim, t.tail_dim, cfg.n_noise),
         "redundant": RedundantObservation(t.frame_dim, t.action_dim, t.tail_dim, cfg.frames,
                                           cfg.action_frames),
+        "state": StateObservation(t.core_dim, t.tail_dim),
     }
 
 
