@@ -281,6 +281,114 @@ stages:
     plots:
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/fig4.png
 
+  # Controls of the reproduction (issue 7) on the arm, with the grid's seeds: ML-DDPG with a
+  # random frozen layer 1, DDPG on the 6-dim state, and both algorithms at another tau.
+  # controls.size is [] in the quick default (no stages).
+  control-random:
+    matrix:
+      env: [arm2]
+      obs: ${grid.obs}
+      size: ${controls.size}
+    cmd: >-
+      mlddpg train --algo mlddpg-random --data data/erd/${item.env}-s${collect.seed}.npz
+      --obs ${item.obs} --size ${item.size} --seeds ${grid.seeds}
+      --out data/controls/runs/${item.env}-${item.obs}-${item.size}-mlddpg-random
+    deps:
+      - data/erd/${item.env}-s${collect.seed}.npz
+      - mlddpg/ddpg.py
+      - mlddpg/nets.py
+      - mlddpg/pretrain.py
+      - mlddpg/replay.py
+      - mlddpg/evaluate.py
+      - mlddpg/envs
+    params: *train_params
+    outs:
+      - data/controls/runs/${item.env}-${item.obs}-${item.size}-mlddpg-random/policy.pt
+      - data/controls/runs/${item.env}-${item.obs}-${item.size}-mlddpg-random/checkpoint.pt
+      - data/controls/runs/${item.env}-${item.obs}-${item.size}-mlddpg-random/run.json
+    plots:
+      - data/controls/runs/${item.env}-${item.obs}-${item.size}-mlddpg-random/curve.csv:
+          x: step
+          y: return
+
+  control-state:
+    matrix:
+      env: [arm2]
+      size: ${controls.size}
+    cmd: >-
+      mlddpg train --algo ddpg --obs state --data data/erd/${item.env}-s${collect.seed}.npz
+      --size ${item.size} --seeds ${grid.seeds}
+      --out data/controls/runs/${item.env}-state-${item.size}-ddpg
+    deps:
+      - data/erd/${item.env}-s${collect.seed}.npz
+      - mlddpg/ddpg.py
+      - mlddpg/nets.py
+      - mlddpg/replay.py
+      - mlddpg/evaluate.py
+      - mlddpg/envs
+    params: *train_params
+    outs:
+      - data/controls/runs/${item.env}-state-${item.size}-ddpg/policy.pt
+      - data/controls/runs/${item.env}-state-${item.size}-ddpg/checkpoint.pt
+      - data/controls/runs/${item.env}-state-${item.size}-ddpg/run.json
+    plots:
+      - data/controls/runs/${item.env}-state-${item.size}-ddpg/curve.csv:
+          x: step
+          y: return
+
+  control-tau:
+    matrix:
+      env: [arm2]
+      obs: ${grid.obs}
+      size: ${controls.size}
+      algo: ${grid.algo}
+    cmd: >-
+      mlddpg train --algo ${item.algo} --data data/erd/${item.env}-s${collect.seed}.npz
+      --obs ${item.obs} --size ${item.size} --seeds ${grid.seeds} --tau ${controls.tau}
+      --model data/models/${item.env}-${item.obs}-${item.size}.pt
+      --out data/controls/tau/${item.env}-${item.obs}-${item.size}-${item.algo}
+    deps:
+      - data/erd/${item.env}-s${collect.seed}.npz
+      - data/models/${item.env}-${item.obs}-${item.size}.pt
+      - mlddpg/ddpg.py
+      - mlddpg/nets.py
+      - mlddpg/replay.py
+      - mlddpg/evaluate.py
+      - mlddpg/envs
+    params: *train_params
+    outs:
+      - data/controls/tau/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
+      - data/controls/tau/${item.env}-${item.obs}-${item.size}-${item.algo}/checkpoint.pt
+      - data/controls/tau/${item.env}-${item.obs}-${item.size}-${item.algo}/run.json
+    plots:
+      - data/controls/tau/${item.env}-${item.obs}-${item.size}-${item.algo}/curve.csv:
+          x: step
+          y: return
+
+  control-report:
+    matrix:
+      size: ${controls.size}
+    cmd: >-
+      mlddpg report --runs data/runs,data/controls/runs --out data/controls/report-${item.size} &&
+      mlddpg report --runs data/controls/tau --out data/controls/tau-report-${item.size}
+    deps:
+      - data/runs
+      - data/controls/runs
+      - data/controls/tau
+      - data/erd
+      - mlddpg/report.py
+      - mlddpg/metrics.py
+    params:
+      - report
+    outs:
+      - data/controls/report-${item.size}/report.md
+      - data/controls/report-${item.size}/figures
+      - data/controls/tau-report-${item.size}/report.md
+      - data/controls/tau-report-${item.size}/figures
+    metrics:
+      - data/controls/report-${item.size}/metrics.json
+      - data/controls/tau-report-${item.size}/metrics.json
+
   report:
     cmd: mlddpg report --runs data/runs --out data/report
     deps:

@@ -7,6 +7,10 @@ grid:                          # the 2-link arm's grid in dvc.yaml (seeds batche
   algo: [ddpg, mlddpg]
   seeds: "0-2"                 # [quick] paper: 0-4
 
+controls:                      # the reproduction's controls on the arm (dvc.yaml control-*)
+  size: []                     # [quick] none; paper protocol: [30000]
+  tau: 0.01                    # the sensitivity run's tau, both algorithms
+
 octopus_grid:                  # the octopus's grid (PAPER.md section 7: one ERD size)
   obs: [unrelated, redundant]
   size: [3000]                 # [quick] paper: [90000] (prefix of the collected ERD)

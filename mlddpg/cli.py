@@ -192,6 +192,7 @@ def train(
     seeds: str | None = SeedsOpt,
     steps: int | None = typer.Option(None, help="learning steps"),
     eval_interval: int | None = typer.Option(None, help="learning steps between evaluations"),
+    tau: float | None = typer.Option(None, help="soft target update rate"),
     checkpoint_interval: int | None = typer.Option(None, help="steps between checkpoints"),
     out: Path | None = typer.Option(None, help="run folder"),
     resume: bool = typer.Option(False, help="continue from the run folder's checkpoint"),
@@ -212,7 +213,7 @@ def train(
     if min(v for v in (steps, eval_interval, checkpoint_interval, 1) if v is not None) <= 0:
         raise UserError("--steps, --eval-interval and --checkpoint-interval must be > 0")
     c = _override(p.train, algo=algo, obs=obs and _obs(obs), size=size, seeds=seeds, steps=steps,
-                  eval_interval=eval_interval, checkpoint_interval=checkpoint_interval)
+                  eval_interval=eval_interval, checkpoint_interval=checkpoint_interval, tau=tau)
     seed_list = parse_seeds(c.seeds)
     data = Path(data or c.data)
     erd_ = _load_prefix(data, c.size)
@@ -274,7 +275,7 @@ def eval_(
 @app.command()
 @user_errors
 def report(
-    runs: Path | None = typer.Option(None, help="folder of run folders"),
+    runs: str | None = typer.Option(None, help="folder of run folders (several: comma-separated)"),
     out: Path | None = typer.Option(None, help="report folder"),
     probe: bool | None = typer.Option(None, "--probe/--no-probe", help="representation probe"),
     params: Path = ParamsOpt,
@@ -283,7 +284,7 @@ def report(
     from mlddpg.report import build_report
 
     p = _params(params)
-    c = _override(p.report, runs=None if runs is None else str(runs),
+    c = _override(p.report, runs=runs,
                   out=None if out is None else str(out), probe=probe)
     _torch_setup(1)
     build_report(c.runs, c.out, p, c, probe=c.probe)

@@ -284,6 +284,18 @@ class OctopusGridConfig:
 
 
 @dataclass(frozen=True)
+class ControlsConfig:
+    """The reproduction's controls on the arm (dvc.yaml ``control-*``); no sizes, no stages."""
+
+    size: tuple[int, ...] = ()
+    tau: float = 0.01
+
+    def __post_init__(self) -> None:
+        if any(v <= 0 for v in self.size) or not 0 < self.tau <= 1:
+            raise ConfigError("controls.size must be > 0 and controls.tau in (0, 1]")
+
+
+@dataclass(frozen=True)
 class Params:
     """The whole params.yaml."""
 
@@ -297,6 +309,7 @@ class Params:
     report: ReportConfig = field(default_factory=ReportConfig)
     grid: GridConfig = field(default_factory=GridConfig)
     octopus_grid: OctopusGridConfig = field(default_factory=OctopusGridConfig)
+    controls: ControlsConfig = field(default_factory=ControlsConfig)
 
     def env(self, name: str) -> Arm2Config | OctopusConfig:
         if name not in ENVS:

@@ -96,12 +96,15 @@ def read_curve(path: Path) -> tuple[np.ndarray, list[int], dict[str, np.ndarray]
 
 
 def load_runs(runs_dir: str | Path) -> list[RunData]:
-    """Every run folder under ``runs_dir`` (each immediate sub-folder is one run)."""
-    root = Path(runs_dir)
-    if not root.is_dir():
-        raise UserError(f"runs folder {root} does not exist")
+    """Every run folder under ``runs_dir`` (each immediate sub-folder is one run); several
+    folders may be given separated by commas."""
+    roots = [Path(r) for r in str(runs_dir).split(",") if r]
+    for root in roots:
+        if not root.is_dir():
+            raise UserError(f"runs folder {root} does not exist")
     runs = []
-    for d in sorted(p for p in root.iterdir() if p.is_dir() and not p.name.startswith(".")):
+    folders = [p for root in roots for p in sorted(root.iterdir()) if p.is_dir() and not p.name.startswith(".")]
+    for d in folders:
         info = d / "run.json"
         if not info.is_file():
             raise DataError(f"{d}: run folder has no run.json (the run did not finish)")
@@ -112,7 +115,7 @@ def load_runs(runs_dir: str | Path) -> list[RunData]:
         order = [seeds.index(s) for s in spec["seeds"]]
         runs.append(RunData(d, spec, steps, {c: v[order] for c, v in cols.items()}))
     if not runs:
-        raise UserError(f"runs folder {root} holds no runs")
+        raise UserError(f"runs folder {runs_dir} holds no runs")
     return runs
 
 
@@ -249,7 +252,7 @@ def fig3(runs: list[RunData], env: str, path: Path) -> Path:
                 mean, std = ret.mean(0), ret.std(0)
                 line, = ax.plot(x, mean, label=f"{ALGO_NAMES.get(r.algo, r.algo)} ({len(r.seeds)} seeds)")
                 ax.fill_between(x, mean - std, mean + std, color=line.get_color(), alpha=0.25, lw=0)
-            ax.set_title(f"{env}, o_{obs}, ERD {size // 1000}K", fontsize=9)
+            ax.set_title(f"{env}, o_{obs}, ERD {_size(size)}", fontsize=9)
             ax.set_xlabel("learning steps [1000]")
             if j == 0:
                 ax.set_ylabel("evaluation return")
@@ -284,6 +287,10 @@ def fig4(roll, task, seeds: Sequence[int], title: str, path: str | Path) -> Path
 
 # ----------------------------------------------------------------------------- the report
 
+def _size(n: int) -> str:
+    return f"{n / 1000:g}K"
+
+
 def _fmt(v: float | None, digits: int = 2) -> str:
     return "-" if v is None or not np.isfinite(v) else f"{v:.{digits}f}"
 
@@ -312,7 +319,7 @@ def _markdown(table: dict, zero: dict, probes: dict, evals: dict, figures: list[
                      _fmt(n["final_return"], 2)]
             if paper:
                 cells = [f"{c} / {v:g}" for c, v in zip(cells, paper)]
-            lines.append(f"| {key[0]} | {key[1]} | {key[2] // 1000}K | {ALGO_NAMES[algo]} | {n['n_seeds']} | "
+            lines.append(f"| {key[0]} | {key[1]} | {_size(key[2])} | {ALGO_NAMES[algo]} | {n['n_seeds']} | "
                          + " | ".join(cells) + " |")
     lines += ["", "## Beyond the paper's normalisation", "",
               "The paper divides each curve by its own worst value, which rewards a run that collapses "
@@ -326,7 +333,7 @@ def _markdown(table: dict, zero: dict, probes: dict, evals: dict, figures: list[
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for key, algos in table.items():
         for algo, n in algos["algos"].items():
-            lines.append(f"| {key[0]} | {key[1]} | {key[2] // 1000}K | {ALGO_NAMES[algo]} | "
+            lines.append(f"| {key[0]} | {key[1]} | {_size(key[2])} | {ALGO_NAMES[algo]} | "
                          f"{n['raw_final_return']:.1f} +- {n['raw_final_return_std']:.1f} | "
                          f"{n['final_distance']:.3f} | {n['zero_normalised_return']:.3f} | "
                          f"{n['saturation_share']:.3f} | {n['overestimation']:.1f} |")
@@ -342,7 +349,7 @@ def _markdown(table: dict, zero: dict, probes: dict, evals: dict, figures: list[
         if p is None:
             continue
         c = lambda m: f"{m['mean']:+.3g} [{m['ci_low']:+.3g}, {m['ci_high']:+.3g}]"  # noqa: E731
-        lines.append(f"| {key[0]} | {key[1]} | {key[2] // 1000}K | {p['n_pairs']} | "
+        lines.append(f"| {key[0]} | {key[1]} | {_size(key[2])} | {p['n_pairs']} | "
                      f"{c(p['raw_final_return'])} | {c(p['final_return'])} | {c(p['final_distance'])} |")
     if evals:
         lines += ["", "## Final policies (`mlddpg eval`)", "",
@@ -354,7 +361,7 @@ def _markdown(table: dict, zero: dict, probes: dict, evals: dict, figures: list[
                                                                     kv[0][0][2], kv[0][1])):
             r = [s["return"] for s in e["seeds"]]
             dist = np.mean([s["final_distance"] for s in e["seeds"]])
-            lines.append(f"| {key[0]} | {key[1]} | {key[2] // 1000}K | {ALGO_NAMES[algo]} | {len(r)} | "
+            lines.append(f"| {key[0]} | {key[1]} | {_size(key[2])} | {ALGO_NAMES[algo]} | {len(r)} | "
                          f"{np.mean(r):.1f} ({min(r):.1f}, {max(r):.1f}) | {dist:.3f} |")
     lines += ["", "## Representation probe", "",
               "R^2 of a linear fit from the learned first-layer state to the true internal state "
@@ -365,7 +372,7 @@ def _markdown(table: dict, zero: dict, probes: dict, evals: dict, figures: list[
               "| env | obs | ERD | algo | actor R^2 | critic R^2 | noise weight share | held out |",
               "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for (key, algo), pr in probes.items():
-        lines.append(f"| {key[0]} | {key[1]} | {key[2] // 1000}K | {ALGO_NAMES[algo]} | "
+        lines.append(f"| {key[0]} | {key[1]} | {_size(key[2])} | {ALGO_NAMES[algo]} | "
                      f"{pr['actor_r2']:.3f} | {pr['critic_r2']:.3f} | "
                      f"{_fmt(pr.get('noise_weight_share'), 3)} | "
                      f"{'yes' if pr['held_out'] else 'no (prefix tail)'} |")
