@@ -103,7 +103,8 @@ def load_runs(runs_dir: str | Path) -> list[RunData]:
         if not root.is_dir():
             raise UserError(f"runs folder {root} does not exist")
     runs = []
-    folders = [p for root in roots for p in sorted(root.iterdir()) if p.is_dir() and not p.name.startswith(".")]
+    folders = [p for root in roots for p in sorted(root.iterdir())
+               if p.is_dir() and not p.name.startswith(".")]
     for d in folders:
         info = d / "run.json"
         if not info.is_file():
