@@ -100,6 +100,8 @@ train:                         # DDPG / ML-DDPG (PAPER.md sections 2-4)
   eval_interval: 100           # [paper]
   checkpoint_interval: 5000
   threads: 1
+  engine: fused                # autograd | fused (hand-written gradients) | compiled (fused,
+                               # torch.compile'd: ~20 s to compile, pays off past ~10K steps)
 
 eval:                          # `mlddpg eval RUN_DIR`
   record: true                 # write the Rerun .rrd

@@ -203,6 +203,7 @@ class TrainConfig:
     eval_interval: int = 100     # [paper] T
     checkpoint_interval: int = 5000
     threads: int = 1
+    engine: Literal["autograd", "fused", "compiled"] = "fused"  # the same update, see fused.py
 
     def __post_init__(self) -> None:
         _check_common("train", self)

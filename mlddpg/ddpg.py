@@ -75,6 +75,7 @@ class Learner:
     actor_opt: torch.optim.Adam
     critic_opt: torch.optim.Adam
     gens: list[torch.Generator] = field(default_factory=list)
+    engine: object | None = None   # fused.FusedEngine, or None for the autograd update
 
     def modules(self) -> dict[str, torch.nn.Module]:
         return {"actor": self.actor, "critic": self.critic, "actor_target": self.actor_target,
@@ -84,6 +85,8 @@ class Learner:
         out = {k: m.state_dict() for k, m in self.modules().items()}
         out |= {"actor_opt": self.actor_opt.state_dict(), "critic_opt": self.critic_opt.state_dict(),
                 "gens": [g.get_state() for g in self.gens]}
+        if self.engine is not None:
+            out["engine"] = self.engine.state()
         return out
 
     def load_state(self, state: dict) -> None:
@@ -93,6 +96,8 @@ class Learner:
         self.critic_opt.load_state_dict(state["critic_opt"])
         for g, s in zip(self.gens, state["gens"]):
             g.set_state(s)
+        if self.engine is not None:
+            self.engine.load_state(state["engine"])
 
 
 def make_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkConfig,
@@ -115,10 +120,16 @@ def make_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkC
     actor.train()
     critic.train()
     trainable = lambda m: [p for p in m.parameters() if p.requires_grad]  # noqa: E731
-    return Learner(tuple(seeds), actor, critic, actor_target, critic_target,
-                   torch.optim.Adam(trainable(actor), lr=cfg.actor_lr, fused=True),
-                   torch.optim.Adam(trainable(critic), lr=cfg.critic_lr, fused=True),
-                   [torch_generator(s, "train-batches") for s in seeds])
+    lr = Learner(tuple(seeds), actor, critic, actor_target, critic_target,
+                 torch.optim.Adam(trainable(actor), lr=cfg.actor_lr, fused=True),
+                 torch.optim.Adam(trainable(critic), lr=cfg.critic_lr, fused=True),
+                 [torch_generator(s, "train-batches") for s in seeds])
+    if cfg.engine != "autograd":
+        from mlddpg.fused import FusedEngine
+
+        lr.engine = FusedEngine(lr, cfg, net.hidden, net.bn_momentum, net.batch_norm,
+                                compile=cfg.engine == "compiled")
+    return lr
 
 
 def _apply(opt: torch.optim.Adam, loss: torch.Tensor) -> None:
@@ -131,6 +142,8 @@ def _apply(opt: torch.optim.Adam, loss: torch.Tensor) -> None:
 def learning_step(lr: Learner, tr: Transitions, cfg: TrainConfig) -> tuple[torch.Tensor, torch.Tensor]:
     """One critic update, one actor update (with the updated critic), soft target updates."""
     batch = tr.batch(tr.indices(lr.gens, cfg.batch_size))
+    if lr.engine is not None:
+        return lr.engine.step(batch)
     closs = critic_loss(lr.critic, lr.critic_target, lr.actor_target, batch, cfg.gamma, cfg.critic_l2)
     _apply(lr.critic_opt, closs)
     aloss = actor_loss(lr.actor, lr.critic, batch[0], cfg.saturation_weight, cfg.saturation_bound)
