@@ -11,6 +11,7 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
+import sys
 import time
 
 import mujoco
@@ -58,7 +59,7 @@ def bench_collect(repeats: int = 5) -> None:
           f" {'met' if c >= 10_000 else 'NOT met'}")
 
 
-def _ours_rate(tr, k: int, threads: int, steps: int, repeats: int) -> float:
+def _ours_rate(tr, k: int, threads: int, steps: int, repeats: int, engine: str) -> float:
     import dataclasses
 
     import torch
@@ -67,9 +68,9 @@ def _ours_rate(tr, k: int, threads: int, steps: int, repeats: int) -> float:
 
     torch.set_num_threads(threads)
     params = Params()
-    cfg = dataclasses.replace(params.train, batch_size=64)
+    cfg = dataclasses.replace(params.train, batch_size=64, engine=engine)
     lr = ddpg.make_learner(24, 2, tuple(range(k)), params.network, cfg)
-    for _ in range(50):
+    for _ in range(50):  # warm up (and compile)
         ddpg.learning_step(lr, tr, cfg)
     rates = []
     for _ in range(repeats):
@@ -78,6 +79,31 @@ def _ours_rate(tr, k: int, threads: int, steps: int, repeats: int) -> float:
             ddpg.learning_step(lr, tr, cfg)
         rates.append(k * steps / (time.perf_counter() - t))
     return statistics.median(rates)
+
+
+def _arm_transitions():
+    from mlddpg.replay import Transitions
+
+    return Transitions.from_erd(erd.collect(Params(), "arm2", 30_000, seed=0), "redundant")  # 24, 2
+
+
+def _two_thread_rate() -> float:
+    """K = 10, compiled engine, 2 threads, in a fresh process that may use every core."""
+    import subprocess
+    import sys
+
+    # the child starts on every core (OpenMP binds its threads to the mask it starts with)
+    out = subprocess.run([sys.executable, __file__, "_learn2"], capture_output=True, text=True, check=True,
+                         env=os.environ | {"TORCHINDUCTOR_COMPILE_THREADS": "1"},
+                         preexec_fn=lambda: os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count())))
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def _learn2() -> None:
+    import torch
+
+    torch.set_flush_denormal(True)
+    print(_ours_rate(_arm_transitions(), 10, 2, 200, 5, "compiled"))
 
 
 def _sb3_rate() -> float | None:
@@ -94,30 +120,35 @@ def _sb3_rate() -> float | None:
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def bench_learn(repeats: int = 3) -> None:
-    """Aggregate learning updates/s (seed-updates) at the paper's sizes beside SB3's DDPG."""
+def bench_learn(repeats: int = 5) -> None:
+    """Aggregate learning updates/s (seed-updates) at the paper's sizes beside SB3's DDPG, for the
+    three engines of the same update (autograd, fused, compiled)."""
     import torch
 
-    from mlddpg.replay import Transitions
-
     torch.set_flush_denormal(True)  # the L2 penalty drives weights subnormal
-    tr = Transitions.from_erd(erd.collect(Params(), "arm2", 30_000, seed=0), "redundant")  # 24, 2
+    tr = _arm_transitions()
     sb3_a = _sb3_rate()
-    k1 = _ours_rate(tr, 1, 1, 300, repeats)
-    k10 = _ours_rate(tr, 10, 1, 100, repeats)
+    two = _two_thread_rate()  # before this process compiles anything (inductor's workers linger)
+    rates = {(engine, k): _ours_rate(tr, k, 1, 300 if k == 1 else 100, repeats, engine)
+             for engine in ("autograd", "fused", "compiled") for k in (1, 10)}
     sb3_b = _sb3_rate()
 
     print("== learning updates (obs 24, act 2, hidden 100, batch 64) ==")
+    sb3 = None
     if sb3_a is not None:
         sb3 = statistics.median([sb3_a, sb3_b])
-        print(f"SB3 DDPG train(), 1 thread : {sb3:10,.0f} updates/s (before {sb3_a:,.0f}, "
+        print(f"SB3 DDPG train(), 1 thread      : {sb3:8,.0f} updates/s (before {sb3_a:,.0f}, "
               f"after {sb3_b:,.0f})")
-    print(f"mlddpg K = 1, 1 thread     : {k1:10,.0f} seed-updates/s")
-    print(f"mlddpg K = 10, 1 thread    : {k10:10,.0f} seed-updates/s")
-    if sb3_a is not None:
-        print(f"ratio K=10 / SB3           : {k10 / sb3:10.2f}    target >= 10: "
-              f"{'met' if k10 >= 10 * sb3 else 'NOT met'}")
-        print(f"ratio K=1 / SB3            : {k1 / sb3:10.2f}")
+    for (engine, k), rate in rates.items():
+        ratio = f"   {rate / sb3:5.2f}x SB3" if sb3 else ""
+        print(f"mlddpg {engine:9s} K = {k:2d}, 1 thread: {rate:8,.0f} seed-updates/s{ratio}")
+    ratio = f"   {two / sb3:5.2f}x SB3" if sb3 else ""
+    print(f"mlddpg compiled  K = 10, 2 threads: {two:8,.0f} seed-updates/s{ratio}")
+    if sb3:
+        best1 = max(rates[(e, 10)] for e in ("fused", "compiled"))
+        print(f"target K = 10 >= 10x SB3: one core {'met' if best1 >= 10 * sb3 else 'NOT met'} "
+              f"({best1 / sb3:.2f}x), both cores {'met' if two >= 10 * sb3 else 'NOT met'} "
+              f"({two / sb3:.2f}x)")
 
 
 def bench_octopus(repeats: int = 5) -> None:
@@ -180,6 +211,8 @@ SECTIONS = {"collect": bench_collect, "octopus": bench_octopus, "learn": bench_l
 
 
 def main() -> None:
+    if sys.argv[1:] == ["_learn2"]:
+        return _learn2()
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("sections", nargs="*", choices=[[], *SECTIONS], default=[])
     args = ap.parse_args()
