@@ -102,6 +102,7 @@ train:                         # DDPG / ML-DDPG (PAPER.md sections 2-4)
   threads: 1
   engine: fused                # autograd | fused (hand-written gradients) | compiled (fused,
                                # torch.compile'd: ~20 s to compile, pays off past ~10K steps)
+  eval_workers: 0              # 1: evaluations in a second process, on the other core
 
 eval:                          # `mlddpg eval RUN_DIR`
   record: true                 # write the Rerun .rrd

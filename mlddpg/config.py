@@ -204,6 +204,7 @@ class TrainConfig:
     checkpoint_interval: int = 5000
     threads: int = 1
     engine: Literal["autograd", "fused", "compiled"] = "fused"  # the same update, see fused.py
+    eval_workers: int = 0        # 1: the curve's evaluations run in a process on the other core
 
     def __post_init__(self) -> None:
         _check_common("train", self)
@@ -212,6 +213,8 @@ class TrainConfig:
                   checkpoint_interval=self.checkpoint_interval, threads=self.threads)
         if not 0 <= self.tau <= 1 or not 0 <= self.gamma < 1:
             raise ConfigError("train.tau must be in [0, 1] and train.gamma in [0, 1)")
+        if self.eval_workers not in (0, 1):
+            raise ConfigError(f"train.eval_workers must be 0 or 1, got {self.eval_workers}")
         if self.critic_l2 < 0 or self.saturation_weight < 0:
             raise ConfigError("train.critic_l2 and train.saturation_weight must be >= 0")
 

@@ -20,7 +20,7 @@ import mlddpg
 from mlddpg.atomic import save_torch, write_text
 from mlddpg.config import NetworkConfig, Params, TrainConfig, to_dict
 from mlddpg.errors import DataError, TrainingDiverged
-from mlddpg.evaluate import CURVE_COLUMNS, POLICY_FORMAT, Evaluator
+from mlddpg.evaluate import CURVE_COLUMNS, POLICY_FORMAT, CurveEvaluator
 from mlddpg.nets import Actor, Critic, frozen_stats
 from mlddpg.replay import Transitions
 from mlddpg.seeding import torch_generator
@@ -201,7 +201,6 @@ def train(spec: RunSpec, params: Params, tr: Transitions, out: str | Path,
     if (spec.algo != "ddpg") != (state_layer is not None):
         raise ValueError("ML-DDPG needs a state layer and DDPG must not get one")
     lr = make_learner(tr.obs.shape[1], tr.action.shape[1], spec.seeds, spec.network, cfg, state_layer)
-    evaluator = Evaluator(spec.env, params, spec.obs_type, spec.seeds, tr.action_mean, tr.action_std)
     ckpt_path, step, rows, t0 = out / "checkpoint.pt", 0, [], time.perf_counter()
     if resume and ckpt_path.exists():
         ck = torch.load(ckpt_path, map_location="cpu", weights_only=True)
@@ -211,21 +210,29 @@ def train(spec: RunSpec, params: Params, tr: Transitions, out: str | Path,
         step, rows = int(ck["step"]), [list(r) for r in ck["curve"]]
         if progress is not None:
             progress(step, rows[-1][2] if rows else None)
-    while step < cfg.steps:
-        closs, aloss = learning_step(lr, tr, cfg)
-        step += 1
-        _check_finite(spec.seeds, step, critic=closs, actor=aloss)
-        latest = None
-        if step % cfg.eval_interval == 0:
-            summary = evaluator.rollout(lr.actor, lr.critic).summary(cfg.gamma, cfg.saturation_bound)
-            rows += [[step, s, *v] for s, v in zip(spec.seeds, summary.tolist())]
-            latest = float(summary[:, 0].mean())
-        if step % cfg.checkpoint_interval == 0 or step == cfg.steps:
-            save_torch({"format": CHECKPOINT_FORMAT, "spec": spec.as_dict(), "step": step,
-                         "learner": lr.state(), "curve": rows}, ckpt_path)
-            write_curve(rows, out / "curve.csv")
-        if progress is not None:
-            progress(1, latest)
+    evaluator = CurveEvaluator(spec.env, params, spec.obs_type, spec.seeds, tr.action_mean,
+                               tr.action_std, cfg.gamma, cfg.saturation_bound,
+                               workers=cfg.eval_workers, threads=1)
+    try:
+        while step < cfg.steps:
+            closs, aloss = learning_step(lr, tr, cfg)
+            step += 1
+            _check_finite(spec.seeds, step, critic=closs, actor=aloss)
+            if step % cfg.eval_interval == 0:
+                evaluator.submit(step, lr.actor, lr.critic)
+            checkpoint = step % cfg.checkpoint_interval == 0 or step == cfg.steps
+            latest = None
+            for at, summary in evaluator.results(wait=checkpoint):
+                rows += [[at, s, *v] for s, v in zip(spec.seeds, summary.tolist())]
+                latest = float(summary[:, 0].mean())
+            if checkpoint:
+                save_torch({"format": CHECKPOINT_FORMAT, "spec": spec.as_dict(), "step": step,
+                             "learner": lr.state(), "curve": rows}, ckpt_path)
+                write_curve(rows, out / "curve.csv")
+            if progress is not None:
+                progress(1, latest)
+    finally:
+        evaluator.close()
     save_torch({"format": POLICY_FORMAT, "mlddpg_version": mlddpg.__version__,
                  "spec": spec.as_dict(), "actor": lr.actor.state_dict(),
                  "critic": lr.critic.state_dict(), "action_mean": tr.action_mean.tolist(),

@@ -237,3 +237,92 @@ def evaluate_run(run_dir: str | Path, params: Params, out: str | Path | None = N
     fig4(roll, evaluator.tasks[0], policy.seeds, f"Fig. 4: {name}", out / "fig4.png")
     write_text(out / "eval.json", json.dumps(result, indent=2) + "\n")
     return result
+
+
+def _evaluation_worker(conn, args: tuple, threads: int) -> None:
+    """Child process of a CurveEvaluator: one Evaluator, snapshots in, summaries out."""
+    import pickle
+
+    torch.set_num_threads(threads)
+    torch.set_flush_denormal(True)
+    *evaluator_args, gamma, bound = args
+    evaluator = Evaluator(*evaluator_args)
+    while True:
+        msg = conn.recv_bytes()
+        if not msg:
+            return
+        step, actor, critic = pickle.loads(msg)
+        try:
+            conn.send((step, evaluator.rollout(actor, critic).summary(gamma, bound), None))
+        except Exception as exc:  # report, never hang the trainer
+            conn.send((step, None, f"{type(exc).__name__}: {exc}"))
+
+
+class CurveEvaluator:
+    """The learning curve's evaluations (every ``eval_interval`` learning steps), either inline or
+    in one worker process on the other core (``workers`` = 1) while training goes on.
+
+    Snapshots are pickled at ``submit`` time, so the worker evaluates exactly the policy of that
+    step; results come back in step order and equal the inline ones bit for bit.
+    """
+
+    def __init__(self, env: str, params: Params, obs_type: str, seeds: Sequence[int],
+                 action_mean: np.ndarray, action_std: np.ndarray, gamma: float, bound: float,
+                 workers: int = 0, threads: int = 1):
+        self.gamma, self.bound = gamma, bound
+        self.done: list[tuple[int, np.ndarray]] = []
+        self.pending = 0
+        self.proc = None
+        if workers == 0:
+            self.inline = Evaluator(env, params, obs_type, seeds, action_mean, action_std)
+            return
+        import multiprocessing as mp
+
+        ctx = mp.get_context("spawn")
+        self.conn, child = ctx.Pipe()
+        args = (env, params, obs_type, list(seeds), np.asarray(action_mean), np.asarray(action_std),
+                gamma, bound)
+        self.proc = ctx.Process(target=_evaluation_worker, args=(child, args, threads), daemon=True)
+        self.proc.start()
+        child.close()
+
+    def submit(self, step: int, actor: Actor, critic: Critic) -> None:
+        if self.proc is None:
+            self.done.append((step, self.inline.rollout(actor, critic).summary(self.gamma, self.bound)))
+            return
+        import pickle
+
+        self.conn.send_bytes(pickle.dumps((step, actor, critic)))  # blocks while one is in flight
+        self.pending += 1
+
+    def _receive(self) -> None:
+        try:
+            step, summary, error = self.conn.recv()
+        except EOFError:
+            raise RuntimeError("the evaluation worker died") from None
+        self.pending -= 1
+        if error is not None:
+            if error.startswith("SimulationError"):
+                from mlddpg.errors import SimulationError
+
+                raise SimulationError(error.split(": ", 1)[1])
+            raise RuntimeError(f"evaluation at step {step} failed: {error}")
+        self.done.append((step, summary))
+
+    def results(self, wait: bool = False) -> list[tuple[int, np.ndarray]]:
+        """Finished (step, summary) pairs since the last call; ``wait`` for all pending ones."""
+        while self.pending and (wait or self.conn.poll()):
+            self._receive()
+        out, self.done = self.done, []
+        return out
+
+    def close(self) -> None:
+        if self.proc is not None:
+            try:
+                self.conn.send_bytes(b"")
+            except OSError:
+                pass
+            self.proc.join(timeout=10)
+            if self.proc.is_alive():
+                self.proc.kill()
+            self.proc = None

@@ -262,3 +262,14 @@ def test_short_run_learns(algo, tmp_path):
     final = curve[curve[:, 0] == 2000, 2]
     assert np.all(before < -450), before  # the untrained policy leaves the tip ~0.55 m off
     assert final.mean() > 0.6 * before.mean(), (before, final)
+
+
+def test_background_evaluation_matches_inline(tr, tmp_path):
+    """eval_workers = 1 evaluates the same snapshots in a second process: the same curve."""
+    curves = []
+    for workers in (0, 1):
+        cfg = _cfg(steps=120, eval_interval=20, checkpoint_interval=50, eval_workers=workers)
+        out = tmp_path / f"w{workers}"
+        ddpg.train(_spec(cfg, seeds=(0, 3)), P, tr, out)
+        curves.append((out / "curve.csv").read_text())
+    assert curves[0] == curves[1] and len(curves[0].splitlines()) == 1 + 6 * 2
