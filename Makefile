@@ -1,5 +1,7 @@
 # The README's two commands: `make repro` (the main job) and `make test`.
 # Both create .venv when it is missing or stale (pyproject.toml changed, python gone).
+SHELL := /bin/bash
+.SHELLFLAGS := -o pipefail -c
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
@@ -33,7 +35,9 @@ repro: $(STAMP)
 
 # The paper's protocol as a DVC experiment; it leaves its values in params.yaml (README).
 paper: $(STAMP)
-	dvc exp run $(PAPER_SET)
+	@mkdir -p data
+	dvc exp run $(PAPER_SET) 2>&1 | $(PY) benchmarks/stage_times.py --stamp data/paper-run.log
+	$(PY) benchmarks/stage_times.py --table data/paper-run.log
 
 test: $(STAMP)
 	$(PY) -m pytest -q
