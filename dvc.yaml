@@ -62,7 +62,10 @@ stages:
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - mlddpg/ddpg.py
+      - mlddpg/fused.py
       - mlddpg/nets.py
+      - mlddpg/seeding.py
+      - mlddpg/erd.py
       - mlddpg/replay.py
       - mlddpg/evaluate.py
       - mlddpg/envs
@@ -82,6 +85,7 @@ stages:
       - train.eval_interval
       - train.checkpoint_interval
       - train.threads
+      - train.engine
     outs:
       - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/policy.pt
       - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/checkpoint.pt
@@ -105,7 +109,10 @@ stages:
       - data/erd/${item.env}-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
       - mlddpg/ddpg.py
+      - mlddpg/fused.py
       - mlddpg/nets.py
+      - mlddpg/seeding.py
+      - mlddpg/erd.py
       - mlddpg/replay.py
       - mlddpg/evaluate.py
       - mlddpg/envs
@@ -132,8 +139,10 @@ stages:
       - data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
       - mlddpg/evaluate.py
       - mlddpg/recording.py
+      - mlddpg/report.py
       - mlddpg/envs
     params:
+      - ${item.env}
       - eval
     outs:
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/eval.rrd
@@ -201,7 +210,10 @@ stages:
     deps:
       - data/erd/octopus-s${collect.seed}.npz
       - mlddpg/ddpg.py
+      - mlddpg/fused.py
       - mlddpg/nets.py
+      - mlddpg/seeding.py
+      - mlddpg/erd.py
       - mlddpg/replay.py
       - mlddpg/evaluate.py
       - mlddpg/envs
@@ -221,6 +233,7 @@ stages:
       - train.eval_interval
       - train.checkpoint_interval
       - train.threads
+      - train.engine
     outs:
       - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/policy.pt
       - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/checkpoint.pt
@@ -244,7 +257,10 @@ stages:
       - data/erd/octopus-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
       - mlddpg/ddpg.py
+      - mlddpg/fused.py
       - mlddpg/nets.py
+      - mlddpg/seeding.py
+      - mlddpg/erd.py
       - mlddpg/replay.py
       - mlddpg/evaluate.py
       - mlddpg/envs
@@ -271,8 +287,10 @@ stages:
       - data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
       - mlddpg/evaluate.py
       - mlddpg/recording.py
+      - mlddpg/report.py
       - mlddpg/envs
     params:
+      - ${item.env}
       - eval
     outs:
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/eval.rrd
@@ -296,7 +314,10 @@ stages:
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - mlddpg/ddpg.py
+      - mlddpg/fused.py
       - mlddpg/nets.py
+      - mlddpg/seeding.py
+      - mlddpg/erd.py
       - mlddpg/pretrain.py
       - mlddpg/replay.py
       - mlddpg/evaluate.py
@@ -322,7 +343,10 @@ stages:
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - mlddpg/ddpg.py
+      - mlddpg/fused.py
       - mlddpg/nets.py
+      - mlddpg/seeding.py
+      - mlddpg/erd.py
       - mlddpg/replay.py
       - mlddpg/evaluate.py
       - mlddpg/envs
@@ -351,7 +375,10 @@ stages:
       - data/erd/${item.env}-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
       - mlddpg/ddpg.py
+      - mlddpg/fused.py
       - mlddpg/nets.py
+      - mlddpg/seeding.py
+      - mlddpg/erd.py
       - mlddpg/replay.py
       - mlddpg/evaluate.py
       - mlddpg/envs
@@ -373,12 +400,17 @@ stages:
       mlddpg report --runs data/controls/tau --out data/controls/tau-report-${item.size}
     deps:
       - data/runs
+      - data/eval
       - data/controls/runs
       - data/controls/tau
       - data/erd
       - mlddpg/report.py
       - mlddpg/metrics.py
+      - mlddpg/evaluate.py
+      - mlddpg/envs
     params:
+      - arm2
+      - octopus
       - report
     outs:
       - data/controls/report-${item.size}/report.md
@@ -397,7 +429,11 @@ stages:
       - data/erd
       - mlddpg/report.py
       - mlddpg/metrics.py
+      - mlddpg/evaluate.py
+      - mlddpg/envs
     params:
+      - arm2
+      - octopus
       - report
     outs:
       - data/report/report.md

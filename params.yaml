@@ -105,7 +105,7 @@ train:                         # DDPG / ML-DDPG (PAPER.md sections 2-4)
   eval_workers: 0              # 1: evaluations in a second process, on the other core
 
 eval:                          # `mlddpg eval RUN_DIR`
-  record: true                 # write the Rerun .rrd
+  record: true                 # write the Rerun .rrd (dvc.yaml declares it: keep true there)
   threads: 1
 
 report:                        # `mlddpg report`

@@ -18,7 +18,7 @@ STAGE = re.compile(r"Running stage '([^']+)'")
 
 
 def stamp(path: str) -> None:
-    with open(path, "a", buffering=1) as log:
+    with open(path, "w", buffering=1) as log:
         for line in sys.stdin:
             sys.stdout.write(line)
             sys.stdout.flush()

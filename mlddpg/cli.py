@@ -225,6 +225,10 @@ def train(
         blob = pre.load(model_path)
         if blob["obs_type"] != c.obs or blob["obs_dim"] != erd_.obs(c.obs)[0].shape[1]:
             raise UserError(f"{model_path}: model was pre-trained on {blob['obs_type']}, not {c.obs}")
+        trained = blob.get("erd", {})
+        if (trained.get("size"), trained.get("seed")) != (c.size, erd_.meta["seed"]):
+            raise UserError(f"{model_path}: model was pre-trained on {trained.get('size')} transitions of "
+                            f"the seed-{trained.get('seed')} ERD, not {c.size} of seed {erd_.meta['seed']}")
         state_layer = pre.state_layer(blob, seed_list, p.network, str(model_path))
     elif c.algo == "mlddpg-random":
         state_layer = pre.random_state_layer(erd_, c.obs, seed_list, p.network)

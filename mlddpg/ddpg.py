@@ -19,7 +19,7 @@ import torch
 import mlddpg
 from mlddpg.atomic import save_torch, write_text
 from mlddpg.config import NetworkConfig, Params, TrainConfig, to_dict
-from mlddpg.errors import DataError, TrainingDiverged
+from mlddpg.errors import ConfigError, DataError, TrainingDiverged
 from mlddpg.evaluate import CURVE_COLUMNS, POLICY_FORMAT, CurveEvaluator
 from mlddpg.nets import Actor, Critic, frozen_stats
 from mlddpg.replay import Transitions
@@ -127,6 +127,9 @@ def make_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkC
     if cfg.engine != "autograd":
         from mlddpg.fused import FusedEngine
 
+        if not net.batch_norm:
+            raise ConfigError(f"train.engine {cfg.engine} implements layer 1 with batch "
+                              "normalisation; with network.batch_norm false use engine autograd")
         lr.engine = FusedEngine(lr, cfg, net.hidden, net.bn_momentum, net.batch_norm,
                                 compile=cfg.engine == "compiled")
     return lr
@@ -182,6 +185,14 @@ class RunSpec:
                 "model": self.model, "train": to_dict(self.train), "network": to_dict(self.network)}
 
 
+def _resumable(spec: dict | None) -> dict | None:
+    """What a checkpoint must match to be resumed: the spec without the fields that do not
+    change the numbers (where the evaluations run)."""
+    if spec is None:
+        return None
+    return spec | {"train": {k: v for k, v in spec["train"].items() if k != "eval_workers"}}
+
+
 def write_curve(rows: list, path: Path) -> None:
     lines = ["step,seed," + ",".join(CURVE_COLUMNS)]
     lines += [f"{int(r[0])},{int(r[1])}," + ",".join(f"{v:.8g}" for v in r[2:]) for r in rows]
@@ -203,8 +214,12 @@ def train(spec: RunSpec, params: Params, tr: Transitions, out: str | Path,
     lr = make_learner(tr.obs.shape[1], tr.action.shape[1], spec.seeds, spec.network, cfg, state_layer)
     ckpt_path, step, rows, t0 = out / "checkpoint.pt", 0, [], time.perf_counter()
     if resume and ckpt_path.exists():
-        ck = torch.load(ckpt_path, map_location="cpu", weights_only=True)
-        if ck.get("format") != CHECKPOINT_FORMAT or ck["spec"] != spec.as_dict():
+        try:
+            ck = torch.load(ckpt_path, map_location="cpu", weights_only=True)
+        except Exception as exc:  # truncated or foreign file
+            raise DataError(f"{ckpt_path}: unreadable checkpoint: {str(exc).splitlines()[0][:200]}") from None
+        if not isinstance(ck, dict) or ck.get("format") != CHECKPOINT_FORMAT or \
+                _resumable(ck.get("spec")) != _resumable(spec.as_dict()):
             raise DataError(f"{ckpt_path}: checkpoint belongs to a different run configuration")
         lr.load_state(ck["learner"])
         step, rows = int(ck["step"]), [list(r) for r in ck["curve"]]

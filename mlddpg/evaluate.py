@@ -41,21 +41,32 @@ class Rollout:
     features: np.ndarray | None = None  # learned state s = layer 1 (o_t): (K, T, hidden)
     terminated: np.ndarray | None = None  # (K,) the episode ended on the task's own terms
     warmup: int = 0                        # the first steps were random actions, not the policy
+    q_end: np.ndarray | None = None        # (K,) Q(o_n, pi(o_n)) after a time-limit cut, else 0
 
     def lengths(self) -> np.ndarray:
         return self.valid.sum(axis=1)
 
     def summary(self, gamma: float, bound: float) -> np.ndarray:
-        """(K, 5) rows of CURVE_COLUMNS."""
+        """(K, 5) rows of CURVE_COLUMNS over the policy's steps (after any warm-up).
+
+        The realised discounted return-to-go of an episode cut by the time limit is bootstrapped
+        with the critic's Q(o_n, pi(o_n)), as the critic's own target is: without it every late
+        state would look overestimated by the missing tail.
+        """
         out = np.zeros((len(self.reward), len(CURVE_COLUMNS)))
+        w = self.warmup
         for k, (r, v) in enumerate(zip(self.reward, self.valid)):
             n = int(v.sum())
-            g, togo = 0.0, np.zeros(n)
+            if n <= w:  # the episode ended during the warm-up: the policy never acted
+                out[k] = np.nan
+                continue
+            g = 0.0 if self.q_end is None else float(self.q_end[k])
+            togo = np.zeros(n)
             for t in range(n - 1, -1, -1):  # discounted return-to-go from every visited state
                 g = r[t] + gamma * g
                 togo[t] = g
-            out[k] = (r[:n].sum(), float((np.abs(self.action[k, :n]) > bound).mean()),
-                      self.distance[k, n - 1], self.q[k, :n].mean(), togo.mean())
+            out[k] = (r[w:n].sum(), float((np.abs(self.action[k, w:n]) > bound).mean()),
+                      self.distance[k, n - 1], self.q[k, w:n].mean(), togo[w:].mean())
         return out
 
 
@@ -119,15 +130,17 @@ class Evaluator:
                 alive[i], ended[i] = not (terminated or truncated), terminated
             if not alive.any():
                 break
-        q = np.zeros((k, t_max))
+        q, q_end = np.zeros((k, t_max)), np.zeros(k)
         if critic is not None:
             critic_training = critic.training
             critic.eval()
             q = critic(torch.from_numpy(obs), torch.from_numpy(act)).numpy().astype(np.float64)
+            last = torch.from_numpy(current).unsqueeze(1)  # o_n, the observation after the last step
+            q_end = critic(last, actor(last)).squeeze(1).numpy().astype(np.float64) * ~ended
             critic.train(critic_training)
         feats = actor.state(torch.from_numpy(obs)).numpy() if features else None
         actor.train(was_training)
-        return Rollout(obs, act, ctrl, rew, state, dist, valid, q, feats, ended, self.warmup)
+        return Rollout(obs, act, ctrl, rew, state, dist, valid, q, feats, ended, self.warmup, q_end)
 
 
 def zero_action_return(env: str, params: Params) -> float:
@@ -191,8 +204,10 @@ def episode_numbers(roll: Rollout, seeds: Sequence[int], gamma: float, bound: fl
     for k, row in enumerate(roll.summary(gamma, bound)):
         n = int(roll.lengths()[k])
         w = roll.warmup
-        out.append({"seed": int(seeds[k]), "steps": n, **dict(zip(CURVE_COLUMNS, map(float, row))),
+        cells = {c: (None if np.isnan(v) else float(v)) for c, v in zip(CURVE_COLUMNS, row)}
+        out.append({"seed": int(seeds[k]), "steps": n, **cells,
                     "terminated": bool(roll.terminated[k]) if roll.terminated is not None else False,
+                    "ended_in_warmup": n <= w,
                     "policy_return": float(roll.reward[k, w:n].sum()),
                     "mean_distance": float(roll.distance[k, :n].mean()),
                     "max_abs_action": float(np.abs(roll.action[k, w:n]).max()) if n > w else 0.0})
@@ -239,10 +254,27 @@ def evaluate_run(run_dir: str | Path, params: Params, out: str | Path | None = N
     return result
 
 
+def _compact(module: torch.nn.Module) -> torch.nn.Module:
+    """A copy that owns just its own tensors (the fused engine's parameters are views into one
+    flat buffer per network, which pickle would write out once per view)."""
+    import copy
+
+    out = copy.deepcopy(module)
+    for p in out.parameters():
+        p.data = p.data.clone()
+    for sub in out.modules():
+        for name, b in sub._buffers.items():
+            if b is not None:
+                sub._buffers[name] = b.clone()
+    return out
+
+
 def _evaluation_worker(conn, args: tuple, threads: int) -> None:
     """Child process of a CurveEvaluator: one Evaluator, snapshots in, summaries out."""
     import pickle
+    import signal
 
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the trainer handles Ctrl-C and closes us
     torch.set_num_threads(threads)
     torch.set_flush_denormal(True)
     *evaluator_args, gamma, bound = args
@@ -292,10 +324,17 @@ class CurveEvaluator:
             return
         import pickle
 
-        self.conn.send_bytes(pickle.dumps((step, actor, critic)))  # blocks while one is in flight
+        msg = pickle.dumps((step, _compact(actor), _compact(critic)))
+        try:
+            self.conn.send_bytes(msg)  # blocks while one is in flight
+        except OSError:
+            raise RuntimeError("the evaluation worker died") from None
         self.pending += 1
 
     def _receive(self) -> None:
+        while not self.conn.poll(1.0):
+            if not self.proc.is_alive():
+                raise RuntimeError("the evaluation worker died")
         try:
             step, summary, error = self.conn.recv()
         except EOFError:
@@ -325,4 +364,5 @@ class CurveEvaluator:
             self.proc.join(timeout=10)
             if self.proc.is_alive():
                 self.proc.kill()
+            self.conn.close()
             self.proc = None

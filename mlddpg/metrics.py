@@ -41,6 +41,11 @@ def _first_reaching(ratio: np.ndarray, level: float) -> int:
     return int(hits[0]) + 1 if len(hits) else len(ratio)
 
 
+def final_window(c: int, eval_interval: int) -> int:
+    """How many evaluations the final c learning steps span."""
+    return max(1, int(round(c / eval_interval)))
+
+
 def curve_metrics(returns, eval_interval: int = 100, c: int = 1000,
                   eps: float = 0.05) -> CurveMetrics:
     """Rise time, settling time (learning steps) and normalised final return of a curve.
@@ -53,7 +58,7 @@ def curve_metrics(returns, eval_interval: int = 100, c: int = 1000,
         r = r.mean(axis=0)
     if r.ndim != 1 or len(r) == 0 or not np.isfinite(r).all():
         raise ValueError("returns must be a non-empty finite [n_evals] or [n_runs, n_evals] array")
-    n_final = max(1, int(round(c / eval_interval)))
+    n_final = final_window(c, eval_interval)
     if n_final > len(r):
         raise ValueError(f"the curve has {len(r)} evaluations, fewer than the {n_final} that "
                          f"c = {c} steps span")

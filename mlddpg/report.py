@@ -24,7 +24,7 @@ from mlddpg.atomic import atomic_open, write_text  # noqa: E402
 from mlddpg.config import Params, ReportConfig  # noqa: E402
 from mlddpg.errors import DataError, UserError  # noqa: E402
 from mlddpg.evaluate import CURVE_COLUMNS  # noqa: E402
-from mlddpg.metrics import curve_metrics  # noqa: E402
+from mlddpg.metrics import curve_metrics, final_window  # noqa: E402
 from mlddpg.seeding import numpy_rng  # noqa: E402
 
 ALGOS = ("ddpg", "mlddpg")  # the pair the paired comparison subtracts
@@ -74,12 +74,17 @@ def read_curve(path: Path) -> tuple[np.ndarray, list[int], dict[str, np.ndarray]
     if not path.is_file():
         raise DataError(f"{path.parent}: run folder has no curve.csv (was it trained?)")
     lines = path.read_text().strip().splitlines()
-    header = lines[0].split(",")
+    header = lines[0].split(",") if lines else []
     if header != ["step", "seed", *CURVE_COLUMNS]:
         raise DataError(f"{path}: unexpected columns {header}")
     if len(lines) < 2:
         raise DataError(f"{path}: learning curve is empty")
-    rows = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
+    try:
+        rows = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
+    except ValueError:
+        raise DataError(f"{path}: learning curve has a non-numeric or missing cell") from None
+    if rows.ndim != 2 or rows.shape[1] != 2 + len(CURVE_COLUMNS):
+        raise DataError(f"{path}: learning curve rows must have {2 + len(CURVE_COLUMNS)} cells")
     seeds = sorted({int(s) for s in rows[:, 1]})
     per_seed = [rows[rows[:, 1] == s] for s in seeds]
     lengths = {len(r) for r in per_seed}
@@ -93,6 +98,18 @@ def read_curve(path: Path) -> tuple[np.ndarray, list[int], dict[str, np.ndarray]
         raise DataError(f"{path}: evaluations are not evenly spaced")
     cols = {c: np.stack([r[:, 2 + i] for r in per_seed]) for i, c in enumerate(CURVE_COLUMNS)}
     return steps, seeds, cols
+
+
+def _json(path: Path, keys: Sequence[str]) -> dict:
+    """A JSON object with the given keys, or one DataError line."""
+    try:
+        obj = json.loads(path.read_text())
+    except (OSError, ValueError) as exc:
+        raise DataError(f"{path}: unreadable JSON ({exc})") from None
+    missing = [k for k in keys if not isinstance(obj, dict) or k not in obj]
+    if missing:
+        raise DataError(f"{path}: missing {', '.join(missing)}")
+    return obj
 
 
 def load_runs(runs_dir: str | Path) -> list[RunData]:
@@ -109,7 +126,7 @@ def load_runs(runs_dir: str | Path) -> list[RunData]:
         info = d / "run.json"
         if not info.is_file():
             raise DataError(f"{d}: run folder has no run.json (the run did not finish)")
-        spec = json.loads(info.read_text())
+        spec = _json(info, ("env", "algo", "obs_type", "size", "seeds", "data"))
         steps, seeds, cols = read_curve(d / "curve.csv")
         if seeds != sorted(spec["seeds"]):
             raise DataError(f"{d}: curve.csv has seeds {seeds}, run.json {spec['seeds']}")
@@ -140,9 +157,12 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
     doing nothing, 0 = perfect), saturation share and overestimation (mean Q minus realised
     discounted return) over the same final window.
     """
-    ret, n_final = run.curve["return"], max(1, cfg.final_steps // run.eval_interval)
-    m = curve_metrics(ret, run.eval_interval, cfg.final_steps, cfg.settle_eps)
-    per_seed = [curve_metrics(r, run.eval_interval, cfg.final_steps, cfg.settle_eps) for r in ret]
+    ret, n_final = run.curve["return"], final_window(cfg.final_steps, run.eval_interval)
+    try:
+        m = curve_metrics(ret, run.eval_interval, cfg.final_steps, cfg.settle_eps)
+        per_seed = [curve_metrics(r, run.eval_interval, cfg.final_steps, cfg.settle_eps) for r in ret]
+    except ValueError as exc:
+        raise DataError(f"{run.path}: {exc} (report.final_steps = {cfg.final_steps})") from None
     final = lambda col: run.curve[col][:, -n_final:].mean(axis=1)  # noqa: E731
     raw = final("return")
     over = final("mean_q") - final("discounted_return")
@@ -300,7 +320,7 @@ def load_evals(evals_dir: str | Path) -> dict[tuple, dict]:
     """`mlddpg eval` results (``*/eval.json``) keyed like the table: ((env, obs, size), algo)."""
     root, out = Path(evals_dir), {}
     for path in sorted(root.glob("*/eval.json")) if root.is_dir() else []:
-        e = json.loads(path.read_text())
+        e = _json(path, ("env", "obs_type", "size", "algo", "seeds"))
         out[((e["env"], e["obs_type"], int(e["size"])), e["algo"])] = e
     return out
 

@@ -91,6 +91,7 @@ def test_pretrain_and_train_cli(arm_erd_file, tmp_path):
                      (["--seeds", "5"], "no pre-trained model for seed 5"),
                      (["--size", "999999"], "out of range"),
                      (["--obs", "unrelated"], "pre-trained on redundant"),
+                     (["--size", "1500"], "pre-trained on 2000 transitions"),
                      (["--algo", "ppo"], "unknown --algo"),
                      (["--model", str(tmp_path / "none.pt")], "model file not found"),
                      (["--data", str(model)], "not an mlddpg ERD"),

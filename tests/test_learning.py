@@ -6,7 +6,7 @@ import torch
 
 from mlddpg import ddpg, pretrain
 from mlddpg.config import NetworkConfig, Params
-from mlddpg.errors import TrainingDiverged
+from mlddpg.errors import DataError, TrainingDiverged
 from mlddpg.nets import Actor, Critic, ModelNetwork, select_seeds
 from mlddpg.replay import Transitions
 from mlddpg.seeding import parse_seeds, torch_generator
@@ -188,6 +188,12 @@ def test_kill_and_resume_is_bit_identical(tr, tmp_path):
             assert torch.equal(a[part][k], b[part][k]), (part, k)
     assert (tmp_path / "full" / "curve.csv").read_text() == (tmp_path / "cut" / "curve.csv").read_text()
     assert len((tmp_path / "full" / "curve.csv").read_text().splitlines()) == 1 + 5 * 2
+
+
+def test_resume_refuses_a_damaged_checkpoint(tr, tmp_path):
+    (tmp_path / "checkpoint.pt").write_bytes(b"not a checkpoint")
+    with pytest.raises(DataError, match="unreadable checkpoint"):
+        ddpg.train(_spec(_cfg(steps=10)), P, tr, tmp_path, resume=True)
 
 
 def test_resume_refuses_other_config(tr, tmp_path):

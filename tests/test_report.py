@@ -82,7 +82,7 @@ def test_paired_bootstrap_interval_covers_the_mean():
     assert lo < mean < hi and hi - lo == pytest.approx(2 * 1.96 * se, rel=0.3)
 
 
-@pytest.mark.parametrize("case", ["no_curve", "ragged", "empty"])
+@pytest.mark.parametrize("case", ["no_curve", "ragged", "empty", "short", "garbled"])
 def test_report_bad_input_exit_2_nothing_lost(tmp_path, case):
     runs = tmp_path / "runs"
     runs.mkdir()
@@ -92,6 +92,13 @@ def test_report_bad_input_exit_2_nothing_lost(tmp_path, case):
     elif case == "ragged":
         _write_run(runs, "ddpg", STEP_DDPG, lengths={0: 20, 1: 15})
         msg = "different lengths across seeds"
+    elif case == "short":  # 5 evaluations cannot span the final 1000 steps
+        _write_run(runs, "ddpg", {0: STEP_DDPG[0][:5]})
+        msg = "fewer than the 10 that"
+    elif case == "garbled":
+        d = _write_run(runs, "ddpg", STEP_DDPG)
+        (d / "curve.csv").write_text((d / "curve.csv").read_text() + "300,0,oops,0,0,0,0\n")
+        msg = "non-numeric"
     else:
         msg = "holds no runs"
     out = tmp_path / "report"
