@@ -201,8 +201,9 @@ def load_policy(run_dir: str | Path, params: Params) -> Policy:
 def episode_numbers(roll: Rollout, seeds: Sequence[int], gamma: float, bound: float) -> list[dict]:
     """Per-seed numbers of one evaluation episode (the eval JSON)."""
     out = []
+    lengths = roll.lengths()
     for k, row in enumerate(roll.summary(gamma, bound)):
-        n = int(roll.lengths()[k])
+        n = int(lengths[k])
         w = roll.warmup
         cells = {c: (None if np.isnan(v) else float(v)) for c, v in zip(CURVE_COLUMNS, row)}
         out.append({"seed": int(seeds[k]), "steps": n, **cells,
@@ -286,8 +287,8 @@ def _evaluation_worker(conn, args: tuple, threads: int) -> None:
         step, actor, critic = pickle.loads(msg)
         try:
             conn.send((step, evaluator.rollout(actor, critic).summary(gamma, bound), None))
-        except Exception as exc:  # report, never hang the trainer
-            conn.send((step, None, f"{type(exc).__name__}: {exc}"))
+        except Exception as exc:  # hand it to the trainer, which raises it; never hang
+            conn.send((step, None, exc))
 
 
 class CurveEvaluator:
@@ -341,11 +342,7 @@ class CurveEvaluator:
             raise RuntimeError("the evaluation worker died") from None
         self.pending -= 1
         if error is not None:
-            if error.startswith("SimulationError"):
-                from mlddpg.errors import SimulationError
-
-                raise SimulationError(error.split(": ", 1)[1])
-            raise RuntimeError(f"evaluation at step {step} failed: {error}")
+            raise error
         self.done.append((step, summary))
 
     def results(self, wait: bool = False) -> list[tuple[int, np.ndarray]]:

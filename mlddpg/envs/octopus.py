@@ -263,6 +263,7 @@ class OctopusTask:
         self.plant = OctopusPlant(cfg)
         self.episode_steps = cfg.episode_actions if reference == "train" else cfg.eval_actions
         self.t, self.touched = 0, False
+        self._distance = self._measure()[0]
 
     @property
     def control_dt(self) -> float:
@@ -271,21 +272,23 @@ class OctopusTask:
     def reset(self, rng: np.random.Generator) -> None:
         self.plant.reset()
         self.t, self.touched = 0, False
+        self._distance = self._measure()[0]
 
-    def _geometry(self) -> tuple[np.ndarray, np.ndarray]:
+    def _measure(self) -> tuple[float, bool]:
+        """(D, touched) of the current pose: nearest compartment centre, food inside a quad."""
         quads = compartments(self.plant.positions())
-        return quads, quads.mean(axis=1)
+        d = float(np.linalg.norm(quads.mean(axis=1) - self.plant.food, axis=1).min())
+        return d, bool(inside(self.plant.food, quads).any())
 
     def distance(self) -> float:
-        _, centres = self._geometry()
-        return float(np.linalg.norm(centres - self.plant.food, axis=1).min())
+        """D after the last reset or step (the plant moves only there)."""
+        return self._distance
 
     def step(self, u: np.ndarray) -> tuple[float, bool, bool]:
         """Apply activations u in [0, 1]^36 for one action; (reward, terminated, truncated)."""
         self.plant.step(np.clip(u, 0.0, 1.0))
-        quads, centres = self._geometry()
-        d = float(np.linalg.norm(centres - self.plant.food, axis=1).min())
-        self.touched = bool(inside(self.plant.food, quads).any())
+        d, self.touched = self._measure()
+        self._distance = d
         self.t += 1
         reward = (TOUCH_BONUS if self.touched else 0.0) - 2.0 - d
         return reward, self.touched, (not self.touched) and self.t >= self.episode_steps
