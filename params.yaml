@@ -102,7 +102,8 @@ train:                         # DDPG / ML-DDPG (PAPER.md sections 2-4)
   threads: 1
   engine: fused                # autograd | fused (hand-written gradients) | compiled (fused,
                                # torch.compile'd: ~20 s to compile, pays off past ~10K steps)
-  eval_workers: 0              # 1: evaluations in a second process, on the other core
+  eval_workers: 0              # 1: a second process on the other core shares the evaluations
+                               # with the trainer (bit-identical curves; `make paper` uses it)
 
 eval:                          # `mlddpg eval RUN_DIR`
   record: true                 # write the Rerun .rrd (dvc.yaml declares it: keep true there)

@@ -204,7 +204,8 @@ class TrainConfig:
     checkpoint_interval: int = 5000
     threads: int = 1
     engine: Literal["autograd", "fused", "compiled"] = "fused"  # the same update, see fused.py
-    eval_workers: int = 0        # 1: the curve's evaluations run in a process on the other core
+    eval_workers: int = 0        # 1: a second process on the other core shares the curve's
+                                 # evaluations with the trainer (same numbers, evaluate.py)
 
     def __post_init__(self) -> None:
         _check_common("train", self)

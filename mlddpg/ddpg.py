@@ -248,6 +248,7 @@ def train(spec: RunSpec, params: Params, tr: Transitions, out: str | Path,
                 progress(1, latest)
     finally:
         evaluator.close()
+    evaluations = {"in_trainer": evaluator.here, "in_worker": evaluator.sent}
     save_torch({"format": POLICY_FORMAT, "mlddpg_version": mlddpg.__version__,
                  "spec": spec.as_dict(), "actor": lr.actor.state_dict(),
                  "critic": lr.critic.state_dict(), "action_mean": tr.action_mean.tolist(),
@@ -255,5 +256,6 @@ def train(spec: RunSpec, params: Params, tr: Transitions, out: str | Path,
                  "obs_dim": tr.obs.shape[1], "action_dim": tr.action.shape[1]}, out / "policy.pt")
     write_text(out / "run.json", json.dumps(spec.as_dict() | {
         "status": "complete", "steps": step, "wall_seconds_last_session": time.perf_counter() - t0,
+        "evaluations_last_session": evaluations,
         "mlddpg_version": mlddpg.__version__}, indent=2) + "\n")
     return out

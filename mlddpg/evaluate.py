@@ -17,7 +17,7 @@ import numpy as np
 import torch
 
 from mlddpg.config import NetworkConfig, Params, build
-from mlddpg.envs import make_builders, make_task
+from mlddpg.envs import make_batch, make_task
 from mlddpg.errors import DataError
 from mlddpg.nets import Actor, Critic
 from mlddpg.seeding import numpy_rng
@@ -82,10 +82,11 @@ class Evaluator:
                  action_mean: np.ndarray, action_std: np.ndarray, reference: str = "eval",
                  warmup: int = 0):
         self.seeds, self.warmup = list(seeds), warmup
-        self.tasks = [make_task(env, params, reference) for _ in self.seeds]
+        self.batch = make_batch(env, params, obs_type, len(self.seeds), reference)
+        self.tasks = self.batch.tasks
         for task in self.tasks:
             task.episode_steps += warmup
-        self.builders = [make_builders(env, params)[obs_type] for _ in self.seeds]
+        self.obs_dim = self.batch.builders[0].dim
         self.mean = np.asarray(action_mean, dtype=np.float64)
         self.std = np.asarray(action_std, dtype=np.float64)
 
@@ -93,42 +94,39 @@ class Evaluator:
     def rollout(self, actor: Actor, critic: Critic | None = None, features: bool = False) -> Rollout:
         was_training = actor.training
         actor.eval()
-        k, tasks, builders = len(self.seeds), self.tasks, self.builders
+        k, tasks = len(self.seeds), self.tasks
         t_max, p = tasks[0].episode_steps, tasks[0].action_dim
         lo, hi = tasks[0].action_low, tasks[0].action_high
-        obs = np.zeros((k, t_max, builders[0].dim), np.float32)
+        obs = np.zeros((k, t_max, self.obs_dim), np.float32)
         act = np.zeros((k, t_max, p), np.float32)
         ctrl = np.zeros((k, t_max, p))
         rew, dist = np.zeros((k, t_max)), np.zeros((k, t_max))
         state = np.zeros((k, t_max + 1, tasks[0].state_dim))
         valid = np.zeros((k, t_max), bool)
-        current = np.zeros((k, builders[0].dim), np.float32)
+        current = np.zeros((k, self.obs_dim), np.float32)
         ended = np.zeros(k, bool)
         warm = [numpy_rng(seed, "eval-warmup") for seed in self.seeds]
-        for i, (seed, task, b) in enumerate(zip(self.seeds, tasks, builders)):
-            rng = numpy_rng(seed, "eval-noise")
-            task.reset(rng)
-            current[i] = b.reset(task.parts(), rng)
-            state[i, 0] = task.state()
-        alive = np.ones(k, bool)
+        current[:], state[:, 0] = self.batch.reset([numpy_rng(s, "eval-noise") for s in self.seeds])
+        policy, current_t = actor.greedy(), torch.from_numpy(current).unsqueeze(1)  # a view
+        alive = np.arange(k)
         for t in range(t_max):
             obs[:, t] = current
             if t < self.warmup:
                 u = np.stack([g.uniform(lo, hi, p) for g in warm])
                 a = ((u - self.mean) / self.std).astype(np.float32)
             else:
-                a = actor(torch.from_numpy(current).unsqueeze(1)).squeeze(1).numpy()
+                a = policy(current_t).numpy()[:, 0]
                 u = np.clip(self.mean + self.std * a, lo, hi)
             act[:, t] = a
             ctrl[:, t] = u
-            for i in np.flatnonzero(alive):
-                task = tasks[i]
-                r, terminated, truncated = task.step(u[i])
-                rew[i, t], dist[i, t], valid[i, t] = r, task.distance(), True
-                current[i] = builders[i].step(task.parts(), u[i])
-                state[i, t + 1] = task.state()
-                alive[i], ended[i] = not (terminated or truncated), terminated
-            if not alive.any():
+            o, r, d, s, terminated, truncated = self.batch.step(u, alive)
+            rows = alive if len(alive) < k else slice(None)  # basic indexing while all run
+            current[rows], rew[rows, t], dist[rows, t], state[rows, t + 1] = o, r, d, s
+            valid[rows, t] = True
+            over = terminated | truncated
+            ended[alive[over]] = terminated[over]
+            alive = alive[~over]
+            if not len(alive):
                 break
         q, q_end = np.zeros((k, t_max)), np.zeros(k)
         if critic is not None:
@@ -270,7 +268,7 @@ def _compact(module: torch.nn.Module) -> torch.nn.Module:
     return out
 
 
-def _evaluation_worker(conn, args: tuple, threads: int) -> None:
+def _evaluation_worker(jobs, done, args: tuple, threads: int) -> None:
     """Child process of a CurveEvaluator: one Evaluator, snapshots in, summaries out."""
     import pickle
     import signal
@@ -281,85 +279,121 @@ def _evaluation_worker(conn, args: tuple, threads: int) -> None:
     *evaluator_args, gamma, bound = args
     evaluator = Evaluator(*evaluator_args)
     while True:
-        msg = conn.recv_bytes()
-        if not msg:
+        msg = jobs.get()
+        if msg is None:
             return
         step, actor, critic = pickle.loads(msg)
         try:
-            conn.send((step, evaluator.rollout(actor, critic).summary(gamma, bound), None))
+            done.put((step, evaluator.rollout(actor, critic).summary(gamma, bound), None))
         except Exception as exc:  # hand it to the trainer, which raises it; never hang
-            conn.send((step, None, exc))
+            done.put((step, None, exc))
 
 
 class CurveEvaluator:
-    """The learning curve's evaluations (every ``eval_interval`` learning steps), either inline or
-    in one worker process on the other core (``workers`` = 1) while training goes on.
+    """The learning curve's evaluations (every ``eval_interval`` learning steps).
+
+    ``workers`` = 0: each evaluation runs inline, in the trainer. ``workers`` = 1: a worker
+    process on the other core evaluates the snapshots handed to it, one after another, with up
+    to ``depth`` waiting; while that many wait, the trainer evaluates the next one itself. So
+    the worker never idles while there is work, and the trainer takes the excess when
+    evaluating costs more than training between two evaluations.
 
     Snapshots are pickled at ``submit`` time, so the worker evaluates exactly the policy of that
-    step; results come back in step order and equal the inline ones bit for bit.
+    step; both paths run the same single-threaded rollout, so the curve is the same bit for bit
+    whoever evaluated which step, and ``results`` hands them back in step order.
     """
+
+    depth = 2
 
     def __init__(self, env: str, params: Params, obs_type: str, seeds: Sequence[int],
                  action_mean: np.ndarray, action_std: np.ndarray, gamma: float, bound: float,
                  workers: int = 0, threads: int = 1):
         self.gamma, self.bound = gamma, bound
         self.done: list[tuple[int, np.ndarray]] = []
-        self.pending = 0
+        self.waiting: list[int] = []  # steps handed to the worker, oldest first
+        self.here = self.sent = 0     # evaluations the trainer ran itself / handed over
         self.proc = None
+        self.inline = Evaluator(env, params, obs_type, seeds, action_mean, action_std)
         if workers == 0:
-            self.inline = Evaluator(env, params, obs_type, seeds, action_mean, action_std)
             return
         import multiprocessing as mp
 
         ctx = mp.get_context("spawn")
-        self.conn, child = ctx.Pipe()
+        # Queues write from a feeder thread: handing over a snapshot never blocks training.
+        self.jobs, self.finished = ctx.Queue(), ctx.Queue()
         args = (env, params, obs_type, list(seeds), np.asarray(action_mean), np.asarray(action_std),
                 gamma, bound)
-        self.proc = ctx.Process(target=_evaluation_worker, args=(child, args, threads), daemon=True)
+        self.proc = ctx.Process(target=_evaluation_worker,
+                                args=(self.jobs, self.finished, args, threads), daemon=True)
         self.proc.start()
-        child.close()
+
+    def _evaluate_here(self, step: int, actor: Actor, critic: Critic) -> None:
+        threads = torch.get_num_threads()
+        if threads != 1:  # the worker's rollout is single-threaded: keep the numbers identical
+            torch.set_num_threads(1)
+        try:
+            self.done.append((step, self.inline.rollout(actor, critic).summary(self.gamma, self.bound)))
+        finally:
+            if threads != 1:
+                torch.set_num_threads(threads)
+        self.here += 1
 
     def submit(self, step: int, actor: Actor, critic: Critic) -> None:
-        if self.proc is None:
-            self.done.append((step, self.inline.rollout(actor, critic).summary(self.gamma, self.bound)))
-            return
-        import pickle
+        if self.proc is not None:
+            self._poll()
+            if len(self.waiting) < self.depth:  # the worker takes it
+                import pickle
 
-        msg = pickle.dumps((step, _compact(actor), _compact(critic)))
-        try:
-            self.conn.send_bytes(msg)  # blocks while one is in flight
-        except OSError:
-            raise RuntimeError("the evaluation worker died") from None
-        self.pending += 1
+                self.jobs.put(pickle.dumps((step, _compact(actor), _compact(critic))))
+                self.waiting.append(step)
+                self.sent += 1
+                return
+        self._evaluate_here(step, actor, critic)
 
-    def _receive(self) -> None:
-        while not self.conn.poll(1.0):
-            if not self.proc.is_alive():
-                raise RuntimeError("the evaluation worker died")
-        try:
-            step, summary, error = self.conn.recv()
-        except EOFError:
-            raise RuntimeError("the evaluation worker died") from None
-        self.pending -= 1
+    def _receive(self, block: bool) -> bool:
+        import queue
+
+        while True:
+            try:
+                step, summary, error = self.finished.get(timeout=1.0) if block else \
+                    self.finished.get_nowait()
+                break
+            except queue.Empty:
+                if not self.proc.is_alive():
+                    raise RuntimeError("the evaluation worker died") from None
+                if not block:
+                    return False
+        self.waiting.remove(step)
         if error is not None:
             raise error
         self.done.append((step, summary))
+        return True
+
+    def _poll(self) -> None:
+        while self.waiting and self._receive(block=False):
+            pass
 
     def results(self, wait: bool = False) -> list[tuple[int, np.ndarray]]:
-        """Finished (step, summary) pairs since the last call; ``wait`` for all pending ones."""
-        while self.pending and (wait or self.conn.poll()):
-            self._receive()
-        out, self.done = self.done, []
-        return out
+        """Finished (step, summary) pairs since the last call, in step order, up to the oldest
+        evaluation still running in the worker; ``wait`` for all of them."""
+        if self.proc is not None:
+            while wait and self.waiting:
+                self._receive(block=True)
+            self._poll()
+        limit = self.waiting[0] if self.waiting else None
+        ready = sorted((d for d in self.done if limit is None or d[0] < limit), key=lambda d: d[0])
+        self.done = [d for d in self.done if limit is not None and d[0] >= limit]
+        return ready
 
     def close(self) -> None:
         if self.proc is not None:
-            try:
-                self.conn.send_bytes(b"")
-            except OSError:
-                pass
-            self.proc.join(timeout=10)
+            if self.proc.is_alive():
+                self.jobs.put(None)
+                self.proc.join(timeout=10)
             if self.proc.is_alive():
                 self.proc.kill()
-            self.conn.close()
+                self.proc.join()
+            for q in (self.jobs, self.finished):
+                q.cancel_join_thread()  # never wait on a feeder thread for a dead reader
+                q.close()
             self.proc = None

@@ -118,6 +118,31 @@ class Actor(nn.Module):
     def forward(self, o: torch.Tensor) -> torch.Tensor:
         return self.out(torch.relu(self.hidden(self.state(o))))
 
+    def greedy(self):
+        """The evaluation-mode policy as a plain function on (K, 1, n) -> (K, 1, p), for rollouts.
+
+        It computes ``forward`` in evaluation mode with batch normalisation folded into one
+        multiply-add (equal to the module's output to float rounding) and without the module
+        call overhead, which is most of the cost of a single-step forward. It reads the weights
+        as they are now.
+        """
+        norm, lin = self.state.norm, self.state.linear
+        w = [t.detach() for t in (lin.bias, lin.weight, self.hidden.bias, self.hidden.weight,
+                                  self.out.bias, self.out.weight)]
+        if norm is not None:
+            with torch.no_grad():
+                scale = torch.rsqrt(norm.running_var + norm.eps) * norm.weight
+                shift = norm.bias - norm.running_mean * scale
+
+        @torch.no_grad()
+        def act(o: torch.Tensor) -> torch.Tensor:
+            x = torch.addcmul(shift, o, scale) if norm is not None else o
+            h = torch.baddbmm(w[0], x, w[1]).relu_()
+            h = torch.baddbmm(w[2], h, w[3]).relu_()
+            return torch.baddbmm(w[4], h, w[5])
+
+        return act
+
 
 class Critic(nn.Module):
     """Q(o, a) = W3 relu(W2 [s, a] + b2) + b3, s = layer 1 (o)."""

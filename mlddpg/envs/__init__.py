@@ -45,3 +45,16 @@ def make_builders(name: str, params: Params) -> dict:
 
         return octopus_builders(cfg)
     raise ConfigError(f"unknown env {name!r}")
+
+
+def make_batch(name: str, params: Params, obs_type: str, k: int, reference: str = "eval"):
+    """K episodes of benchmark ``name`` seen through ``obs_type``, stepped together (the
+    evaluator's rollouts); the arm's is vectorised, any other plant's steps seed by seed."""
+    tasks = [make_task(name, params, reference) for _ in range(k)]
+    if name == "arm2":
+        from mlddpg.envs.arm2 import TwoLinkArmBatch
+
+        return TwoLinkArmBatch(tasks, make_builders(name, params)[obs_type])
+    from mlddpg.envs.batch import SeedBatch
+
+    return SeedBatch(tasks, [make_builders(name, params)[obs_type] for _ in range(k)])

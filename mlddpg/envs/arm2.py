@@ -7,13 +7,13 @@ so the tip is at (l1 sin t1 + l2 sin(t1 + t2), -l1 cos t1 - l2 cos(t1 + t2)).
 
 from __future__ import annotations
 
-import math
 from importlib import resources
 
 import mujoco
 import numpy as np
 
 from mlddpg.config import Arm2Config
+from mlddpg.envs.batch import SeedBatch
 from mlddpg.envs.gymenv import TaskEnv, check_obs_type
 from mlddpg.envs.observations import (
     Parts,
@@ -27,6 +27,13 @@ ASSET = "arm2.xml"
 JOINTS = ("shoulder", "elbow")
 ACTUATORS = ("shoulder_motor", "elbow_motor")
 REFERENCES = ("train", "eval")
+
+
+def _as_slice(index: np.ndarray):
+    """A slice equal to the index array where it is a contiguous run, else the array."""
+    lo = int(index[0])
+    return slice(lo, lo + len(index)) if np.array_equal(index, np.arange(lo, lo + len(index))) \
+        else index
 
 
 def forward_kinematics(theta: np.ndarray, link_length=(1.0, 1.0)) -> np.ndarray:
@@ -70,9 +77,16 @@ class TwoLinkArmPlant:
         self._act = np.array([m.actuator(a).id for a in ACTUATORS])
         self._tip = m.site("tip").id
         self._mocap = m.body("reference").mocapid[0]
-        self._warnings = np.array([int(mujoco.mjtWarning.mjWARN_BADQACC),
-                                   int(mujoco.mjtWarning.mjWARN_BADQPOS),
-                                   int(mujoco.mjtWarning.mjWARN_BADQVEL)])
+        self._warnings = (int(mujoco.mjtWarning.mjWARN_BADQACC),
+                          int(mujoco.mjtWarning.mjWARN_BADQPOS),
+                          int(mujoco.mjtWarning.mjWARN_BADQVEL))
+        # Views into MjData, made once (the per-step reads are the evaluation's hot path), and
+        # the joints' addresses as slices where they are contiguous (they are in arm2.xml).
+        d = self.data
+        self._qpos, self._qvel, self._ctrl = d.qpos, d.qvel, d.ctrl
+        self._xpos = d.site_xpos[self._tip]
+        self._warn = d.warning.number
+        self._qsl, self._vsl = _as_slice(self._qadr), _as_slice(self._vadr)
 
     def reset(self, theta: np.ndarray) -> None:
         mujoco.mj_resetData(self.model, self.data)
@@ -83,24 +97,44 @@ class TwoLinkArmPlant:
         self.data.mocap_pos[self._mocap, [0, 2]] = point
 
     def step(self, u: np.ndarray, nstep: int) -> None:
-        d = self.data
-        d.ctrl[self._act] = u
+        d, warn = self.data, self._warn
+        self._ctrl[self._act] = u
         mujoco.mj_step(self.model, d, nstep=nstep)
         mujoco.mj_kinematics(self.model, d)  # site positions for the new qpos
-        if d.warning.number[self._warnings].any() or not np.isfinite(d.qpos).all():
+        w = self._warnings  # MuJoCo checks qpos, qvel and qacc for NaN / huge values itself
+        if warn[w[0]] or warn[w[1]] or warn[w[2]]:
             raise SimulationError(f"arm2 simulation unstable at t={d.time:.3f}s")
 
     @property
     def theta(self) -> np.ndarray:
-        return self.data.qpos[self._qadr]
+        return self._qpos[self._qsl].copy()
 
     @property
     def thetadot(self) -> np.ndarray:
-        return self.data.qvel[self._vadr]
+        return self._qvel[self._vsl].copy()
+
+    def read(self, out: np.ndarray) -> None:
+        """out[:] = [theta (2), thetadot (2), tip (2)], without temporaries."""
+        out[0:2] = self._qpos[self._qsl]
+        out[2:4] = self._qvel[self._vsl]
+        out[4] = self._xpos[0]
+        out[5] = self._xpos[2]
 
     @property
     def tip(self) -> np.ndarray:
-        return self.data.site_xpos[self._tip, [0, 2]]
+        return self._xpos[[0, 2]]
+
+
+def tip_distance(tip: np.ndarray, p_ref: np.ndarray) -> np.ndarray:
+    """D = ||tip - p_ref||_2 over the last axis (x, y)."""
+    return np.hypot(tip[..., 0] - p_ref[..., 0], tip[..., 1] - p_ref[..., 1])
+
+
+def reward_terms(tip: np.ndarray, p_ref: np.ndarray, thetadot: np.ndarray,
+                 w: float) -> tuple[np.ndarray, np.ndarray]:
+    """(D, r) with r_{t+1} = -(D + w ||thetadot_{t+1}||_2) (PAPER.md section 5), over (..., 2)."""
+    d = tip_distance(tip, p_ref)
+    return d, -(d + w * np.hypot(thetadot[..., 0], thetadot[..., 1]))
 
 
 def reference_sequence(cfg: Arm2Config, rng: np.random.Generator, n: int) -> np.ndarray:
@@ -131,6 +165,7 @@ class TwoLinkArmTask:
             cfg, np.random.default_rng(cfg.eval_reference_seed), n_refs)
         self.t = 0
         self.p_ref = np.zeros(2)
+        self._distance = 0.0
         self._rng: np.random.Generator | None = None
 
     def _next_reference(self) -> np.ndarray:
@@ -145,22 +180,33 @@ class TwoLinkArmTask:
         self.plant.reset(theta)
         self.p_ref = self._next_reference()
         self.plant.set_reference(self.p_ref)
+        self._distance = self._measure()
+
+    def _measure(self) -> float:
+        return float(tip_distance(self.plant.tip, self.p_ref))
 
     def distance(self) -> float:
-        """Tip distance to the current reference."""
-        tip = self.plant.tip
-        return math.hypot(tip[0] - self.p_ref[0], tip[1] - self.p_ref[1])
+        """Tip distance to the current reference (measured once per reset/step)."""
+        return self._distance
 
     def step(self, u: np.ndarray) -> tuple[float, bool, bool]:
         """Apply u for one control period; returns (reward, terminated, truncated)."""
         self.plant.step(u, self.cfg.substeps)
-        v = self.plant.thetadot
-        reward = -(self.distance() + self.cfg.velocity_weight * math.hypot(v[0], v[1]))
+        d, reward = reward_terms(self.plant.tip, self.p_ref, self.plant.thetadot,
+                                 self.cfg.velocity_weight)
+        self._distance = float(d)
+        if self._advance():
+            self._distance = self._measure()
+        return float(reward), False, self.t >= self.episode_steps
+
+    def _advance(self) -> bool:
+        """Count the step; move to the next reference every reference period (True then)."""
         self.t += 1
         if self.t % self.cfg.reference_steps == 0 and self.t < self.episode_steps:
             self.p_ref = self._next_reference()
             self.plant.set_reference(self.p_ref)
-        return float(reward), False, self.t >= self.episode_steps
+            return True
+        return False
 
     def state(self) -> np.ndarray:
         """The 6-dim internal state [theta (2), thetadot (2), p_ref (2)]."""
@@ -188,8 +234,55 @@ class TwoLinkArmTask:
         return np.stack((np.zeros_like(elbow), elbow, tip), 1), states[:, 4:6].copy()
 
     def parts(self) -> Parts:
-        theta = self.plant.theta.copy()
+        theta = self.plant.theta  # a copy (fancy indexing)
         return Parts(np.concatenate((theta, self.plant.thetadot)), theta, self.p_ref.copy())
+
+
+class TwoLinkArmBatch(SeedBatch):
+    """K arms with one batched observation builder: MuJoCo steps each arm, everything after
+    it (reward, reference schedule, observation) is one vectorised computation over the K rows.
+    Every arm episode has the same length, so all K rows are stepped every time."""
+
+    def __init__(self, tasks: list[TwoLinkArmTask], builder):
+        super().__init__(tasks, [builder] * len(tasks))
+        self.builder = builder
+        self.w = tasks[0].cfg.velocity_weight
+        self.p_ref = np.zeros((len(tasks), 2))
+
+    def _read(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        buf = np.empty((len(self.tasks), 6))
+        for task, row in zip(self.tasks, buf):
+            task.plant.read(row)
+        return buf[:, 0:2], buf[:, 2:4], buf[:, 4:6]
+
+    def _parts(self, theta, thetadot) -> Parts:
+        return Parts(np.concatenate((theta, thetadot), axis=1), theta, self.p_ref.copy())
+
+    def reset(self, rngs):
+        for task, rng in zip(self.tasks, rngs):
+            task.reset(rng)
+        self.p_ref = np.stack([t.p_ref for t in self.tasks])
+        theta, thetadot, _ = self._read()
+        obs = self.builder.reset(self._parts(theta, thetadot), list(rngs))
+        return obs, np.concatenate((theta, thetadot, self.p_ref), axis=1)
+
+    def step(self, u: np.ndarray, rows):
+        k = len(self.tasks)
+        if len(rows) != k:
+            raise ValueError("TwoLinkArmBatch steps all of its arms (equal episode lengths)")
+        for task, uk in zip(self.tasks, u):
+            task.plant.step(uk, task.cfg.substeps)
+        theta, thetadot, tip = self._read()
+        d, r = reward_terms(tip, self.p_ref, thetadot, self.w)
+        if any([task._advance() for task in self.tasks]):  # a new reference: D measures to it
+            self.p_ref = np.stack([t.p_ref for t in self.tasks])
+            d = tip_distance(tip, self.p_ref)
+        for task, dk in zip(self.tasks, d):
+            task._distance = float(dk)
+        obs = self.builder.step(self._parts(theta, thetadot), u)
+        state = np.concatenate((theta, thetadot, self.p_ref), axis=1)
+        done = np.array([t.t >= t.episode_steps for t in self.tasks])
+        return obs, r, d, state, np.zeros(k, bool), done
 
 
 def make_builders(cfg: Arm2Config) -> dict:

@@ -9,6 +9,10 @@ the plant:
 - o_unrelated = [core, e_t, tail] with e_t white noise N(0, 1), fresh each step;
 - o_redundant = [frame_t, ..., frame_{t-F+1}, a_{t-1}, ..., a_{t-A}, tail]; at episode start
   the frame history is filled with the first frame and the action history with zeros.
+
+Every builder also takes a batch: parts with a leading dimension K (K episodes at once, as the
+evaluator steps them) and, for o_unrelated, a sequence of K generators, one per row. Row k then
+equals what the builder gives for episode k alone.
 """
 
 from __future__ import annotations
@@ -38,11 +42,11 @@ class StateObservation:
     def __init__(self, core_dim: int, tail_dim: int):
         self.dim = core_dim + tail_dim
 
-    def reset(self, parts: Parts, rng: np.random.Generator) -> np.ndarray:
-        return np.concatenate((parts.core, parts.tail))
+    def reset(self, parts: Parts, rng) -> np.ndarray:
+        return np.concatenate((parts.core, parts.tail), axis=-1)
 
     def step(self, parts: Parts, action: np.ndarray) -> np.ndarray:
-        return np.concatenate((parts.core, parts.tail))
+        return np.concatenate((parts.core, parts.tail), axis=-1)
 
 
 class UnrelatedObservation:
@@ -51,19 +55,24 @@ class UnrelatedObservation:
     def __init__(self, core_dim: int, tail_dim: int, n_noise: int):
         self.core_dim, self.tail_dim, self.n_noise = core_dim, tail_dim, n_noise
         self.dim = core_dim + n_noise + tail_dim
-        self._rng: np.random.Generator | None = None
+        self._rng: np.random.Generator | list[np.random.Generator] | None = None
 
     def _build(self, parts: Parts) -> np.ndarray:
         assert self._rng is not None, "reset() first"
-        out = np.empty(self.dim, dtype=np.float64)
-        c = self.core_dim
-        out[:c] = parts.core
-        out[c : c + self.n_noise] = self._rng.standard_normal(self.n_noise)
-        out[c + self.n_noise :] = parts.tail
+        out = np.empty(parts.core.shape[:-1] + (self.dim,), dtype=np.float64)
+        c, n = self.core_dim, self.n_noise
+        out[..., :c] = parts.core
+        if isinstance(self._rng, list):  # a batch: row k's noise from generator k
+            for row, g in zip(out, self._rng):
+                row[c : c + n] = g.standard_normal(n)
+        else:
+            out[c : c + n] = self._rng.standard_normal(n)
+        out[..., c + n :] = parts.tail
         return out
 
-    def reset(self, parts: Parts, rng: np.random.Generator) -> np.ndarray:
-        self._rng = rng
+    def reset(self, parts: Parts, rng) -> np.ndarray:
+        """``rng``: one generator, or a sequence of K for parts with a leading K."""
+        self._rng = rng if isinstance(rng, np.random.Generator) else list(rng)
         return self._build(parts)
 
     def step(self, parts: Parts, action: np.ndarray) -> np.ndarray:
@@ -75,23 +84,28 @@ class RedundantObservation:
 
     def __init__(self, frame_dim: int, action_dim: int, tail_dim: int,
                  n_frames: int, n_actions: int):
-        self.frames = np.zeros((n_frames, frame_dim))
-        self.actions = np.zeros((n_actions, action_dim))
+        self.frames = np.zeros((n_frames, frame_dim))    # (..., F, frame_dim), newest first
+        self.actions = np.zeros((n_actions, action_dim))  # (..., A, action_dim)
         self.tail_dim = tail_dim
         self.dim = self.frames.size + self.actions.size + tail_dim
 
     def _build(self, parts: Parts) -> np.ndarray:
-        return np.concatenate((self.frames.ravel(), self.actions.ravel(), parts.tail))
+        lead = parts.tail.shape[:-1]
+        return np.concatenate((self.frames.reshape(lead + (-1,)), self.actions.reshape(lead + (-1,)),
+                               parts.tail), axis=-1)
 
-    def reset(self, parts: Parts, rng: np.random.Generator) -> np.ndarray:
-        self.frames[:] = parts.frame
-        self.actions[:] = 0.0
+    def reset(self, parts: Parts, rng) -> np.ndarray:
+        f, a = self.frames.shape[-2:], self.actions.shape[-2:]
+        lead = parts.frame.shape[:-1]
+        self.frames = np.empty(lead + f)
+        self.frames[:] = parts.frame[..., None, :]
+        self.actions = np.zeros(lead + a)
         return self._build(parts)
 
     def step(self, parts: Parts, action: np.ndarray) -> np.ndarray:
-        self.frames[1:] = self.frames[:-1]
-        self.frames[0] = parts.frame
-        if len(self.actions):
-            self.actions[1:] = self.actions[:-1]
-            self.actions[0] = action
+        self.frames[..., 1:, :] = self.frames[..., :-1, :]
+        self.frames[..., 0, :] = parts.frame
+        if self.actions.shape[-2]:
+            self.actions[..., 1:, :] = self.actions[..., :-1, :]
+            self.actions[..., 0, :] = action
         return self._build(parts)
