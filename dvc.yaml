@@ -360,6 +360,66 @@ stages:
           x: step
           y: return
 
+  # ML-DDPG on the state: pre-trained, frozen layer 1 on the 6-dim state (why DDPG on the state
+  # does not match ML-DDPG: the input or the frozen predictive layer).
+  control-state-mlddpg:
+    matrix:
+      env: [arm2]
+      size: ${controls.size}
+    cmd: >-
+      mlddpg pretrain --data data/erd/${item.env}-s${collect.seed}.npz --obs state
+      --size ${item.size} --seeds ${grid.seeds} --out data/controls/models/${item.env}-state-${item.size}.pt &&
+      mlddpg train --algo mlddpg --obs state --data data/erd/${item.env}-s${collect.seed}.npz
+      --size ${item.size} --seeds ${grid.seeds} --model data/controls/models/${item.env}-state-${item.size}.pt
+      --out data/controls/runs/${item.env}-state-${item.size}-mlddpg
+    deps:
+      - data/erd/${item.env}-s${collect.seed}.npz
+      - mlddpg/ddpg.py
+      - mlddpg/fused.py
+      - mlddpg/nets.py
+      - mlddpg/seeding.py
+      - mlddpg/erd.py
+      - mlddpg/pretrain.py
+      - mlddpg/replay.py
+      - mlddpg/evaluate.py
+      - mlddpg/envs
+    params:
+      - ${item.env}
+      - grid.seeds
+      - network
+      - pretrain.steps
+      - pretrain.batch_size
+      - pretrain.lr
+      - pretrain.reward_weight
+      - pretrain.target_gradient
+      - pretrain.log_interval
+      - pretrain.threads
+      - train.steps
+      - train.batch_size
+      - train.actor_lr
+      - train.critic_lr
+      - train.gamma
+      - train.tau
+      - train.critic_l2
+      - train.saturation_weight
+      - train.saturation_bound
+      - train.eval_interval
+      - train.checkpoint_interval
+      - train.threads
+      - train.engine
+    outs:
+      - data/controls/models/${item.env}-state-${item.size}.pt
+      - data/controls/runs/${item.env}-state-${item.size}-mlddpg/policy.pt
+      - data/controls/runs/${item.env}-state-${item.size}-mlddpg/checkpoint.pt
+      - data/controls/runs/${item.env}-state-${item.size}-mlddpg/run.json
+    plots:
+      - data/controls/models/${item.env}-state-${item.size}.loss.csv:
+          x: step
+          y: loss
+      - data/controls/runs/${item.env}-state-${item.size}-mlddpg/curve.csv:
+          x: step
+          y: return
+
   control-tau:
     matrix:
       env: [arm2]

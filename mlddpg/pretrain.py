@@ -83,7 +83,7 @@ def save(result: PretrainResult, path: str | Path, *, obs_type: str, data: ERD, 
     blob = {
         "format": MODEL_FORMAT, "mlddpg_version": mlddpg.__version__,
         "state_dict": result.model.state_dict(), "seeds": list(result.seeds),
-        "obs_type": obs_type, "obs_dim": data.meta["obs_dims"][obs_type],
+        "obs_type": obs_type, "obs_dim": int(data.obs(obs_type)[0].shape[1]),
         "action_dim": data.meta["action_dim"], "env": data.meta["env"],
         "network": to_dict(net), "pretrain": to_dict(cfg),
         "erd": {"path": data_path, "size": data.size, "seed": data.meta["seed"]},

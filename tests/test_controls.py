@@ -54,3 +54,23 @@ def test_control_runs_from_the_cli(arm_erd_file, tmp_path):
                                 "--seeds", "0", "--steps", "20", "--eval-interval", "10", "--out", str(out)])
         assert r.exit_code == 0, r.output
         assert (out / "policy.pt").exists()
+
+
+def test_mlddpg_on_the_state_from_the_cli(arm_erd_file, tmp_path):
+    """The control "ML-DDPG on the state": pre-train on the 6-dim state, then train with it."""
+    runner = CliRunner()
+    model = tmp_path / "arm2-state.pt"
+    r = runner.invoke(app, ["pretrain", "--data", str(arm_erd_file), "--obs", "state", "--size", "2000",
+                            "--seeds", "0", "--steps", "30", "--out", str(model)])
+    assert r.exit_code == 0, r.output
+    blob = torch.load(model, weights_only=True)
+    assert blob["obs_type"] == "state" and blob["obs_dim"] == 6
+    out = tmp_path / "run"
+    r = runner.invoke(app, ["train", "--algo", "mlddpg", "--obs", "state", "--data", str(arm_erd_file),
+                            "--size", "2000", "--seeds", "0", "--steps", "20", "--eval-interval", "10",
+                            "--model", str(model), "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    policy = torch.load(out / "policy.pt", weights_only=True)
+    # layer 1 is the pre-trained one, unchanged by training
+    for k in ("linear.weight", "linear.bias", "norm.running_mean"):
+        assert torch.equal(policy["actor"][f"state.{k}"], blob["state_dict"][f"state.{k}"]), k
