@@ -125,9 +125,11 @@ train:                         # DDPG / ML-DDPG (PAPER.md sections 2-4)
   threads: 1
   engine: compiled             # autograd | fused (hand-written gradients) | compiled (fused,
                                # torch.compile'd: ~20 s to compile, pays off past ~10K steps)
+  eval_workers: 1              # 1: a second process on the other core shares the evaluations
+                               # with the trainer (bit-identical curves; `make paper` uses it)
 
 eval:                          # `mlddpg eval RUN_DIR`
-  record: true                 # write the Rerun .rrd
+  record: true                 # write the Rerun .rrd (dvc.yaml declares it: keep true there)
   threads: 1
 
 report:                        # `mlddpg report`
