@@ -83,6 +83,13 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tmp_path):
     assert (repo / "data/eval/arm2-unrelated-1000-mlddpg/eval.rrd").stat().st_size > 0
     assert (repo / "dvc.lock").exists()
 
+    # Python's and numba's caches beside the code (numba writes one when the octopus first
+    # runs from a checkout) are no code change: nothing reruns
+    cache = repo / "mlddpg" / "envs" / "__pycache__"
+    cache.mkdir(exist_ok=True)
+    for name in ("octopus._passive-127.py311.nbi", "octopus._passive-127.py311.1.nbc",
+                 "arm2.cpython-311.pyc"):
+        (cache / name).write_bytes(b"cache")
     ran, skipped = _repro(repo)
     assert ran == set() and skipped == every
 
