@@ -284,9 +284,13 @@ def _evaluation_worker(jobs, done, args: tuple, threads: int) -> None:
             return
         step, actor, critic = pickle.loads(msg)
         try:
-            done.put((step, evaluator.rollout(actor, critic).summary(gamma, bound), None))
+            out = pickle.dumps((step, evaluator.rollout(actor, critic).summary(gamma, bound), None))
         except Exception as exc:  # hand it to the trainer, which raises it; never hang
-            done.put((step, None, exc))
+            try:
+                out = pickle.dumps((step, None, exc))
+            except Exception:  # an exception that does not pickle: its message then
+                out = pickle.dumps((step, None, RuntimeError(f"{type(exc).__name__}: {exc}")))
+        done.put(out)  # pickled here, so the queue's feeder thread cannot fail on it
 
 
 class CurveEvaluator:
@@ -355,14 +359,16 @@ class CurveEvaluator:
 
         while True:
             try:
-                step, summary, error = self.finished.get(timeout=1.0) if block else \
-                    self.finished.get_nowait()
+                msg = self.finished.get(timeout=1.0) if block else self.finished.get_nowait()
                 break
             except queue.Empty:
                 if not self.proc.is_alive():
                     raise RuntimeError("the evaluation worker died") from None
                 if not block:
                     return False
+        import pickle
+
+        step, summary, error = pickle.loads(msg)
         self.waiting.remove(step)
         if error is not None:
             raise error

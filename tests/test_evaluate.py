@@ -104,3 +104,20 @@ def test_curve_evaluator_shares_the_work_and_keeps_step_order():
     for (s1, v1), (s2, v2) in zip(want, got):
         assert s1 == s2
         np.testing.assert_array_equal(v1, v2)
+
+
+def test_a_failing_evaluation_in_the_worker_is_raised_in_the_trainer():
+    """The worker's SimulationError comes back as itself (a diverged policy must fail loudly)."""
+    from mlddpg.errors import SimulationError
+
+    actor, critic = _nets(1, 18)
+    with torch.no_grad():
+        actor.out.bias.fill_(float("nan"))  # NaN controls: MuJoCo flags the acceleration
+    ev = CurveEvaluator("arm2", P, "unrelated", [0], np.zeros(2), np.ones(2), 0.99, 5.0, workers=1)
+    try:
+        ev.submit(100, actor, critic)
+        assert ev.sent == 1 and ev.here == 0
+        with pytest.raises(SimulationError, match="unstable"):
+            ev.results(wait=True)
+    finally:
+        ev.close()

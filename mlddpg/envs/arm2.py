@@ -79,7 +79,8 @@ class TwoLinkArmPlant:
         self._mocap = m.body("reference").mocapid[0]
         self._warnings = (int(mujoco.mjtWarning.mjWARN_BADQACC),
                           int(mujoco.mjtWarning.mjWARN_BADQPOS),
-                          int(mujoco.mjtWarning.mjWARN_BADQVEL))
+                          int(mujoco.mjtWarning.mjWARN_BADQVEL),
+                          int(mujoco.mjtWarning.mjWARN_BADCTRL))  # MuJoCo zeroes a NaN control
         # Views into MjData, made once (the per-step reads are the evaluation's hot path), and
         # the joints' addresses as slices where they are contiguous (they are in arm2.xml).
         d = self.data
@@ -102,7 +103,7 @@ class TwoLinkArmPlant:
         mujoco.mj_step(self.model, d, nstep=nstep)
         mujoco.mj_kinematics(self.model, d)  # site positions for the new qpos
         w = self._warnings  # MuJoCo checks qpos, qvel and qacc for NaN / huge values itself
-        if warn[w[0]] or warn[w[1]] or warn[w[2]]:
+        if warn[w[0]] or warn[w[1]] or warn[w[2]] or warn[w[3]]:
             raise SimulationError(f"arm2 simulation unstable at t={d.time:.3f}s")
 
     @property

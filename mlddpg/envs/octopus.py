@@ -195,7 +195,7 @@ class OctopusPlant:
         area0 = _areas(self.positions())
         _KERNELS[m._address] = (self._jx, self._jy, self._dx, self._dy, np.array(PAIR_MASS), area0)
         self._warnings = [mujoco.mjtWarning.mjWARN_BADQACC, mujoco.mjtWarning.mjWARN_BADQPOS,
-                          mujoco.mjtWarning.mjWARN_BADQVEL]
+                          mujoco.mjtWarning.mjWARN_BADQVEL, mujoco.mjtWarning.mjWARN_BADCTRL]
 
     def __del__(self):
         model = getattr(self, "model", None)
