@@ -90,7 +90,6 @@ def _arm_transitions():
 def _two_thread_rate() -> float:
     """K = 10, compiled engine, 2 threads, in a fresh process that may use every core."""
     import subprocess
-    import sys
 
     # the child starts on every core (OpenMP binds its threads to the mask it starts with)
     out = subprocess.run([sys.executable, __file__, "_learn2"], capture_output=True, text=True, check=True,
@@ -226,7 +225,7 @@ def bench_evaluate(repeats: int = 7) -> None:
                 mujoco.mj_step(model, d, nstep=params.arm2.substeps)
 
     def rollout(batch):
-        ev.batch, ev.tasks = batch, batch.tasks
+        ev.batch = batch
         ev.rollout(actor, critic)
 
     times = {"raw": [], "loop": [], "vec": []}

@@ -32,7 +32,7 @@ def durations(path: str) -> list[tuple[str, float]]:
         for line in log:
             t, _, text = line.partition(" ")
             m = STAGE.search(text)
-            if m or text.strip() in ("END", "DONE"):
+            if m or text.strip() == "END":
                 events.append((m.group(1) if m else None, float(t)))
     return [(name, events[i + 1][1] - t) for i, (name, t) in enumerate(events[:-1]) if name]
 
@@ -40,13 +40,12 @@ def durations(path: str) -> list[tuple[str, float]]:
 def table(path: str) -> str:
     rows = durations(path)
     groups: dict[str, float] = defaultdict(float)
+    counts: dict[str, int] = defaultdict(int)
     for name, sec in rows:
         groups[name.split("@")[0]] += sec
-    total = sum(sec for _, sec in rows)
-    out = ["| stage group | stages | wall time [min] | share |", "| --- | --- | --- | --- |"]
-    counts = defaultdict(int)
-    for name, _ in rows:
         counts[name.split("@")[0]] += 1
+    total = sum(groups.values())
+    out = ["| stage group | stages | wall time [min] | share |", "| --- | --- | --- | --- |"]
     for g, sec in groups.items():
         out.append(f"| {g} | {counts[g]} | {sec / 60:.1f} | {sec / total:.0%} |")
     out.append(f"| **all** | {len(rows)} | {total / 60:.1f} | 100% |")

@@ -19,7 +19,7 @@ import torch
 import mlddpg
 from mlddpg.atomic import save_torch, write_text
 from mlddpg.config import NetworkConfig, Params, TrainConfig, to_dict
-from mlddpg.errors import ConfigError, DataError, TrainingDiverged
+from mlddpg.errors import DataError, TrainingDiverged
 from mlddpg.evaluate import CURVE_COLUMNS, POLICY_FORMAT, CurveEvaluator
 from mlddpg.nets import Actor, Critic, frozen_stats
 from mlddpg.replay import Transitions
@@ -127,11 +127,7 @@ def make_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkC
     if cfg.engine != "autograd":
         from mlddpg.fused import FusedEngine
 
-        if not net.batch_norm:
-            raise ConfigError(f"train.engine {cfg.engine} implements layer 1 with batch "
-                              "normalisation; with network.batch_norm false use engine autograd")
-        lr.engine = FusedEngine(lr, cfg, net.hidden, net.bn_momentum, net.batch_norm,
-                                compile=cfg.engine == "compiled")
+        lr.engine = FusedEngine(lr, cfg, compile=cfg.engine == "compiled")
     return lr
 
 

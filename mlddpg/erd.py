@@ -18,7 +18,7 @@ import numpy as np
 
 import mlddpg
 from mlddpg.atomic import atomic_open
-from mlddpg.config import OBS_TYPES, Params, to_dict
+from mlddpg.config import INPUT_TYPES, OBS_TYPES, Params, to_dict
 from mlddpg.envs import make_builders, make_task
 from mlddpg.errors import DataError, UserError
 from mlddpg.noise import OUNoise
@@ -60,7 +60,7 @@ class ERD:
         if obs_type == "state":
             return self.arrays["state"], self.arrays["next_state"]
         if obs_type not in OBS_TYPES:
-            raise UserError(f"unknown obs {obs_type!r}; choose one of {', '.join(OBS_TYPES)}, state")
+            raise UserError(f"unknown obs {obs_type!r}; choose one of {', '.join(INPUT_TYPES)}")
         return self.arrays[f"obs_{obs_type}"], self.arrays[f"next_obs_{obs_type}"]
 
     @property

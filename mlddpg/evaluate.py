@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import pickle
+import queue
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -83,12 +85,18 @@ class Evaluator:
                  warmup: int = 0):
         self.seeds, self.warmup = list(seeds), warmup
         self.batch = make_batch(env, params, obs_type, len(self.seeds), reference)
-        self.tasks = self.batch.tasks
         for task in self.tasks:
             task.episode_steps += warmup
-        self.obs_dim = self.batch.builders[0].dim
         self.mean = np.asarray(action_mean, dtype=np.float64)
         self.std = np.asarray(action_std, dtype=np.float64)
+
+    @property
+    def tasks(self) -> list:
+        return self.batch.tasks
+
+    @property
+    def obs_dim(self) -> int:
+        return self.batch.builders[0].dim
 
     @torch.no_grad()
     def rollout(self, actor: Actor, critic: Critic | None = None, features: bool = False) -> Rollout:
@@ -134,7 +142,7 @@ class Evaluator:
             critic.eval()
             q = critic(torch.from_numpy(obs), torch.from_numpy(act)).numpy().astype(np.float64)
             last = torch.from_numpy(current).unsqueeze(1)  # o_n, the observation after the last step
-            q_end = critic(last, actor(last)).squeeze(1).numpy().astype(np.float64) * ~ended
+            q_end = critic(last, policy(last)).squeeze(1).numpy().astype(np.float64) * ~ended
             critic.train(critic_training)
         feats = actor.state(torch.from_numpy(obs)).numpy() if features else None
         actor.train(was_training)
@@ -270,7 +278,6 @@ def _compact(module: torch.nn.Module) -> torch.nn.Module:
 
 def _evaluation_worker(jobs, done, args: tuple, threads: int) -> None:
     """Child process of a CurveEvaluator: one Evaluator, snapshots in, summaries out."""
-    import pickle
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the trainer handles Ctrl-C and closes us
@@ -346,8 +353,6 @@ class CurveEvaluator:
         if self.proc is not None:
             self._poll()
             if len(self.waiting) < self.depth:  # the worker takes it
-                import pickle
-
                 self.jobs.put(pickle.dumps((step, _compact(actor), _compact(critic))))
                 self.waiting.append(step)
                 self.sent += 1
@@ -355,8 +360,6 @@ class CurveEvaluator:
         self._evaluate_here(step, actor, critic)
 
     def _receive(self, block: bool) -> bool:
-        import queue
-
         while True:
             try:
                 msg = self.finished.get(timeout=1.0) if block else self.finished.get_nowait()
@@ -366,8 +369,6 @@ class CurveEvaluator:
                     raise RuntimeError("the evaluation worker died") from None
                 if not block:
                     return False
-        import pickle
-
         step, summary, error = pickle.loads(msg)
         self.waiting.remove(step)
         if error is not None:

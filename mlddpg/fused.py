@@ -22,6 +22,7 @@ import math
 import torch
 
 from mlddpg.config import TrainConfig
+from mlddpg.errors import ConfigError
 
 BN_EPS = 1e-5
 BETAS, ADAM_EPS = (0.9, 0.999), 1e-8
@@ -103,15 +104,17 @@ def _head1(h, p, name):  # (K, B, H) -> (K, B), the critic's output layer
 class FusedEngine:
     """Drives a ``ddpg.Learner``'s four networks through the fused update."""
 
-    def __init__(self, learner, cfg: TrainConfig, hidden: int, bn_momentum: float, batch_norm: bool,
-                 compile: bool = False):
+    def __init__(self, learner, cfg: TrainConfig, compile: bool = False):
+        norm = learner.actor.state.norm
+        if norm is None:
+            raise ConfigError(f"train.engine {cfg.engine} implements layer 1 with batch "
+                              "normalisation; with network.batch_norm false use engine autograd")
         self.A, self.C = FlatNet(learner.actor), FlatNet(learner.critic)
         self.At = FlatNet(learner.actor_target, learner.actor)
         self.Ct = FlatNet(learner.critic_target, learner.critic)
-        self.cfg, self.hidden, self.momentum = cfg, hidden, bn_momentum
+        self.cfg, self.momentum = cfg, norm.momentum
+        self.hidden = learner.actor.hidden.weight.shape[-1]
         self.frozen = learner.actor.state.frozen
-        if not batch_norm:
-            raise ValueError("the fused engine implements layer 1 with batch normalisation")
         self._run = self._graph
         if compile:
             import torch._inductor.config as inductor

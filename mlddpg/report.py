@@ -27,7 +27,7 @@ from mlddpg.evaluate import CURVE_COLUMNS  # noqa: E402
 from mlddpg.metrics import curve_metrics, final_window  # noqa: E402
 from mlddpg.seeding import numpy_rng  # noqa: E402
 
-ALGOS = ("ddpg", "mlddpg")  # the pair the paired comparison subtracts
+PAIRED = ("ddpg", "mlddpg")  # the pair the paired comparison subtracts
 ALGO_NAMES = {"ddpg": "DDPG", "mlddpg": "ML-DDPG", "mlddpg-random": "ML-DDPG, random layer 1"}
 
 # PAPER.md section 7, Table II (2-link arm): (tau_rise [1000 steps], tau_s [1000 steps], R_f)
@@ -182,7 +182,7 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
 
 def paired(numbers: dict, cfg: ReportConfig, key: tuple) -> dict | None:
     """ML-DDPG minus DDPG on the same ERD, seed by seed (seeds both algorithms ran)."""
-    if not all(a in numbers for a in ALGOS):
+    if not all(a in numbers for a in PAIRED):
         return None
     d, m = numbers["ddpg"], numbers["mlddpg"]
     common = [s for s in m["seeds"] if s in d["seeds"]]

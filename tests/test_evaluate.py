@@ -64,7 +64,7 @@ def test_greedy_policy_equals_module(batch_norm):
     torch.testing.assert_close(fast, ref, rtol=1e-5, atol=1e-6)
 
 
-def test_rollout_is_reproducible_and_masks_the_end():
+def test_rollout_is_reproducible_with_per_seed_noise():
     actor, critic = _nets(2, 18)
     ev = Evaluator("arm2", P, "unrelated", [0, 1], np.zeros(2), np.ones(2))
     r1, r2 = ev.rollout(actor, critic), ev.rollout(actor, critic)
@@ -112,7 +112,7 @@ def test_a_failing_evaluation_in_the_worker_is_raised_in_the_trainer():
 
     actor, critic = _nets(1, 18)
     with torch.no_grad():
-        actor.out.bias.fill_(float("nan"))  # NaN controls: MuJoCo flags the acceleration
+        actor.out.bias.fill_(float("nan"))  # NaN controls: MuJoCo's BADCTRL warning
     ev = CurveEvaluator("arm2", P, "unrelated", [0], np.zeros(2), np.ones(2), 0.99, 5.0, workers=1)
     try:
         ev.submit(100, actor, critic)

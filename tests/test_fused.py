@@ -28,8 +28,7 @@ def _pair(tr, seeds, layer, engine="fused"):
         ref.actor_target.load_state_dict(ref.actor.state_dict())
     fast = copy.deepcopy(ref)
     fcfg = dataclasses.replace(cfg, engine=engine)
-    fast.engine = FusedEngine(fast, fcfg, NET.hidden, NET.bn_momentum, NET.batch_norm,
-                              compile=engine == "compiled")
+    fast.engine = FusedEngine(fast, fcfg, compile=engine == "compiled")
     return ref, fast, cfg, fcfg
 
 
@@ -75,3 +74,12 @@ def test_compiled_update_equals_autograd(tr):
         ddpg.learning_step(ref, tr, cfg)
         ddpg.learning_step(fast, tr, fcfg)
     _compare(ref, fast)
+
+
+def test_fused_engine_needs_batch_norm():
+    from mlddpg.errors import ConfigError
+
+    net = dataclasses.replace(NET, batch_norm=False)
+    with pytest.raises(ConfigError, match="use engine autograd"):
+        ddpg.make_learner(18, 2, (0,), net, dataclasses.replace(P.train, engine="fused"))
+    ddpg.make_learner(18, 2, (0,), net, dataclasses.replace(P.train, engine="autograd"))

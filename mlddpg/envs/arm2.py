@@ -242,7 +242,8 @@ class TwoLinkArmTask:
 class TwoLinkArmBatch(SeedBatch):
     """K arms with one batched observation builder: MuJoCo steps each arm, everything after
     it (reward, reference schedule, observation) is one vectorised computation over the K rows.
-    Every arm episode has the same length, so all K rows are stepped every time."""
+    Every arm episode has the same length, so all K rows are stepped every time. The batch
+    returns D itself; its tasks keep the plant and the reference schedule, not ``distance()``."""
 
     def __init__(self, tasks: list[TwoLinkArmTask], builder):
         super().__init__(tasks, [builder] * len(tasks))
@@ -250,22 +251,25 @@ class TwoLinkArmBatch(SeedBatch):
         self.w = tasks[0].cfg.velocity_weight
         self.p_ref = np.zeros((len(tasks), 2))
 
-    def _read(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def _observe(self, step, arg) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Read [theta, thetadot, tip] of every arm; build the observation with ``step``
+        (the builder's reset or step); returns (obs, state, tip)."""
         buf = np.empty((len(self.tasks), 6))
         for task, row in zip(self.tasks, buf):
             task.plant.read(row)
-        return buf[:, 0:2], buf[:, 2:4], buf[:, 4:6]
+        core = buf[:, 0:4]  # the builders copy what they keep
+        obs = step(Parts(core, buf[:, 0:2], self.p_ref), arg)
+        return obs, np.concatenate((core, self.p_ref), axis=1), buf[:, 4:6]
 
-    def _parts(self, theta, thetadot) -> Parts:
-        return Parts(np.concatenate((theta, thetadot), axis=1), theta, self.p_ref.copy())
+    def _references(self) -> None:
+        self.p_ref = np.stack([t.p_ref for t in self.tasks])
 
     def reset(self, rngs):
         for task, rng in zip(self.tasks, rngs):
             task.reset(rng)
-        self.p_ref = np.stack([t.p_ref for t in self.tasks])
-        theta, thetadot, _ = self._read()
-        obs = self.builder.reset(self._parts(theta, thetadot), list(rngs))
-        return obs, np.concatenate((theta, thetadot, self.p_ref), axis=1)
+        self._references()
+        obs, state, _ = self._observe(self.builder.reset, list(rngs))
+        return obs, state
 
     def step(self, u: np.ndarray, rows):
         k = len(self.tasks)
@@ -273,15 +277,13 @@ class TwoLinkArmBatch(SeedBatch):
             raise ValueError("TwoLinkArmBatch steps all of its arms (equal episode lengths)")
         for task, uk in zip(self.tasks, u):
             task.plant.step(uk, task.cfg.substeps)
-        theta, thetadot, tip = self._read()
-        d, r = reward_terms(tip, self.p_ref, thetadot, self.w)
-        if any([task._advance() for task in self.tasks]):  # a new reference: D measures to it
-            self.p_ref = np.stack([t.p_ref for t in self.tasks])
+        p_ref = self.p_ref  # the reference the action was taken for
+        if any([task._advance() for task in self.tasks]):
+            self._references()
+        obs, state, tip = self._observe(self.builder.step, u)
+        d, r = reward_terms(tip, p_ref, state[:, 2:4], self.w)
+        if self.p_ref is not p_ref:  # a new reference: D measures to it
             d = tip_distance(tip, self.p_ref)
-        for task, dk in zip(self.tasks, d):
-            task._distance = float(dk)
-        obs = self.builder.step(self._parts(theta, thetadot), u)
-        state = np.concatenate((theta, thetadot, self.p_ref), axis=1)
         done = np.array([t.t >= t.episode_steps for t in self.tasks])
         return obs, r, d, state, np.zeros(k, bool), done
 

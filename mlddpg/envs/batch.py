@@ -18,9 +18,6 @@ class SeedBatch:
     def __init__(self, tasks: Sequence, builders: Sequence):
         self.tasks, self.builders = list(tasks), list(builders)
 
-    def __len__(self) -> int:
-        return len(self.tasks)
-
     def reset(self, rngs: Sequence[np.random.Generator]) -> tuple[np.ndarray, np.ndarray]:
         """Reset every episode with its own generator; returns (obs (K, n), state (K, s))."""
         obs, state = [], []
