@@ -35,8 +35,9 @@ gym:                           # every Gymnasium env (mlddpg/plant_params.py Gym
   noise_per_dim: 2             # o_unrelated: 2 noise inputs per observation dimension (the arm's 12:6)
   frames: 4                    # o_redundant: the last 4 observations ...
   action_frames: 3             # ... and the last 3 actions, zero-padded at an episode's start
-  ou_theta: 0.6                # exploration: OU as on the arm, around the action range's centre,
-  ou_std_fraction: 0.2         # stationary std 1/5 of the half range (limit at 5 std, Sec. III-D)
+  ou:                          # exploration: OU as on the arm, around the action range's centre,
+    theta: 0.6
+    std_fraction: 0.2          # stationary std 1/5 of the half range (limit at 5 std, Sec. III-D)
   eval_episodes: 5             # each evaluation: 5 episodes per seed, mean undiscounted return
   eval_seed: 20160912          # episode e resets with eval_seed + e
   max_episode_steps: 0         # 0: the env's own time limit
@@ -44,7 +45,9 @@ gym:                           # every Gymnasium env (mlddpg/plant_params.py Gym
 arm2:                          # 2-link arm, docs/benchmarks.md#the-2-link-arm
   link_length: [1.0, 1.0]      # [ours] m
   link_mass: [0.5, 0.5]        # [ours] kg
-  gear: [15.0, 7.5]            # [ours] N m per unit input, u in [-1, 1]
+  gear: [24.5, 12.25]          # [ours] N m per unit input, u in [-1, 1]: the limit at 5 std of
+                               # the exploration with its torque std as before (4.9 / 2.45 N m;
+                               # was 15 / 7.5 at 3 std, docs/results/fidelity.md)
   damping: [1.0, 0.5]          # [ours] N m s (back-EMF and friction)
   gravity: 9.81                # [paper/inferred] vertical plane
   control_dt: 0.02             # [found] 50 Hz
@@ -60,8 +63,7 @@ arm2:                          # 2-link arm, docs/benchmarks.md#the-2-link-arm
   action_frames: 5             # [paper] a_{t-1} .. a_{t-5} in o_redundant
   ou:                          # [found/ours] exploration: x <- x - theta x + sigma N(0, 1)
     theta: 0.6
-    sigma: 0.3
-    mu: 0.0
+    std_fraction: 0.2          # [paper] Sec. III-D: the limit at 5 std (std 0.2; was 0.33)
 
 octopus:                       # octopus arm, docs/benchmarks.md#the-octopus-arm (found constants: envs/octopus.py)
   food: [10.0, -1.0]           # [ours] fixed per run, not in the state
@@ -74,8 +76,8 @@ octopus:                       # octopus arm, docs/benchmarks.md#the-octopus-arm
   action_frames: 3             # [ours] ... plus the 3 last actions: 4 x 50 + 3 x 36 = 308
   ou:                          # [ours] OU around 0.5 on each activation, clipped to [0, 1]
     theta: 0.05
-    sigma: 0.15
-    mu: 0.5
+    std_fraction: 0.2          # [paper] Sec. III-D: std 0.1, [0, 1] at 5 std (was sigma 0.15,
+                               # std 0.48 before the clip: the range at ~1 std)
 
 collect:
   env: arm2
@@ -87,6 +89,8 @@ network:                       # docs/method.md
   hidden: 100                  # [paper] units in every hidden layer
   batch_norm: true             # [ours] placement: on the observation input, part of layer 1
   bn_momentum: 0.01            # [ours]
+  bn_init: unit                # [ours] running statistics start at (0, 1); data: at the ERD's
+                               # input mean and variance (docs/results/fidelity.md)
 
 pretrain:                      # model network, loss L_m (docs/method.md)
   data: data/erd/arm2-s0.npz

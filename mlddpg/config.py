@@ -48,9 +48,13 @@ class NetworkConfig:
     hidden: int = 100
     batch_norm: bool = True      # on the observation input, part of layer 1
     bn_momentum: float = 0.01    # running statistics: stat <- (1 - m) stat + m batch_stat
+    bn_init: Literal["unit", "data"] = "unit"  # running statistics start at (0, 1) or at the
+                                 # ERD's input mean and variance (before the targets are copied)
 
     def __post_init__(self) -> None:
         positive("network", hidden=self.hidden)
+        if self.bn_init not in ("unit", "data"):
+            raise ConfigError(f"network.bn_init must be unit or data, got {self.bn_init!r}")
         if not 0 < self.bn_momentum <= 1:
             raise ConfigError(f"network.bn_momentum must be in (0, 1], got {self.bn_momentum}")
 

@@ -96,14 +96,22 @@ def _trainable(module: torch.nn.Module) -> list[torch.Tensor]:
 
 
 def make_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkConfig,
-                 cfg: TrainConfig, state_layer: dict | None = None) -> Learner:
+                 cfg: TrainConfig, state_layer: dict | None = None,
+                 obs: torch.Tensor | None = None) -> Learner:
     """Initialise per seed; with ``state_layer`` (ML-DDPG) copy it into both and freeze it.
 
-    DDPG and ML-DDPG of the same seed share the initialisation of every other layer.
+    DDPG and ML-DDPG of the same seed share the initialisation of every other layer. With
+    ``network.bn_init: data`` the observations ``obs`` (N, n) start the batch-norm statistics
+    of a layer 1 that is learned here, before the targets are copied.
     """
     gens = [torch_generator(s, "agent-init") for s in seeds]
     args = (len(seeds), obs_dim, act_dim, net.hidden, gens, net.batch_norm, net.bn_momentum)
     actor, critic = Actor(*args), Critic(*args)
+    if net.bn_init == "data" and state_layer is None:
+        if obs is None:
+            raise ValueError("network.bn_init: data needs the observations")
+        actor.state.start_stats(obs)
+        critic.state.start_stats(obs)
     if state_layer is not None:
         for m in (actor, critic):
             m.state.load_state_dict(state_layer)

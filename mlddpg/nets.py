@@ -96,6 +96,15 @@ class StateLayer(nn.Module):
         x = self.norm(o) if self.norm is not None else o
         return torch.relu(self.linear(x))
 
+    @torch.no_grad()
+    def start_stats(self, obs: torch.Tensor) -> None:
+        """Start batch norm's running statistics at the mean and (unbiased) variance of the
+        observations ``obs`` (N, n) instead of (0, 1), for every seed (``network.bn_init: data``)."""
+        if self.norm is not None:
+            k = self.norm.running_mean.shape[0]
+            self.norm.running_mean.copy_(obs.mean(0).expand(k, 1, -1))
+            self.norm.running_var.copy_(obs.var(0).expand(k, 1, -1))
+
     def freeze(self) -> None:
         """Fix the map o -> s: no gradients, and batch norm always on its running statistics."""
         self.frozen = True

@@ -3,6 +3,12 @@
 Discrete form, one update per control step: x <- x + theta (mu - x) + sigma N(0, 1).
 Its stationary variance is sigma^2 / (2 theta - theta^2), which tends to the continuous-time
 value sigma^2 / (2 theta) for small theta.
+
+Every plant's exploration is derived from its action range in one place (``for_range``): the
+process sits at the range's centre and its stationary std is a fraction of the half range.
+The paper's Sec. III-D scales the actions to unit std of the exploration data and penalises
+them beyond 5, "the saturation limit at 5 times the standard deviation of the original
+exploration policy": a fraction of 1/5 puts that limit on the actuator's.
 """
 
 from __future__ import annotations
@@ -13,6 +19,11 @@ import numpy as np
 def stationary_variance(theta: float, sigma: float) -> float:
     """Exact stationary variance of the discrete OU recursion above."""
     return sigma**2 / (2.0 * theta - theta**2)
+
+
+def sigma_for_std(theta: float, std: float) -> float:
+    """The sigma whose stationary std is ``std``: std * sqrt(2 theta - theta^2)."""
+    return std * float(np.sqrt(2.0 * theta - theta**2))
 
 
 class OUNoise:
@@ -31,3 +42,13 @@ class OUNoise:
     def sample(self) -> np.ndarray:
         self.x += self.theta * (self.mu - self.x) + self.sigma * self.rng.standard_normal(self.dim)
         return self.x.copy()
+
+
+def for_range(low, high, theta: float, std_fraction: float, rng: np.random.Generator,
+              dim: int) -> OUNoise:
+    """OU exploration for actions in [low, high]: mu at the centre, stationary std
+    ``std_fraction`` of the half range (per dimension where the range is per dimension)."""
+    low, high = np.broadcast_to(np.asarray(low, float), (dim,)), \
+        np.broadcast_to(np.asarray(high, float), (dim,))
+    half = (high - low) / 2
+    return OUNoise(dim, theta, sigma_for_std(theta, std_fraction) * half, rng, mu=low + half)

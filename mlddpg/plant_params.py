@@ -11,16 +11,18 @@ from mlddpg.schema import positive
 
 @dataclass(frozen=True)
 class OUConfig:
-    """Ornstein-Uhlenbeck exploration, per control step: x <- x + theta (mu - x) + sigma N(0, 1)."""
+    """Ornstein-Uhlenbeck exploration, per control step: x <- x + theta (mu - x) + sigma N(0, 1),
+    derived from the plant's action range (``noise.for_range``): mu at the range's centre,
+    stationary std ``std_fraction`` of the half range. 1/5 puts the actuator's limit at 5 std
+    of the exploration data, where the paper's Sec. III-D puts the saturation limit."""
 
     theta: float
-    sigma: float
-    mu: float = 0.0
+    std_fraction: float = 0.2
 
     def __post_init__(self) -> None:
         if not 0 < self.theta <= 1:
             raise ConfigError(f"ou.theta must be in (0, 1], got {self.theta!r}")
-        positive("ou", sigma=self.sigma)
+        positive("ou", std_fraction=self.std_fraction)
 
 
 @dataclass(frozen=True)
@@ -29,7 +31,7 @@ class Arm2Config:
 
     link_length: tuple[float, float] = (1.0, 1.0)
     link_mass: tuple[float, float] = (0.5, 0.5)
-    gear: tuple[float, float] = (15.0, 7.5)
+    gear: tuple[float, float] = (24.5, 12.25)
     damping: tuple[float, float] = (1.0, 0.5)
     gravity: float = 9.81
     control_dt: float = 0.02
@@ -43,7 +45,7 @@ class Arm2Config:
     n_noise: int = 12
     angle_frames: int = 6
     action_frames: int = 5
-    ou: OUConfig = field(default_factory=lambda: OUConfig(theta=0.6, sigma=0.3))
+    ou: OUConfig = field(default_factory=lambda: OUConfig(theta=0.6))
 
     def __post_init__(self) -> None:
         positive("arm2", gravity=self.gravity, control_dt=self.control_dt,
@@ -87,7 +89,7 @@ class OctopusConfig:
     n_noise: int = 96            # [paper] white-noise inputs of o_unrelated
     frames: int = 4              # o_redundant: q_t .. q_{t-3}
     action_frames: int = 3       # o_redundant: a_{t-1} .. a_{t-3}
-    ou: OUConfig = field(default_factory=lambda: OUConfig(theta=0.05, sigma=0.15, mu=0.5))
+    ou: OUConfig = field(default_factory=lambda: OUConfig(theta=0.05))
 
     def __post_init__(self) -> None:
         positive("octopus", episode_actions=self.episode_actions, eval_actions=self.eval_actions,
@@ -105,9 +107,7 @@ class GymConfig:
     """Any Gymnasium env with Box actions and a flat Box observation (params.yaml ``gym``).
 
     ``id`` is the env id itself (set from ``--env``); the rest applies to every such env.
-    Exploration: OU noise around the centre of the action range whose stationary std is
-    ``ou_std_fraction`` of the half range (the paper's Sec. III-D saturation limit at 5 std
-    of the exploration data: 1/5), clipped to the range.
+    Exploration: ``ou`` (OUConfig) around the centre of the action range, clipped to it.
     """
 
     id: str = ""
@@ -115,16 +115,12 @@ class GymConfig:
                                     # dimension (the arm's 12 per 6 state dimensions)
     frames: int = 4                 # o_redundant: the last 4 observations ...
     action_frames: int = 3          # ... and the last 3 actions (the octopus's layout)
-    ou_theta: float = 0.6           # as on the arm
-    ou_std_fraction: float = 0.2    # stationary std / half range = 1/5
+    ou: OUConfig = field(default_factory=lambda: OUConfig(theta=0.6))  # as on the arm
     eval_episodes: int = 5          # the curve's value averages this many episodes per seed
     eval_seed: int = 20160912       # episode e of every evaluation resets with eval_seed + e
     max_episode_steps: int = 0      # 0: the env's own time limit
 
     def __post_init__(self) -> None:
-        positive("gym", frames=self.frames, eval_episodes=self.eval_episodes,
-                 ou_std_fraction=self.ou_std_fraction)
-        if not 0 < self.ou_theta <= 1:
-            raise ConfigError(f"gym.ou_theta must be in (0, 1], got {self.ou_theta!r}")
+        positive("gym", frames=self.frames, eval_episodes=self.eval_episodes)
         if min(self.noise_per_dim, self.action_frames, self.max_episode_steps) < 0:
             raise ConfigError("gym.noise_per_dim, action_frames and max_episode_steps must be >= 0")

@@ -109,6 +109,8 @@ def fit(data: ERD, obs_type: str, seeds: Sequence[int], cfg: PretrainConfig, net
     tr = Transitions.from_erd(data, obs_type)
     k, loss_of = len(seeds), objective(cfg.objective).loss
     model = build_model(k, tr.obs.shape[1], tr.action.shape[1], net, seeds, cfg.objective)
+    if net.bn_init == "data":
+        model.state.start_stats(tr.obs)
     model.train()
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
     gens = [torch_generator(s, "model-batches") for s in seeds]
@@ -188,9 +190,5 @@ def random_state_layer(data: ERD, obs_type: str, seeds: Sequence[int],
     obs = torch.as_tensor(np.asarray(data.obs(obs_type)[0], dtype=np.float32))
     gens = [torch_generator(s, "random-state-layer") for s in seeds]
     layer = StateLayer(len(seeds), obs.shape[1], net.hidden, gens, net.batch_norm, net.bn_momentum)
-    state = layer.state_dict()
-    if layer.norm is not None:
-        k = len(seeds)
-        state["norm.running_mean"] = obs.mean(0).expand(k, 1, -1).clone()
-        state["norm.running_var"] = obs.var(0).expand(k, 1, -1).clone()
-    return state
+    layer.start_stats(obs)
+    return layer.state_dict()

@@ -88,7 +88,7 @@ class _State:
 
 def _start(run: Run, tr: Transitions, ckpt: Path, state_layer, resume: bool) -> _State:
     lr = make_learner(tr.obs.shape[1], tr.action.shape[1], run.spec.seeds, run.network, run.train,
-                      state_layer)
+                      state_layer, tr.obs)
     if resume and ckpt.exists():
         ck = _load_checkpoint(ckpt, run)
         lr.load_state(ck["learner"])

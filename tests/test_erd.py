@@ -58,7 +58,7 @@ def test_round_trip(arm_erd, arm_erd_file):
     for k, v in arm_erd.arrays.items():
         np.testing.assert_array_equal(back.arrays[k], v)
         assert back.arrays[k].dtype == v.dtype
-    assert back.meta["env_params"]["gear"] == [15.0, 7.5]
+    assert back.meta["env_params"]["gear"] == [24.5, 12.25]
     assert back.meta["mlddpg_version"]
 
 

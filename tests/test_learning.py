@@ -175,6 +175,25 @@ def test_ddpg_first_layer_learns(tr):
     assert not torch.equal(m, lr.critic.state.norm.running_mean)
 
 
+def test_bn_init_from_data_starts_online_and_target_statistics_at_the_erd(tr):
+    """network.bn_init: data puts the running statistics of every learned layer 1 (actor,
+    critic and their targets) at the ERD's input mean and variance; unit leaves (0, 1)."""
+    cfg = _cfg()
+    unit = ddpg.make_learner(24, 2, (0, 1), NET, cfg, obs=tr.obs)
+    data_net = dataclasses.replace(NET, bn_init="data")
+    data = ddpg.make_learner(24, 2, (0, 1), data_net, cfg, obs=tr.obs)
+    for name, m in data.modules().items():
+        norm = m.state.norm
+        torch.testing.assert_close(norm.running_mean[1, 0], tr.obs.mean(0), msg=name)
+        torch.testing.assert_close(norm.running_var[0, 0], tr.obs.var(0), msg=name)
+        assert torch.equal(unit.modules()[name].state.norm.running_var, torch.ones(2, 1, 24))
+    # the weights are the same draw either way: only the statistics differ
+    assert torch.equal(unit.actor.out.weight, data.actor.out.weight)
+    layer = {k: v for k, v in unit.actor.state.state_dict().items()}
+    ml = ddpg.make_learner(24, 2, (0, 1), data_net, cfg, layer, obs=tr.obs)
+    assert torch.equal(ml.critic_target.state.norm.running_var, layer["norm.running_var"])
+
+
 def test_seed_alone_agrees_with_seed_in_batch(tr):
     cfg = _cfg()
     alone = ddpg.make_learner(24, 2, (3,), NET, cfg)

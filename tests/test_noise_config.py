@@ -6,7 +6,7 @@ import pytest
 
 from mlddpg.config import OUConfig, Params, build, load_params
 from mlddpg.errors import ConfigError
-from mlddpg.noise import OUNoise, stationary_variance
+from mlddpg.noise import OUNoise, for_range, stationary_variance
 
 
 def test_ou_reproducible():
@@ -38,19 +38,37 @@ def test_ou_mean_reverts_to_mu():
     assert np.abs(x[1000:].mean(0) - 0.5).max() < 0.1
 
 
+def test_exploration_from_the_action_range():
+    """for_range: mu at the range's centre, stationary std = fraction x half range, so with
+    1/5 the range's ends sit at 5 std of the exploration (the paper's Sec. III-D)."""
+    arm = for_range(-1.0, 1.0, 0.6, 0.2, np.random.default_rng(3), 2)
+    x = np.array([arm.sample() for _ in range(100_000)])[100:]
+    np.testing.assert_allclose(x.mean(0), 0.0, atol=0.01)
+    np.testing.assert_allclose(x.std(0), 0.2, rtol=0.02)
+    octo = for_range(0.0, 1.0, 0.05, 0.2, np.random.default_rng(4), 3)
+    y = np.array([octo.sample() for _ in range(200_000)])[2000:]
+    np.testing.assert_allclose(y.mean(0), 0.5, atol=0.01)
+    np.testing.assert_allclose(y.std(0), 0.1, rtol=0.05)
+    per_dim = for_range(np.array([-2.0, 0.0]), np.array([2.0, 1.0]), 0.6, 0.2,
+                        np.random.default_rng(5), 2)
+    z = np.array([per_dim.sample() for _ in range(50_000)])[100:]
+    np.testing.assert_allclose(z.std(0), [0.4, 0.1], rtol=0.03)
+    np.testing.assert_allclose(z.mean(0), [0.0, 0.5], atol=0.01)
+
+
 def test_params_file_round_trip(tmp_path):
     """A params file in tmp_path: what it sets, the rest stays at the built-in defaults."""
     p = Params()
-    assert p.arm2.gear == (15.0, 7.5) and p.arm2.substeps == 10 and p.arm2.episode_steps == 1000
-    assert p.arm2.ou.theta == 0.6 and p.octopus.ou == OUConfig(theta=0.05, sigma=0.15, mu=0.5)
+    assert p.arm2.gear == (24.5, 12.25) and p.arm2.substeps == 10 and p.arm2.episode_steps == 1000
+    assert p.arm2.ou.theta == 0.6 and p.octopus.ou == OUConfig(theta=0.05, std_fraction=0.2)
     f = tmp_path / "params.yaml"
     f.write_text("# empty\n")
     assert load_params(f) == p
     f.write_text("collect: {size: 30000}\ntrain: {steps: 3000}\ngrid: {size: [15000, 30000]}\n"
-                 "arm2: {gear: [10, 5], ou: {theta: 0.6, sigma: 0.25}}\n")
+                 "arm2: {gear: [10, 5], ou: {theta: 0.6, std_fraction: 0.25}}\n")
     q = load_params(f)
     assert q.collect.size == 30000 and q.train.steps == 3000 and q.grid.size == (15000, 30000)
-    assert q.arm2.gear == (10.0, 5.0) and q.arm2.ou == OUConfig(theta=0.6, sigma=0.25)
+    assert q.arm2.gear == (10.0, 5.0) and q.arm2.ou == OUConfig(theta=0.6, std_fraction=0.25)
     assert q.arm2.velocity_weight == p.arm2.velocity_weight and q.octopus == p.octopus
     assert q.collect.seed == p.collect.seed and q.train.gamma == p.train.gamma
     assert q.grid.algo == p.grid.algo and q.network == p.network and q.report == p.report
@@ -71,8 +89,9 @@ def test_repo_params_file_keeps_the_plants():
     ("collect: {size: -5}", "collect.size must be > 0"),
     ('collect: {env: ""}', "unknown env ''"),
     ("grid: {obs: [pixels]}", "grid.obs has 'pixels'"),
-    ("arm2: {ou: {theta: 0, sigma: 0.3}}", "ou.theta must be in"),
-    ("arm2: {ou: {theta: 0.5}}", "missing 1 required"),
+    ("arm2: {ou: {theta: 0, std_fraction: 0.2}}", "ou.theta must be in"),
+    ("arm2: {ou: {theta: 0.5, sigma: 0.3}}", "unknown key params.arm2.ou.sigma"),
+    ("arm2: {ou: {std_fraction: 0.5}}", "missing 1 required"),
     ("bogus: 1", "unknown key params.bogus"),
     ("arm2: [1", "not valid YAML"),
 ])

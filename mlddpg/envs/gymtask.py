@@ -18,8 +18,8 @@ from mlddpg.envs.observations import (
     StateObservation,
     UnrelatedObservation,
 )
+from mlddpg.envs.task import ConfiguredExploration
 from mlddpg.errors import ConfigError
-from mlddpg.noise import OUNoise
 from mlddpg.plant_params import GymConfig
 from mlddpg.plants import PLANTS
 
@@ -45,7 +45,7 @@ def make_env(cfg: GymConfig) -> gym.Env:
     return env
 
 
-class GymTask:
+class GymTask(ConfiguredExploration):
     """One episode at a time of a Gymnasium env (``reference`` "train": reset seeds drawn from
     the collection's stream; "eval": the fixed reset seed ``eval_seed + episode``)."""
 
@@ -99,13 +99,6 @@ class GymTask:
 
     def drawing(self, states: np.ndarray) -> None:
         return None
-
-    def exploration(self, rng: np.random.Generator) -> OUNoise:
-        """OU noise around the action range's centre, stationary std = ``ou_std_fraction`` of
-        the half range: sigma = std * sqrt(theta (2 - theta)) for the discrete recursion."""
-        theta, half = self.cfg.ou_theta, (self.action_high - self.action_low) / 2
-        sigma = self.cfg.ou_std_fraction * half * np.sqrt(theta * (2 - theta))
-        return OUNoise(self.action_dim, theta, sigma, rng, mu=self.rest_action)
 
 
 def make_task(cfg: GymConfig, reference: str = "train", episode: int = 0) -> GymTask:

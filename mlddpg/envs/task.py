@@ -12,7 +12,7 @@ from typing import Protocol
 import numpy as np
 
 from mlddpg.envs.observations import Parts
-from mlddpg.noise import OUNoise
+from mlddpg.noise import OUNoise, for_range
 
 
 class Task(Protocol):
@@ -57,13 +57,15 @@ class Task(Protocol):
 
 
 class ConfiguredExploration:
-    """``exploration`` and ``rest_action`` for a task whose constants hold their own OU
-    parameters (``cfg.ou``; the arm and the octopus) and whose rest action is no input."""
+    """``exploration`` (and a no-input ``rest_action``) for a task whose constants hold their
+    OU parameters (``cfg.ou``): the arm, the octopus and every Gymnasium env."""
 
     def exploration(self, rng: np.random.Generator) -> OUNoise:
-        """The collection's OU exploration (params ``ou``, docs/benchmarks.md)."""
+        """The collection's OU exploration from the action range (params ``ou``,
+        docs/benchmarks.md#exploration)."""
         ou = self.cfg.ou
-        return OUNoise(self.action_dim, ou.theta, ou.sigma, rng, mu=ou.mu)
+        return for_range(self.action_low, self.action_high, ou.theta, ou.std_fraction, rng,
+                         self.action_dim)
 
     @property
     def rest_action(self) -> np.ndarray:
