@@ -21,7 +21,7 @@ PAPER_SET := -S 'grid.size=[15000,30000,90000]' -S grid.seeds=0-4 -S collect.siz
 	-S 'octopus_grid.size=[90000]' -S octopus_grid.seeds=0-2 -S octopus_grid.steps=30000 \
 	-S octopus_grid.collect_size=90000
 
-.PHONY: install repro paper test bench bench-sb3-env clean-venv
+.PHONY: install repro paper paper-set fidelity test bench bench-sb3-env clean-venv
 
 install: $(STAMP)
 
@@ -44,6 +44,14 @@ paper: $(STAMP)
 	@trap 'cp data/.params.quick.yaml params.yaml; cp data/.dvc.lock.quick dvc.lock' EXIT; \
 	  dvc exp run $(PAPER_SET) 2>&1 | $(PY) benchmarks/stage_times.py --stamp data/paper-run.log
 	$(PY) benchmarks/stage_times.py --table data/paper-run.log
+
+# The -S values of the paper's protocol (benchmarks/fidelity.sh reads them from here).
+paper-set:
+	@echo "$(PAPER_SET)"
+
+# The fidelity experiments of docs/results/fidelity.md (DVC experiments on the paper's protocol).
+fidelity: $(STAMP)
+	benchmarks/fidelity.sh
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check mlddpg tests benchmarks

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# The fidelity experiments of docs/results/fidelity.md: each change alone, on the paper's
+# protocol (`make paper`'s -S values), as one DVC experiment each. Arm: 30K ERD, o_unrelated,
+# 5 seeds, 40K learning steps, tau 1e-3, both algorithms. Octopus: ML-DDPG on both observation
+# types (its DDPG and the defaults' ML-DDPG come from `make paper`).
+# After each experiment its run and evaluation folders are copied to data/fidelity/NAME/, which
+# `benchmarks/fidelity_table.py` summarises. Usage: benchmarks/fidelity.sh [NAME ...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export DVC_NO_ANALYTICS=1
+PAPER_SET=$(make -s paper-set)
+OUT=data/fidelity
+ARM=(ddpg@arm2-unrelated-30000 mlddpg@arm2-unrelated-30000
+     eval@arm2-unrelated-30000-ddpg eval@arm2-unrelated-30000-mlddpg)
+OCTO=(octopus-mlddpg@octopus-unrelated-90000 octopus-mlddpg@octopus-redundant-90000
+      octopus-eval@octopus-unrelated-90000-mlddpg octopus-eval@octopus-redundant-90000-mlddpg)
+
+declare -A CHANGE=(
+  [arm-before]="-S arm2.gear=[15.0,7.5] -S arm2.ou.std_fraction=0.32733"  # sigma 0.3: std 0.327
+  [arm-defaults]=""
+  [arm-damping]="-S arm2.damping=[5.0,2.5]"     # a voltage-driven motor's back-EMF, zeta ~0.7
+  [arm-dt]="-S arm2.control_dt=0.04"            # 25 Hz instead of 50 Hz
+  [arm-bn]="-S network.bn_init=data"            # batch-norm statistics from the ERD
+  [octo-pretrain]="-S pretrain.steps=20000"     # 4x longer pre-training
+  [octo-target-gradient]="-S pretrain.target_gradient=true"
+)
+ORDER=(arm-before arm-defaults arm-damping arm-dt arm-bn octo-pretrain octo-target-gradient)
+
+run() {
+  local name=$1 targets
+  if [[ $name == arm-* ]]; then targets=("${ARM[@]}"); else targets=("${OCTO[@]}"); fi
+  echo "== fidelity experiment $name: ${CHANGE[$name]:-(the defaults)}"
+  eval dvc exp run -n "fid-$name" "$PAPER_SET" "${CHANGE[$name]}" "${targets[@]}"
+  rm -rf "$OUT/$name.tmp" && mkdir -p "$OUT/$name.tmp"
+  for t in "${targets[@]}"; do
+    local stem=${t#*@} dir
+    case $t in
+      *eval@*) dir=data/eval/$stem ;;
+      octopus-mlddpg@*) dir=data/runs/$stem-mlddpg ;;
+      ddpg@*|mlddpg@*) dir=data/runs/$stem-${t%@*} ;;
+    esac
+    mkdir -p "$OUT/$name.tmp/$(dirname "$dir")"
+    rsync -a --exclude '*.rrd' --exclude checkpoint.pt "$dir" "$OUT/$name.tmp/$(dirname "$dir")/"
+  done
+  rm -rf "${OUT:?}/$name" && mv "$OUT/$name.tmp" "$OUT/$name"
+}
+
+for name in "${@:-${ORDER[@]}}"; do run "$name"; done
