@@ -40,8 +40,9 @@ run() {
       ddpg@*|mlddpg@*) dir=data/runs/$stem-${t%@*} ;;
     esac
     mkdir -p "$OUT/$name.tmp/$(dirname "$dir")"
-    rsync -a --exclude '*.rrd' --exclude checkpoint.pt "$dir" "$OUT/$name.tmp/$(dirname "$dir")/"
+    cp -r "$dir" "$OUT/$name.tmp/$dir"
   done
+  find "$OUT/$name.tmp" \( -name '*.rrd' -o -name 'checkpoint*.pt' \) -delete
   rm -rf "${OUT:?}/$name" && mv "$OUT/$name.tmp" "$OUT/$name"
 }
 
