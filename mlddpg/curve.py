@@ -13,7 +13,12 @@ import numpy as np
 from mlddpg.atomic import write_text
 from mlddpg.errors import DataError
 
-CURVE_COLUMNS = ("return", "saturation_share", "final_distance", "mean_q", "discounted_return")
+CURVE_COLUMNS = ("return", "saturation_share", "final_distance", "mean_q", "discounted_return",
+                 "limit_share")
+# saturation_share: share of the actions beyond the saturation bound (+-5 std of the data);
+# limit_share: share beyond the actuator's own limits (where the plant clips the command).
+# Curves written before limit_share existed read with NaN there.
+_BEFORE_LIMIT = CURVE_COLUMNS[:-1]
 
 
 def write_curve(rows: list, path: Path) -> None:
@@ -28,7 +33,7 @@ def _rows(path: Path) -> np.ndarray:
         raise DataError(f"{path.parent}: run folder has no curve.csv (was it trained?)")
     lines = path.read_text().strip().splitlines()
     header = lines[0].split(",") if lines else []
-    if header != ["step", "seed", *CURVE_COLUMNS]:
+    if header not in (["step", "seed", *CURVE_COLUMNS], ["step", "seed", *_BEFORE_LIMIT]):
         raise DataError(f"{path}: unexpected columns {header}")
     if len(lines) < 2:
         raise DataError(f"{path}: learning curve is empty")
@@ -36,8 +41,10 @@ def _rows(path: Path) -> np.ndarray:
         rows = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
     except ValueError:
         raise DataError(f"{path}: learning curve has a non-numeric or missing cell") from None
-    if rows.ndim != 2 or rows.shape[1] != 2 + len(CURVE_COLUMNS):
-        raise DataError(f"{path}: learning curve rows must have {2 + len(CURVE_COLUMNS)} cells")
+    if rows.ndim != 2 or rows.shape[1] != len(header):
+        raise DataError(f"{path}: learning curve rows must have {len(header)} cells")
+    if len(header) < 2 + len(CURVE_COLUMNS):
+        rows = np.concatenate((rows, np.full((len(rows), 1), np.nan)), axis=1)
     return rows
 
 

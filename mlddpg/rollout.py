@@ -39,6 +39,8 @@ class Rollout:
     warmup: int = 0                        # the first steps were random actions, not the policy
     q_end: np.ndarray | None = None        # (K E,) Q(o_n, pi(o_n)) after a time-limit cut, else 0
     episodes: int = 1                      # E
+    clipped: np.ndarray | None = None      # (K E, T, p) the command was beyond the actuator's
+                                           # limits (the plant got the clipped value)
 
     def lengths(self) -> np.ndarray:
         return self.valid.sum(axis=1)
@@ -51,7 +53,7 @@ class Rollout:
         return Rollout(**(pick | {"episodes": 1}))
 
     def episode_summary(self, gamma: float, bound: float) -> np.ndarray:
-        """(K E, 5) rows of CURVE_COLUMNS over the policy's steps (after any warm-up).
+        """(K E, 6) rows of CURVE_COLUMNS over the policy's steps (after any warm-up).
 
         The realised discounted return-to-go of an episode cut by the time limit is bootstrapped
         with the critic's Q(o_n, pi(o_n)), as the critic's own target is: without it every late
@@ -69,12 +71,13 @@ class Rollout:
             for t in range(n - 1, -1, -1):  # discounted return-to-go from every visited state
                 g = r[t] + gamma * g
                 togo[t] = g
+            clip = np.nan if self.clipped is None else float(self.clipped[k, w:n].mean())
             out[k] = (r[w:n].sum(), float((np.abs(self.action[k, w:n]) > bound).mean()),
-                      self.distance[k, n - 1], self.q[k, w:n].mean(), togo[w:].mean())
+                      self.distance[k, n - 1], self.q[k, w:n].mean(), togo[w:].mean(), clip)
         return out
 
     def summary(self, gamma: float, bound: float) -> np.ndarray:
-        """(K, 5): each seed's mean over its E episodes of ``episode_summary``."""
+        """(K, 6): each seed's mean over its E episodes of ``episode_summary``."""
         rows = self.episode_summary(gamma, bound)
         return rows.reshape(-1, self.episodes, rows.shape[1]).mean(axis=1)
 
@@ -90,13 +93,15 @@ class _Buffers:
     valid: np.ndarray
     current: np.ndarray
     ended: np.ndarray
+    clipped: np.ndarray
 
     @classmethod
     def empty(cls, n: int, t_max: int, obs_dim: int, p: int, s: int) -> _Buffers:
         return cls(np.zeros((n, t_max, obs_dim), np.float32), np.zeros((n, t_max, p), np.float32),
                    np.zeros((n, t_max, p)), np.zeros((n, t_max)), np.zeros((n, t_max)),
                    np.zeros((n, t_max + 1, s)), np.zeros((n, t_max), bool),
-                   np.zeros((n, obs_dim), np.float32), np.zeros(n, bool))
+                   np.zeros((n, obs_dim), np.float32), np.zeros(n, bool),
+                   np.zeros((n, t_max, p), bool))
 
 
 class Evaluator:
@@ -133,15 +138,17 @@ class Evaluator:
             return [numpy_rng(s, name) for s in self.seeds]
         return [numpy_rng(s, f"{name}/{e}") for s in self.seeds for e in range(self.episodes)]
 
-    def _act(self, t: int, policy, current: torch.Tensor, warm) -> tuple[np.ndarray, np.ndarray]:
-        """(scaled action a, applied control u) for every episode at step t."""
+    def _act(self, t: int, policy, current: torch.Tensor, warm) -> tuple[np.ndarray, np.ndarray,
+                                                                           np.ndarray]:
+        """(scaled action a, applied control u, u was clipped) for every episode at step t."""
         task = self.tasks[0]
         lo, hi, p = task.action_low, task.action_high, task.action_dim
         if t < self.warmup:
             u = np.stack([g.uniform(lo, hi, p) for g in warm])
-            return ((u - self.mean) / self.std).astype(np.float32), u
+            return ((u - self.mean) / self.std).astype(np.float32), u, np.zeros(u.shape, bool)
         a = policy(current).numpy().reshape(-1, p)
-        return a, np.clip(self.mean + self.std * a, lo, hi)
+        raw = self.mean + self.std * a
+        return a, np.clip(raw, lo, hi), (raw < lo) | (raw > hi)
 
     def _run(self, policy) -> _Buffers:
         n, task = len(self.tasks), self.tasks[0]
@@ -153,8 +160,8 @@ class Evaluator:
         alive = np.arange(n)
         for t in range(t_max):
             b.obs[:, t] = b.current
-            a, u = self._act(t, policy, current_t, warm)
-            b.act[:, t], b.ctrl[:, t] = a, u
+            a, u, clipped = self._act(t, policy, current_t, warm)
+            b.act[:, t], b.ctrl[:, t], b.clipped[:, t] = a, u, clipped
             o, r, d, s, terminated, truncated = self.batch.step(u, alive)
             rows = alive if len(alive) < n else slice(None)  # basic indexing while all run
             b.current[rows], b.rew[rows, t], b.dist[rows, t], b.state[rows, t + 1] = o, r, d, s
@@ -189,7 +196,7 @@ class Evaluator:
         feats = actor.state(self._per_seed(b.obs)).reshape(n, t_max, -1).numpy() if features else None
         actor.train(was_training)
         return Rollout(b.obs, b.act, b.ctrl, b.rew, b.state, b.dist, b.valid, q, feats, b.ended,
-                       self.warmup, q_end, self.episodes)
+                       self.warmup, q_end, self.episodes, b.clipped)
 
 
 def zero_action_return(env: str, params: Params) -> float:

@@ -33,7 +33,8 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
 
     Paper metrics (the paper's Appendix) on the seed-averaged curve; beside them the raw final
     return, final tip distance, the return normalised by the zero-action return (-1 = as bad as
-    doing nothing, 0 = perfect), saturation share and overestimation (mean Q minus realised
+    doing nothing, 0 = perfect), the shares of actions beyond the saturation bound and beyond
+    the actuator's limits, and overestimation (mean Q minus realised
     discounted return) over the same final window.
     """
     ret, n_final = run.curve["return"], final_window(cfg.final_steps, run.eval_interval)
@@ -52,6 +53,7 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
         "zero_normalised_return": float(raw.mean() / abs(zero_return)),
         "final_distance": float(final("final_distance").mean()),
         "saturation_share": float(final("saturation_share").mean()),
+        "limit_share": float(final("limit_share").mean()),
         "overestimation": float(over.mean()),
         "per_seed": {"raw_final_return": raw.tolist(),
                      "final_return": [p.final_return for p in per_seed],

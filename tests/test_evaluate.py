@@ -77,6 +77,23 @@ def test_rollout_is_reproducible_with_per_seed_noise():
     assert not np.array_equal(r1.obs[0, :, 4:16], r1.obs[1, :, 4:16])
 
 
+def test_limit_share_counts_the_commands_the_plant_clips():
+    """Seed 0's actor outputs a constant 3 (scaled), seed 1's 0.5. Unscaled with the data's
+    std 0.2 that is 0.6 and 0.1 (inside [-1, 1]); with std 0.5 seed 0 commands
+    1.5 on both motors (clipped at every step) and seed 1 0.25 (never)."""
+    actor, critic = _nets(2, 18)
+    with torch.no_grad():
+        actor.out.weight.zero_()
+        actor.out.bias[0].fill_(3.0)
+        actor.out.bias[1].fill_(0.5)
+    for std, want in ((0.2, [0.0, 0.0]), (0.5, [1.0, 0.0])):
+        roll = Evaluator("arm2", P, "unrelated", [0, 1], np.zeros(2), np.full(2, std)).rollout(
+            actor, critic)
+        np.testing.assert_array_equal(roll.summary(0.99, 5.0)[:, 5], want)
+        assert np.abs(roll.control).max() <= 1.0
+    np.testing.assert_array_equal(roll.summary(0.99, 2.0)[:, 1], [1.0, 0.0])  # |3| > 2
+
+
 def test_curve_evaluator_shares_the_work_and_keeps_step_order():
     """With a worker, the trainer evaluates the snapshots the busy worker cannot take; the curve
     is identical to the all-inline one and comes back in step order."""
@@ -145,7 +162,7 @@ def _hand_rollout() -> Rollout:
     return Rollout(obs=np.zeros((k, t, 3), np.float32), action=action.astype(np.float32),
                    control=action.clip(-1, 1), reward=reward, state=np.zeros((k, t + 1, 6)),
                    distance=distance, valid=valid, q=q, terminated=np.array([True, False]),
-                   q_end=np.array([0.0, 8.0]))
+                   q_end=np.array([0.0, 8.0]), clipped=np.abs(action) > 1)
 
 
 def test_rollout_summary_by_hand():
@@ -154,20 +171,23 @@ def test_rollout_summary_by_hand():
 
     roll = _hand_rollout()
     assert list(CURVE_COLUMNS) == ["return", "saturation_share", "final_distance", "mean_q",
-                                   "discounted_return"]
+                                   "discounted_return", "limit_share"]
     np.testing.assert_array_equal(roll.lengths(), [3, 4])
     # seed 0, return-to-go (terminated: nothing after the last reward):
     #   t=2: 4, t=1: 2 + 0.5 * 4 = 4, t=0: 1 + 0.5 * 4 = 3          -> mean 11/3
     # seed 1, bootstrapped with q_end = 8:
     #   t=3: 2 + 0.5 * 8 = 6, t=2: 0 + 3 = 3, t=1: -2 + 1.5 = -0.5, t=0: -1 - 0.25 = -1.25
     #                                                               -> mean 7.25 / 4
-    want = np.array([[7.0, 2 / 6, 0.1, 2.0, 11 / 3],
-                     [-1.0, 2 / 8, 0.25, 5.0, 7.25 / 4]])
+    # limit_share: here the actuator's limits are the bound (clipped = |a| > 1)
+    want = np.array([[7.0, 2 / 6, 0.1, 2.0, 11 / 3, 2 / 6],
+                     [-1.0, 2 / 8, 0.25, 5.0, 7.25 / 4, 2 / 8]])
     np.testing.assert_allclose(roll.summary(0.5, 1.0), want, rtol=1e-12)
     # without q_end the time-limit cut is not bootstrapped: 2, 1, -1.5, -1.75 -> mean -0.0625
     got = dataclasses.replace(roll, q_end=None).summary(0.5, 1.0)
     np.testing.assert_allclose(got[:, 4], [11 / 3, -0.0625], rtol=1e-12)
     np.testing.assert_allclose(got[:, :4], want[:, :4], rtol=1e-12)
+    # a rollout that did not record the clip has no limit share
+    assert np.isnan(dataclasses.replace(roll, clipped=None).summary(0.5, 1.0)[:, 5]).all()
     # gamma = 0: the return-to-go is the reward itself (and q_end drops out)
     np.testing.assert_allclose(roll.summary(0.0, 1.0)[:, 4], [7 / 3, -1 / 4], rtol=1e-12)
 
@@ -181,9 +201,9 @@ def test_rollout_summary_after_a_warmup():
     roll = dataclasses.replace(_hand_rollout(), warmup=1)
     # seed 0: return 2 + 4, actions (-3, 0.1), (1, -1): 1 of 4 saturated, Q mean (2 + 3) / 2,
     #   return-to-go mean (4 + 4) / 2; seed 1: 0, 2 of 6, Q 16 / 3, (-0.5 + 3 + 6) / 3
-    want = np.array([[6.0, 1 / 4, 0.1, 2.5, 4.0],
-                     [0.0, 2 / 6, 0.25, 16 / 3, 8.5 / 3]])
+    want = np.array([[6.0, 1 / 4, 0.1, 2.5, 4.0, 1 / 4],
+                     [0.0, 2 / 6, 0.25, 16 / 3, 8.5 / 3, 2 / 6]])
     np.testing.assert_allclose(roll.summary(0.5, 1.0), want, rtol=1e-12)
     ended = dataclasses.replace(roll, warmup=3).summary(0.5, 1.0)
     assert np.isnan(ended[0]).all()
-    np.testing.assert_allclose(ended[1], [2.0, 1 / 2, 0.25, 7.0, 6.0], rtol=1e-12)
+    np.testing.assert_allclose(ended[1], [2.0, 1 / 2, 0.25, 7.0, 6.0, 1 / 2], rtol=1e-12)

@@ -13,6 +13,7 @@ from mlddpg.cli import app
 from mlddpg.config import Params
 from mlddpg.curve import CURVE_COLUMNS, read_curve
 from mlddpg.envs import make_builders
+from mlddpg.errors import DataError
 from mlddpg.nets import StateLayer
 from mlddpg.rollout import zero_action_return
 
@@ -34,8 +35,9 @@ def _write_run(root: Path, algo: str, curves: dict, size: int = 30000, lengths=N
     for seed, ret in curves.items():
         n = len(ret) if lengths is None else lengths[seed]
         for j in range(n):
-            # final distance 0.1 * seed, Q overestimates the discounted return by 3
-            rows.append(f"{(j + 1) * 100},{seed},{ret[j]},0.0,{0.1 * (seed + 1)},{5.0},{2.0}")
+            # final distance 0.1 * seed, Q overestimates the discounted return by 3, a quarter
+            # of the actions beyond the actuator's limits
+            rows.append(f"{(j + 1) * 100},{seed},{ret[j]},0.0,{0.1 * (seed + 1)},{5.0},{2.0},0.25")
     (d / "curve.csv").write_text("\n".join(rows) + "\n")
     return d
 
@@ -57,6 +59,7 @@ def test_report_reproduces_hand_computed_cells(tmp_path, params_file):
     assert ml["rise_time"] == 400 and ml["settling_time"] == 600
     assert d["raw_final_return"] == pytest.approx(-3) and ml["raw_final_return"] == pytest.approx(-2)
     assert ml["raw_final_return_std"] == pytest.approx(1.0)
+    assert d["limit_share"] == pytest.approx(0.25) and d["saturation_share"] == 0
     zero = zero_action_return("arm2", Params())
     assert ml["zero_normalised_return"] == pytest.approx(-2 / abs(zero))
     assert d["final_distance"] == pytest.approx(0.15) and d["overestimation"] == pytest.approx(3.0)
@@ -73,6 +76,20 @@ def test_report_reproduces_hand_computed_cells(tmp_path, params_file):
     assert "| arm2 | unrelated | 30K | DDPG | 2 | 0.0 / 3 | 0.5 / 8.6 | -0.30 / -0.24 |" in md
     png = (out / "figures" / "fig3-arm2.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_curve_before_limit_share_reads_with_nan(tmp_path):
+    """curve.csv files written before the limit_share column still read (the column NaN)."""
+    f = tmp_path / "curve.csv"
+    f.write_text("step,seed,return,saturation_share,final_distance,mean_q,discounted_return\n"
+                 "100,0,-5,0.1,0.3,2,1\n200,0,-4,0.0,0.2,2,1\n")
+    steps, seeds, cols = read_curve(f)
+    assert seeds == [0] and list(steps) == [100, 200] and list(cols["return"][0]) == [-5, -4]
+    assert np.isnan(cols["limit_share"]).all() and cols["saturation_share"][0, 0] == 0.1
+    f.write_text("step,seed,return,saturation_share,final_distance,mean_q,discounted_return\n"
+                 "100,0,-5,0.1,0.3,2,1,0.5\n")
+    with pytest.raises(DataError, match="rows must have 7 cells"):
+        read_curve(f)
 
 
 def test_paired_bootstrap_interval_covers_the_mean():
