@@ -4,6 +4,9 @@ R_j is the evaluation return after j * T learning steps (j = 1..N), averaged ove
 - normalise so that min_j R_j = -1 (divide by |min_j R_j|);
 - final performance R_f: mean of the normalised R_j over the last c learning steps;
 - settling time tau_s = T * (last j with |R_f - R_j| >= eps |R_f|), 0 if there is none;
+- [ours] robust settling time: the same with the band widened to the curve's own jitter,
+  max(eps |R_f|, 2 s_f), s_f the standard deviation of the normalised R_j over the final
+  window (a flat but noisy curve then settles where it flattens, not at its last wobble);
 - tau_p = T * (first j with (R_j - R_1) / (R_f - R_1) >= p / 100); rise time tau_90 - tau_10.
 A curve that never moves (R_f = R_1) has risen from the start: rise time 0.
 """
@@ -20,13 +23,15 @@ class CurveMetrics:
     rise_time: float       # learning steps
     settling_time: float   # learning steps
     final_return: float    # normalised R_f
+    settling_time_robust: float = float("nan")  # learning steps, the band at least 2 s_f
 
     def __getitem__(self, key: str) -> float:
         return getattr(self, key)
 
     def as_dict(self) -> dict[str, float]:
         return {"rise_time": self.rise_time, "settling_time": self.settling_time,
-                "final_return": self.final_return}
+                "final_return": self.final_return,
+                "settling_time_robust": self.settling_time_robust}
 
 
 def normalise(returns: np.ndarray) -> np.ndarray:
@@ -46,9 +51,17 @@ def final_window(c: int, eval_interval: int) -> int:
     return max(1, int(round(c / eval_interval)))
 
 
+def _settling(rn: np.ndarray, r_f: float, tol: float, eval_interval: int) -> float:
+    """T * (last j with |R_f - R_j| >= tol), 0 if none (tol 0: any deviation counts)."""
+    dev = np.abs(r_f - rn)
+    off = np.flatnonzero(dev >= tol * (1 - 1e-12) if tol > 0 else dev > 0)
+    return float(eval_interval * (off[-1] + 1)) if len(off) else 0.0
+
+
 def curve_metrics(returns, eval_interval: int = 100, c: int = 1000,
                   eps: float = 0.05) -> CurveMetrics:
-    """Rise time, settling time (learning steps) and normalised final return of a curve.
+    """Rise time, settling times (the paper's and the robust one; learning steps) and the
+    normalised final return of a curve.
 
     ``returns``: [n_evals] or [n_runs, n_evals]; entry j is the evaluation after
     (j + 1) * eval_interval learning steps. Runs are averaged first.
@@ -64,13 +77,13 @@ def curve_metrics(returns, eval_interval: int = 100, c: int = 1000,
                          f"c = {c} steps span")
     rn = normalise(r)
     r_f = float(rn[-n_final:].mean())
-    dev, tol = np.abs(r_f - rn), eps * abs(r_f)
-    off = np.flatnonzero(dev >= tol * (1 - 1e-12) if tol > 0 else dev > 0)
-    settling = float(eval_interval * (off[-1] + 1)) if len(off) else 0.0
+    settling = _settling(rn, r_f, eps * abs(r_f), eval_interval)
+    jitter = float(rn[-n_final:].std(ddof=1)) if n_final > 1 else 0.0
+    robust = _settling(rn, r_f, max(eps * abs(r_f), 2.0 * jitter), eval_interval)
     span = r_f - rn[0]
     if span == 0:
         rise = 0.0
     else:
         ratio = (rn - rn[0]) / span
         rise = float(eval_interval * (_first_reaching(ratio, 0.9) - _first_reaching(ratio, 0.1)))
-    return CurveMetrics(rise, settling, r_f)
+    return CurveMetrics(rise, settling, r_f, robust)

@@ -47,10 +47,12 @@ def _fmt(v: float | None, digits: int = 2) -> str:
 def _table2(table: dict, cfg: ReportConfig) -> list[str]:
     lines = ["# mlddpg report", "",
              f"Metrics of the paper's Appendix (c = {cfg.final_steps} steps, eps = {cfg.settle_eps}); "
-             "times in thousands of learning steps; `ours / paper`.", "",
+             "times in thousands of learning steps; `ours / paper`. tau_s robust (ours): the "
+             "settling band widened to twice the standard deviation of the final window's "
+             "normalised returns, where that is wider than eps |R_f|.", "",
              "## Table II", "",
-             "| env | obs | ERD | algo | seeds | tau_rise | tau_s | R_f |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "| env | obs | ERD | algo | seeds | tau_rise | tau_s | R_f | tau_s robust |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for key, algos in table.items():
         for algo, n in algos["algos"].items():
             paper = PAPER_TABLE2.get(key, {}).get(algo)
@@ -59,7 +61,7 @@ def _table2(table: dict, cfg: ReportConfig) -> list[str]:
             if paper:
                 cells = [f"{c} / {v:g}" for c, v in zip(cells, paper)]
             lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | {n['n_seeds']} | "
-                         + " | ".join(cells) + " |")
+                         + " | ".join(cells) + f" | {_fmt(n['settling_time_robust'] / 1000, 1)} |")
     return lines
 
 

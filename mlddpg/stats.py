@@ -49,6 +49,7 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
     return {
         "n_seeds": len(run.seeds), "seeds": run.seeds,
         "rise_time": m.rise_time, "settling_time": m.settling_time, "final_return": m.final_return,
+        "settling_time_robust": m.settling_time_robust,
         "raw_final_return": float(raw.mean()), "raw_final_return_std": float(raw.std()),
         "zero_normalised_return": float(raw.mean() / abs(zero_return)),
         "final_distance": float(final("final_distance").mean()),

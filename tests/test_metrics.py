@@ -63,3 +63,21 @@ def test_eval_interval_and_window():
     assert m.settling_time == 500
     with pytest.raises(ValueError):
         curve_metrics(np.full(5, -1.0))  # fewer evaluations than c = 1000 steps span
+
+
+def test_robust_settling_time_widens_the_band_to_the_final_jitter():
+    """A curve that jumps at j = 5 and then alternates -2 +- 0.3 (normalised -0.2 +- 0.03):
+    the paper's band eps |R_f| = 0.01 is narrower than the jitter, so tau_s is the last
+    evaluation but one; the robust band 2 s_f (s_f = 0.03 * sqrt(10 / 9) over the final 10)
+    contains every wobble, so it settles at the jump."""
+    r = np.r_[np.full(5, -10.0), -2.0 + 0.3 * (-1.0) ** np.arange(25)]
+    m = curve_metrics(r)
+    assert m.final_return == pytest.approx(-0.2)
+    assert m.settling_time == 3000  # the last evaluation, j = 30, is 0.03 off
+    assert m.settling_time_robust == 500
+    # a clean curve has no jitter: both agree
+    clean = curve_metrics(np.r_[np.full(10, -10.0), np.full(20, -2.0)])
+    assert clean.settling_time_robust == clean.settling_time == 1000
+    # jitter does not hide a late dip: a dip of 0.3 normalised after settling still counts
+    r[19] = -5.0
+    assert curve_metrics(r).settling_time_robust == 2000
