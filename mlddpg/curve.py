@@ -14,11 +14,12 @@ from mlddpg.atomic import write_text
 from mlddpg.errors import DataError
 
 CURVE_COLUMNS = ("return", "saturation_share", "final_distance", "mean_q", "discounted_return",
-                 "limit_share")
-# saturation_share: share of the actions beyond the saturation bound (+-5 std of the data);
-# limit_share: share beyond the actuator's own limits (where the plant clips the command).
-# Curves written before limit_share existed read with NaN there.
-_BEFORE_LIMIT = CURVE_COLUMNS[:-1]
+                 "limit_share", "terminated_share")
+# saturation_share: share of the action components beyond the saturation bound (+-5 std of the
+# data); limit_share: beyond the actuator's own limits (where the plant clips the command);
+# terminated_share: share of the evaluation episodes that ended on the task's own terms (the
+# octopus: touching the food). Curves written before the last two existed read with NaN there.
+_OLDEST = 5
 
 
 def write_curve(rows: list, path: Path) -> None:
@@ -33,7 +34,8 @@ def _rows(path: Path) -> np.ndarray:
         raise DataError(f"{path.parent}: run folder has no curve.csv (was it trained?)")
     lines = path.read_text().strip().splitlines()
     header = lines[0].split(",") if lines else []
-    if header not in (["step", "seed", *CURVE_COLUMNS], ["step", "seed", *_BEFORE_LIMIT]):
+    n_cols = len(header) - 2
+    if n_cols < _OLDEST or header != ["step", "seed", *CURVE_COLUMNS[:n_cols]]:
         raise DataError(f"{path}: unexpected columns {header}")
     if len(lines) < 2:
         raise DataError(f"{path}: learning curve is empty")
@@ -43,8 +45,9 @@ def _rows(path: Path) -> np.ndarray:
         raise DataError(f"{path}: learning curve has a non-numeric or missing cell") from None
     if rows.ndim != 2 or rows.shape[1] != len(header):
         raise DataError(f"{path}: learning curve rows must have {len(header)} cells")
-    if len(header) < 2 + len(CURVE_COLUMNS):
-        rows = np.concatenate((rows, np.full((len(rows), 1), np.nan)), axis=1)
+    missing = len(CURVE_COLUMNS) - n_cols
+    if missing:
+        rows = np.concatenate((rows, np.full((len(rows), missing), np.nan)), axis=1)
     return rows
 
 

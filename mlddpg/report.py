@@ -72,17 +72,20 @@ def _beyond(table: dict, cfg: ReportConfig) -> list[str]:
               "the return divided by |zero-action return| on the same reference (-1 = no better than "
               "doing nothing, 0 = perfect), the share of action components beyond the saturation "
               "bound (beyond +-5 std of the data, the paper's penalty) and beyond the actuator's own "
-              "limits (clipped by the plant), and the critic's overestimation (mean Q minus realised "
-              f"discounted return), all over the last {cfg.final_steps} steps.", "",
+              "limits (clipped by the plant), the share of evaluation episodes the task ended "
+              "itself (the octopus: touching the food; over the window / at the last evaluation) and "
+              "the critic's overestimation (mean Q minus realised discounted return), all over the "
+              f"last {cfg.final_steps} steps.", "",
               "| env | obs | ERD | algo | raw R | tip distance [m] | R / abs(R_zero) | beyond +-5 "
-              "| beyond limits | overestimation |",
-              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+              "| beyond limits | ended by the task | overestimation |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for key, algos in table.items():
         for algo, n in algos["algos"].items():
             lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | "
                          f"{n['raw_final_return']:.1f} +- {n['raw_final_return_std']:.1f} | "
                          f"{_fmt(n['final_distance'], 3)} | {n['zero_normalised_return']:.3f} | "
                          f"{n['saturation_share']:.3f} | {_fmt(n['limit_share'], 3)} | "
+                         f"{_fmt(n['terminated_share'])} / {_fmt(n['final_terminated_share'])} | "
                          f"{n['overestimation']:.1f} |")
     return lines
 

@@ -53,7 +53,7 @@ class Rollout:
         return Rollout(**(pick | {"episodes": 1}))
 
     def episode_summary(self, gamma: float, bound: float) -> np.ndarray:
-        """(K E, 6) rows of CURVE_COLUMNS over the policy's steps (after any warm-up).
+        """(K E, 7) rows of CURVE_COLUMNS over the policy's steps (after any warm-up).
 
         The realised discounted return-to-go of an episode cut by the time limit is bootstrapped
         with the critic's Q(o_n, pi(o_n)), as the critic's own target is: without it every late
@@ -72,12 +72,14 @@ class Rollout:
                 g = r[t] + gamma * g
                 togo[t] = g
             clip = np.nan if self.clipped is None else float(self.clipped[k, w:n].mean())
+            ended = np.nan if self.terminated is None else float(self.terminated[k])
             out[k] = (r[w:n].sum(), float((np.abs(self.action[k, w:n]) > bound).mean()),
-                      self.distance[k, n - 1], self.q[k, w:n].mean(), togo[w:].mean(), clip)
+                      self.distance[k, n - 1], self.q[k, w:n].mean(), togo[w:].mean(), clip,
+                      ended)
         return out
 
     def summary(self, gamma: float, bound: float) -> np.ndarray:
-        """(K, 6): each seed's mean over its E episodes of ``episode_summary``."""
+        """(K, 7): each seed's mean over its E episodes of ``episode_summary``."""
         rows = self.episode_summary(gamma, bound)
         return rows.reshape(-1, self.episodes, rows.shape[1]).mean(axis=1)
 

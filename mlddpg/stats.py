@@ -34,8 +34,9 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
     Paper metrics (the paper's Appendix) on the seed-averaged curve; beside them the raw final
     return, final tip distance, the return normalised by the zero-action return (-1 = as bad as
     doing nothing, 0 = perfect), the shares of actions beyond the saturation bound and beyond
-    the actuator's limits, and overestimation (mean Q minus realised
-    discounted return) over the same final window.
+    the actuator's limits, the share of evaluation episodes that ended on the task's terms
+    (the octopus's touch; over the window and at the last evaluation), and overestimation
+    (mean Q minus realised discounted return) over the same final window.
     """
     ret, n_final = run.curve["return"], final_window(cfg.final_steps, run.eval_interval)
     try:
@@ -55,6 +56,8 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
         "final_distance": float(final("final_distance").mean()),
         "saturation_share": float(final("saturation_share").mean()),
         "limit_share": float(final("limit_share").mean()),
+        "terminated_share": float(final("terminated_share").mean()),
+        "final_terminated_share": float(run.curve["terminated_share"][:, -1].mean()),
         "overestimation": float(over.mean()),
         "per_seed": {"raw_final_return": raw.tolist(),
                      "final_return": [p.final_return for p in per_seed],

@@ -89,7 +89,7 @@ def test_pretrain_and_train_cli(arm_erd_file, tmp_path, params_file):
     assert r.exit_code == 0, r.output
     lines = (run / "curve.csv").read_text().splitlines()
     assert lines[0] == ("step,seed,return,saturation_share,final_distance,mean_q,"
-                        "discounted_return,limit_share")
+                        "discounted_return,limit_share,terminated_share")
     assert [ln.split(",")[:2] for ln in lines[1:]] == [["10", "1"], ["20", "1"]]
     assert json_load(run / "run.json")["status"] == "complete"
     # bad inputs: one line, exit 2

@@ -171,16 +171,17 @@ def test_rollout_summary_by_hand():
 
     roll = _hand_rollout()
     assert list(CURVE_COLUMNS) == ["return", "saturation_share", "final_distance", "mean_q",
-                                   "discounted_return", "limit_share"]
+                                   "discounted_return", "limit_share", "terminated_share"]
     np.testing.assert_array_equal(roll.lengths(), [3, 4])
     # seed 0, return-to-go (terminated: nothing after the last reward):
     #   t=2: 4, t=1: 2 + 0.5 * 4 = 4, t=0: 1 + 0.5 * 4 = 3          -> mean 11/3
     # seed 1, bootstrapped with q_end = 8:
     #   t=3: 2 + 0.5 * 8 = 6, t=2: 0 + 3 = 3, t=1: -2 + 1.5 = -0.5, t=0: -1 - 0.25 = -1.25
     #                                                               -> mean 7.25 / 4
-    # limit_share: here the actuator's limits are the bound (clipped = |a| > 1)
-    want = np.array([[7.0, 2 / 6, 0.1, 2.0, 11 / 3, 2 / 6],
-                     [-1.0, 2 / 8, 0.25, 5.0, 7.25 / 4, 2 / 8]])
+    # limit_share: here the actuator's limits are the bound (clipped = |a| > 1); seed 0's
+    # episode terminated, seed 1's was cut by the time limit
+    want = np.array([[7.0, 2 / 6, 0.1, 2.0, 11 / 3, 2 / 6, 1.0],
+                     [-1.0, 2 / 8, 0.25, 5.0, 7.25 / 4, 2 / 8, 0.0]])
     np.testing.assert_allclose(roll.summary(0.5, 1.0), want, rtol=1e-12)
     # without q_end the time-limit cut is not bootstrapped: 2, 1, -1.5, -1.75 -> mean -0.0625
     got = dataclasses.replace(roll, q_end=None).summary(0.5, 1.0)
@@ -201,9 +202,9 @@ def test_rollout_summary_after_a_warmup():
     roll = dataclasses.replace(_hand_rollout(), warmup=1)
     # seed 0: return 2 + 4, actions (-3, 0.1), (1, -1): 1 of 4 saturated, Q mean (2 + 3) / 2,
     #   return-to-go mean (4 + 4) / 2; seed 1: 0, 2 of 6, Q 16 / 3, (-0.5 + 3 + 6) / 3
-    want = np.array([[6.0, 1 / 4, 0.1, 2.5, 4.0, 1 / 4],
-                     [0.0, 2 / 6, 0.25, 16 / 3, 8.5 / 3, 2 / 6]])
+    want = np.array([[6.0, 1 / 4, 0.1, 2.5, 4.0, 1 / 4, 1.0],
+                     [0.0, 2 / 6, 0.25, 16 / 3, 8.5 / 3, 2 / 6, 0.0]])
     np.testing.assert_allclose(roll.summary(0.5, 1.0), want, rtol=1e-12)
     ended = dataclasses.replace(roll, warmup=3).summary(0.5, 1.0)
     assert np.isnan(ended[0]).all()
-    np.testing.assert_allclose(ended[1], [2.0, 1 / 2, 0.25, 7.0, 6.0, 1 / 2], rtol=1e-12)
+    np.testing.assert_allclose(ended[1], [2.0, 1 / 2, 0.25, 7.0, 6.0, 1 / 2, 0.0], rtol=1e-12)

@@ -80,7 +80,7 @@ def test_pendulum_end_to_end_through_the_cli(tmp_path, params):
     assert "| Pendulum-v1 | unrelated | 1.2K | ML-DDPG | 2 |" in md
     assert (d / "rep" / "figures" / "fig3-Pendulum-v1.png").exists()
     curve = np.loadtxt(d / "runs" / "ddpg" / "curve.csv", delimiter=",", skiprows=1)
-    assert curve.shape == (4, 7) and np.isnan(curve[:, 4]).all()  # no tip distance here
+    assert curve.shape == (4, 9) and np.isnan(curve[:, 4]).all()  # no tip distance here
 
 
 @pytest.mark.slow

@@ -36,8 +36,11 @@ def _write_run(root: Path, algo: str, curves: dict, size: int = 30000, lengths=N
         n = len(ret) if lengths is None else lengths[seed]
         for j in range(n):
             # final distance 0.1 * seed, Q overestimates the discounted return by 3, a quarter
-            # of the actions beyond the actuator's limits
-            rows.append(f"{(j + 1) * 100},{seed},{ret[j]},0.0,{0.1 * (seed + 1)},{5.0},{2.0},0.25")
+            # of the actions beyond the actuator's limits, seed 1 ends on the task's terms from
+            # the 19th evaluation on
+            ended = float(seed == 1 and j >= 18)
+            rows.append(f"{(j + 1) * 100},{seed},{ret[j]},0.0,{0.1 * (seed + 1)},{5.0},{2.0},0.25,"
+                        f"{ended}")
     (d / "curve.csv").write_text("\n".join(rows) + "\n")
     return d
 
@@ -60,6 +63,9 @@ def test_report_reproduces_hand_computed_cells(tmp_path, params_file):
     assert d["raw_final_return"] == pytest.approx(-3) and ml["raw_final_return"] == pytest.approx(-2)
     assert ml["raw_final_return_std"] == pytest.approx(1.0)
     assert d["limit_share"] == pytest.approx(0.25) and d["saturation_share"] == 0
+    # the last 10 evaluations: seed 1 ended in 2 of them (0.2), seed 0 in none: mean 0.1;
+    # at the last evaluation 1 of 2 seeds
+    assert d["terminated_share"] == pytest.approx(0.1) and d["final_terminated_share"] == 0.5
     zero = zero_action_return("arm2", Params())
     assert ml["zero_normalised_return"] == pytest.approx(-2 / abs(zero))
     assert d["final_distance"] == pytest.approx(0.15) and d["overestimation"] == pytest.approx(3.0)
@@ -78,14 +84,19 @@ def test_report_reproduces_hand_computed_cells(tmp_path, params_file):
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_curve_before_limit_share_reads_with_nan(tmp_path):
-    """curve.csv files written before the limit_share column still read (the column NaN)."""
+def test_curves_before_the_newer_columns_read_with_nan(tmp_path):
+    """curve.csv files written before limit_share and terminated_share existed still read
+    (those columns NaN)."""
     f = tmp_path / "curve.csv"
     f.write_text("step,seed,return,saturation_share,final_distance,mean_q,discounted_return\n"
                  "100,0,-5,0.1,0.3,2,1\n200,0,-4,0.0,0.2,2,1\n")
     steps, seeds, cols = read_curve(f)
     assert seeds == [0] and list(steps) == [100, 200] and list(cols["return"][0]) == [-5, -4]
     assert np.isnan(cols["limit_share"]).all() and cols["saturation_share"][0, 0] == 0.1
+    f.write_text("step,seed,return,saturation_share,final_distance,mean_q,discounted_return,"
+                 "limit_share\n100,0,-5,0.1,0.3,2,1,0.5\n")
+    _, _, cols = read_curve(f)
+    assert cols["limit_share"][0, 0] == 0.5 and np.isnan(cols["terminated_share"]).all()
     f.write_text("step,seed,return,saturation_share,final_distance,mean_q,discounted_return\n"
                  "100,0,-5,0.1,0.3,2,1,0.5\n")
     with pytest.raises(DataError, match="rows must have 7 cells"):
