@@ -30,6 +30,9 @@ run() {
   local name=$1 targets
   if [[ $name == arm-* ]]; then targets=("${ARM[@]}"); else targets=("${OCTO[@]}"); fi
   echo "== fidelity experiment $name: ${CHANGE[$name]:-(the defaults)}"
+  # dvc exp run leaves the experiment's params.yaml and dvc.lock in the workspace: start each
+  # experiment from the committed ones, so no change leaks into the next
+  git checkout -q HEAD -- params.yaml dvc.lock
   eval dvc exp run -n "fid-$name" "$PAPER_SET" "${CHANGE[$name]}" "${targets[@]}"
   rm -rf "$OUT/$name.tmp" && mkdir -p "$OUT/$name.tmp"
   for t in "${targets[@]}"; do
