@@ -463,5 +463,36 @@ def report(
     err.print(f"wrote {c.out}/report.md, metrics.json and figures")
 
 
+@app.command()
+@user_errors
+def sweep(
+    address: str | None = typer.Option(None, help="a running Ray cluster to join (e.g. "
+                                       "ray://head:10001 or head:6379) [default: a local Ray "
+                                       "on this machine's cores]"),
+    only: str | None = typer.Option(None, help="a glob over dvc.yaml's stage names: those "
+                                    "stages and what they depend on [default: every stage]"),
+    retries: int = typer.Option(2, help="retries of a stage whose worker process died"),
+) -> None:
+    """The stages of dvc.yaml on params.yaml, as `dvc repro` runs them, as Ray tasks side by
+    side; outputs at the same paths and recorded in dvc.lock. Needs the ray extra."""
+    try:
+        from mlddpg.sweep_ray import run_sweep
+    except ImportError as exc:
+        raise UserError(f"mlddpg sweep needs Ray and DVC: pip install -e '.[ray]' ({exc})") from None
+    if retries < 0:
+        raise UserError("--retries must be >= 0")
+    if not Path("dvc.yaml").is_file():
+        raise UserError("no dvc.yaml here: run mlddpg sweep in the project's root")
+    result = run_sweep(Path("."), err, address, only, retries)
+    for name, why in result.errors.items():
+        err.print(f"[bold red]stage failed:[/] {name}: {why}", highlight=False, soft_wrap=True)
+    blocked = result.count("blocked")
+    err.print(f"sweep: {result.count('done')} ran, {result.count('skipped')} skipped, "
+              f"{result.count('failed')} failed" + (f", {blocked} not run (upstream failed)"
+                                                     if blocked else ""))
+    if result.errors:
+        raise typer.Exit(1)
+
+
 if __name__ == "__main__":
     app()

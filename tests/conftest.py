@@ -1,4 +1,6 @@
+import dataclasses
 import os
+from pathlib import Path
 
 # rich draws boxes at 80 columns, which breaks substring asserts on error messages.
 os.environ.setdefault("TERMINAL_WIDTH", "200")
@@ -31,3 +33,20 @@ def params_file(tmp_path_factory):
     path = tmp_path_factory.mktemp("params") / "defaults.yaml"
     path.write_text("# empty: mlddpg.config.Params() defaults\n")
     return path
+
+
+@dataclasses.dataclass
+class TinyRepro:
+    path: Path
+    ran: set
+
+
+@pytest.fixture(scope="session")
+def tiny_repro(tmp_path_factory):
+    """The tiny pipeline (tests/tinyrepo.py) after one `dvc repro`: read it, copy it to change
+    it (tests/test_pipeline.py) or compare with it (tests/test_sweep.py)."""
+    from tinyrepo import repro, tiny_repo
+
+    repo = tiny_repo(tmp_path_factory.mktemp("tiny") / "repo")
+    ran, _ = repro(repo)
+    return TinyRepro(repo, ran)

@@ -1,71 +1,14 @@
 """The DVC pipeline on tiny params: it builds the report, caches every stage and reruns only
 what a changed parameter feeds."""
 
-import dataclasses
 import json
-import os
-import re
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 import yaml
-
-from mlddpg.config import Params
-
-ROOT = Path(__file__).resolve().parents[1]
-BIN = Path(sys.executable).parent
-
-TINY = {
-    "grid": {"obs": ["unrelated"], "size": [1000], "seeds": "0-1"},
-    "octopus_grid": {"obs": ["redundant"], "size": [200], "seeds": "0", "steps": 200, "collect_size": 200},
-    "collect": {"size": 1500},
-    "pretrain": {"steps": 40},
-    "train": {"steps": 200, "eval_interval": 20, "checkpoint_interval": 100},
-    "report": {"final_steps": 100, "bootstrap_samples": 500, "probe_samples": 400},
-    "gym": {"eval_episodes": 2},
-    "representation": {"objectives": ["reward"], "obs": ["unrelated"], "size": 1000},
-    "benchmarks": [{"name": "pendulum", "env": "Pendulum-v1", "size": 600, "seeds": "0", "steps": 100}],
-}
-
-
-def _plain(obj):
-    """The built-in defaults (a dataclass tree) as params.yaml spells them."""
-    if dataclasses.is_dataclass(obj):
-        return {f.name: _plain(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
-    if isinstance(obj, (tuple, list)):
-        return [_plain(v) for v in obj]
-    return obj
-
-
-def _defaults() -> dict:
-    """Params() as params.yaml spells it: a stage's selections (``*_defaults``) sit in its section."""
-    out = _plain(Params())
-    for name in [k for k in out if k.endswith("_defaults")]:
-        out[name[: -len("_defaults")]].update(out.pop(name))
-    return out
-
-
-def _merge(base: dict, over: dict) -> dict:
-    out = dict(base)
-    for k, v in over.items():
-        out[k] = _merge(base.get(k, {}), v) if isinstance(v, dict) else v
-    return out
-
-
-def _env(repo: Path) -> dict:
-    return os.environ | {"PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}",
-                         "DVC_NO_ANALYTICS": "1", "DVC_SITE_CACHE_DIR": str(repo / ".dvc" / "site-cache")}
-
-
-def _repro(repo: Path) -> tuple[set[str], set[str]]:
-    r = subprocess.run([str(BIN / "dvc"), "repro"], cwd=repo, env=_env(repo), capture_output=True, text=True)
-    assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
-    ran = set(re.findall(r"Running stage '([^']+)'", r.stdout))
-    skipped = set(re.findall(r"Stage '([^']+)' didn't change, skipping", r.stdout))
-    return ran, skipped
+from tinyrepo import BIN, env_of, repro
 
 
 def _set(repo: Path, section: str, key: str, value) -> None:
@@ -77,21 +20,12 @@ def _set(repo: Path, section: str, key: str, value) -> None:
 
 @pytest.mark.slow
 @pytest.mark.skipif(shutil.which("dvc", path=str(BIN)) is None, reason="dvc is in the dev extra")
-def test_dvc_repro_caches_and_reruns_only_dependants(tmp_path):
+def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
+    """(The tiny pipeline's first `dvc repro` is the session fixture ``tiny_repro``; this test
+    goes on in a copy.)"""
     repo = tmp_path / "repo"
-    repo.mkdir()
-    for name in ("dvc.yaml", ".dvcignore", ".gitignore"):
-        shutil.copy(ROOT / name, repo / name)
-    (repo / ".dvc").mkdir()
-    for name in ("config", ".gitignore"):
-        shutil.copy(ROOT / ".dvc" / name, repo / ".dvc" / name)
-    shutil.copytree(ROOT / "mlddpg", repo / "mlddpg", ignore=shutil.ignore_patterns("__pycache__"))
-    # the built-in defaults, not the repository's params.yaml (which `make paper` rewrites)
-    params = _merge(_defaults(), TINY)
-    (repo / "params.yaml").write_text(yaml.safe_dump(params, sort_keys=False))
-    subprocess.run(["git", "init", "-q"], cwd=repo, check=True)
-
-    ran, _ = _repro(repo)
+    shutil.copytree(tiny_repro.path, repo, symlinks=True)
+    ran = tiny_repro.ran
     arm, octo = "arm2-unrelated-1000", "octopus-redundant-200"
     training = {f"ddpg@{arm}", f"mlddpg@{arm}", f"eval@{arm}-ddpg", f"eval@{arm}-mlddpg",
                 f"octopus-ddpg@{octo}", f"octopus-mlddpg@{octo}", f"octopus-eval@{octo}-ddpg",
@@ -125,18 +59,18 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tmp_path):
     for name in ("octopus._passive-127.py311.nbi", "octopus._passive-127.py311.1.nbc",
                  "arm2.cpython-311.pyc"):
         (cache / name).write_bytes(b"cache")
-    ran, skipped = _repro(repo)
+    ran, skipped = repro(repo)
     assert ran == set() and skipped == every
 
     _set(repo, "train", "actor_lr", 2e-4)
-    ran, _ = _repro(repo)
+    ran, _ = repro(repo)
     assert ran == training | repr_training | {b for b in bench if b.startswith(
         ("bench-ddpg", "bench-mlddpg", "bench-eval"))}
 
     # a model parameter: only the pre-training stages are out of date (their dependants follow
     # when they rerun), never the collection
     _set(repo, "pretrain", "steps", 30)
-    r = subprocess.run([str(BIN / "dvc"), "status", "--json"], cwd=repo, env=_env(repo),
+    r = subprocess.run([str(BIN / "dvc"), "status", "--json"], cwd=repo, env=env_of(repo),
                        capture_output=True, text=True, check=True)
     assert set(json.loads(r.stdout)) == {f"pretrain@{arm}", f"octopus-pretrain@{octo}",
                                          "bench-pretrain@bench0-unrelated", "bench-pretrain@bench0-redundant",

@@ -1,0 +1,178 @@
+"""Summarise the fidelity experiments of benchmarks/fidelity.sh (docs/results/fidelity.md).
+
+    python benchmarks/fidelity_table.py [--fidelity data/fidelity] [--baseline data/runs]
+
+Each experiment folder gets `mlddpg report`'s numbers (``report.build_report`` on its runs; an
+octopus experiment's ML-DDPG runs are paired with the defaults' DDPG runs from ``--baseline``,
+i.e. `make paper`'s). Beside them: the exploration data of each plant setting, from a fresh
+collection with the experiment's plant constants (collections are deterministic, so it is the
+experiment's ERD prefix). Prints markdown tables and writes them to FIDELITY/summary.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from mlddpg.atomic import write_text
+from mlddpg.collect import collect
+from mlddpg.config import load_params
+from mlddpg.envs import with_plant
+from mlddpg.report import build_report
+from mlddpg.runs import load_runs
+
+OCTOPUS_BEFORE = {"ou": {"theta": 0.05, "std_fraction": 0.9608}}  # sigma 0.15: std 0.48
+
+
+def _stage(exp: Path, baseline: Path) -> Path:
+    """A runs folder for the report: the experiment's runs, plus for an octopus experiment
+    the defaults' DDPG runs (links) to pair with."""
+    staged = exp / "report-runs"
+    staged.mkdir(exist_ok=True)
+    for run in sorted((exp / "data" / "runs").iterdir()):
+        link = staged / run.name
+        if not link.exists():
+            link.symlink_to(run.resolve())
+        if run.name.startswith("octopus-") and run.name.endswith("-mlddpg"):
+            ddpg = baseline / run.name.replace("-mlddpg", "-ddpg")
+            if not ddpg.is_dir():
+                sys.exit(f"{exp.name}: no baseline DDPG run {ddpg} to pair with (run `make paper`)")
+            if not (staged / ddpg.name).exists():
+                (staged / ddpg.name).symlink_to(ddpg.resolve())
+    return staged
+
+
+def _report(exp: Path, baseline: Path, params) -> dict:
+    cfg = dataclasses.replace(params.report, evals=str(exp / "data" / "eval"))
+    return build_report(_stage(exp, baseline), exp / "report", params, cfg, probe=False)
+
+
+def arm_data(params, plant: dict, size: int = 30000) -> dict:
+    """The arm's exploration data: joint-angle spread and the actuator limit in data std."""
+    erd = collect(with_plant(params, "arm2", plant), "arm2", size, 0)
+    theta, u = erd.arrays["state"][:, :2], erd.arrays["action"]
+    return {"theta1_std": float(theta[:, 0].std()),
+            "theta1_beyond_0.5": float((np.abs(theta[:, 0]) > 0.5).mean()),
+            "action_std": [float(s) for s in u.std(0)],
+            "limit_in_std": float(1.0 / u.std(0).mean())}
+
+
+def octopus_data(params, plant: dict, size: int = 10000) -> dict:
+    """The octopus's exploration data: how near its episodes come to the food."""
+    erd = collect(with_plant(params, "octopus", plant), "octopus", size, 0)
+    a, u = erd.arrays, erd.arrays["action"]
+    ep = a["episode"]
+    reward = a["reward"]
+    touched = np.array([a["terminated"][ep == e].any() for e in np.unique(ep)])
+    # r = -2 - D without a touch: D is recoverable on the steps that did not touch
+    dist = np.where(a["terminated"], 0.0, -2.0 - reward)
+    nearest = np.array([dist[ep == e].min() for e in np.unique(ep)])
+    return {"episodes": int(len(touched)), "touch_share": float(touched.mean()),
+            "nearest_median": float(np.median(nearest)),
+            "steps_within_1m": float((dist < 1.0).mean()),
+            "activation_mean": float(u.mean()), "activation_std": float(u.std()),
+            "at_bounds": float(((u <= 0) | (u >= 1)).mean())}
+
+
+def _cell(m: dict, key: str, scale: float = 1.0, digits: int = 1) -> str:
+    v = m.get(key)
+    return "-" if v is None or not np.isfinite(v) else f"{v / scale:.{digits}f}"
+
+
+def _ci(p: dict | None, key: str) -> str:
+    if p is None:
+        return "-"
+    c = p[key]
+    return f"{c['mean']:+.3g} [{c['ci_low']:+.3g}, {c['ci_high']:+.3g}]"
+
+
+def tables(results: dict) -> list[str]:
+    lines = ["| experiment | setting | algo | tau_rise | tau_s | tau_s robust | R_f | raw R | "
+             "R / abs(R_zero) | tip distance | beyond limits | beyond +-5 | ended by task |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    paired = ["| experiment | setting | pairs | ML-DDPG - DDPG raw R | R_f | tip distance |",
+              "| --- | --- | --- | --- | --- | --- |"]
+    for name, metrics in results.items():
+        for env, by_obs in metrics.items():
+            if not isinstance(by_obs, dict) or env in ("zero_action_return", "eval_episodes",
+                                                       "saturation_limits"):
+                continue
+            for obs, by_size in by_obs.items():
+                for size, node in by_size.items():
+                    setting = f"{env} o_{obs} {int(size) // 1000}K"
+                    for algo in ("ddpg", "mlddpg"):
+                        if algo not in node:
+                            continue
+                        m = node[algo]
+                        lines.append(
+                            f"| {name} | {setting} | {algo} | {_cell(m, 'rise_time', 1000)} | "
+                            f"{_cell(m, 'settling_time', 1000)} | "
+                            f"{_cell(m, 'settling_time_robust', 1000)} | "
+                            f"{_cell(m, 'final_return', digits=2)} | "
+                            f"{m['raw_final_return']:.1f} +- {m['raw_final_return_std']:.1f} | "
+                            f"{_cell(m, 'zero_normalised_return', digits=3)} | "
+                            f"{_cell(m, 'final_distance', digits=3)} | "
+                            f"{_cell(m, 'limit_share', digits=3)} | "
+                            f"{_cell(m, 'saturation_share', digits=3)} | "
+                            f"{_cell(m, 'terminated_share', digits=2)} / "
+                            f"{_cell(m, 'final_terminated_share', digits=2)} |")
+                    p = node.get("paired")
+                    if p is not None:
+                        paired.append(f"| {name} | {setting} | {p['n_pairs']} | "
+                                      f"{_ci(p, 'raw_final_return')} | {_ci(p, 'final_return')} | "
+                                      f"{_ci(p, 'final_distance')} |")
+    return lines + [""] + paired
+
+
+def data_tables(params, results_plants: dict) -> list[str]:
+    lines = ["| experiment | theta_1 std [rad] | theta_1 beyond 0.5 rad | action std | "
+             "limit at ... std |", "| --- | --- | --- | --- | --- |"]
+    octo = []
+    for name, (env, plant) in results_plants.items():
+        if env == "arm2":
+            d = arm_data(params, plant)
+            lines.append(f"| {name} | {d['theta1_std']:.3f} | {d['theta1_beyond_0.5']:.3f} | "
+                         f"{', '.join(f'{s:.3f}' for s in d['action_std'])} | {d['limit_in_std']:.2f} |")
+        elif env == "octopus" and not octo:
+            octo = ["", "| octopus exploration | episodes | touch share | median nearest D [m] | "
+                    "steps within 1 m | activation mean / std | at 0 or 1 |",
+                    "| --- | --- | --- | --- | --- | --- | --- |"]
+            for label, p in (("before: sigma 0.15 (std 0.48)", {**plant, **OCTOPUS_BEFORE}),
+                             ("defaults: std 0.1 around 0.5", plant)):
+                d = octopus_data(params, p)
+                octo.append(f"| {label} | {d['episodes']} | {d['touch_share']:.3f} | "
+                            f"{d['nearest_median']:.2f} | {d['steps_within_1m']:.4f} | "
+                            f"{d['activation_mean']:.3f} / {d['activation_std']:.3f} | "
+                            f"{d['at_bounds']:.3f} |")
+    return lines + octo
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--fidelity", default="data/fidelity", type=Path)
+    ap.add_argument("--baseline", default="data/runs", type=Path)
+    ap.add_argument("--params", default="params.yaml")
+    ap.add_argument("--only", nargs="*", help="experiment names (default: every folder)")
+    args = ap.parse_args()
+    params = load_params(args.params)
+    exps = [d for d in sorted(args.fidelity.iterdir()) if (d / "data" / "runs").is_dir()
+            and (not args.only or d.name in args.only)]
+    results, plants = {}, {}
+    for exp in exps:
+        results[exp.name] = _report(exp, args.baseline, params)
+        run = next(r for r in load_runs(exp / "report-runs") if r.spec.get("plant"))
+        plants[exp.name] = (run.key[0], run.spec["plant"])
+    lines = tables(results) + [""] + data_tables(params, plants)
+    text = "\n".join(lines) + "\n"
+    print(text)
+    write_text(args.fidelity / "summary.md", text)
+    write_text(args.fidelity / "summary.json", json.dumps(results, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()

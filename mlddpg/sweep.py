@@ -1,0 +1,228 @@
+"""`mlddpg sweep`: the pipeline of dvc.yaml as Ray tasks, on this machine or a Ray cluster.
+
+The stage graph is DVC's own (``dvc.repo.Repo(...).index``): the sweep runs exactly the
+stages, commands and dependencies that `dvc repro` would, side by side where the graph allows.
+
+- A stage is out of date when DVC's status says so or when a stage it depends on reran; the
+  others are skipped, as `dvc repro` skips them.
+- Each stage is one task. The task gets the stage's data inputs and params.yaml as bytes (no
+  shared filesystem), writes them into a node-local work folder, runs the stage's command
+  there (each ``&&``-chained `mlddpg` call in order, in a subprocess of this Python: the CLI
+  itself, no second copy of its logic), and returns every output as bytes.
+- The driver writes the outputs atomically at the paths `dvc repro` uses and records the stage
+  in dvc.lock (``dvc commit``), so `dvc repro` afterwards reruns nothing.
+- A task asks Ray for the threads its stage uses (``cpus``: the training engine's rule of
+  ``engine.choose`` plus its evaluation worker, ``pretrain.threads``, ``eval.threads``).
+- A task whose worker dies is retried (Ray's ``max_retries``); the work folder is keyed by the
+  stage's command and inputs, so a retry on the same node finds the run's last checkpoint
+  and continues it with ``--resume`` (bit-identical to an uninterrupted run).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import fnmatch
+import hashlib
+import logging
+import os
+import shlex
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+from mlddpg.atomic import atomic_open
+from mlddpg.config import Params, load_params
+from mlddpg.engine import choose
+from mlddpg.errors import UserError
+from mlddpg.seeding import parse_seeds
+
+CODE = "mlddpg"  # deps under the package travel as code (the workers run the same package)
+PARAMS = "params.yaml"
+WORK_ROOT = "mlddpg-sweep"
+
+
+@dataclass
+class Stage:
+    """One stage of the graph: its command split into CLI calls, data inputs and outputs."""
+
+    name: str
+    calls: list[list[str]]
+    deps: list[str]
+    outs: list[str]
+    upstream: set[str] = field(default_factory=set)
+    changed: bool = True
+
+    def key(self, root: Path) -> str:
+        """The stage's work-folder name: its command and the content of its inputs and of
+        params.yaml (a retry finds the folder again; a changed input never resumes it)."""
+        h = hashlib.sha256(repr(self.calls).encode() + (root / PARAMS).read_bytes())
+        for path in sorted(root / d for d in self.deps):
+            for f in _files(Path(path)):
+                h.update(str(f.relative_to(root)).encode() + b"\0" + f.read_bytes())
+        return f"{self.name.replace('@', '_')}-{h.hexdigest()[:16]}"
+
+
+def calls_of(cmd: str) -> list[list[str]]:
+    """A stage command as its `mlddpg` calls: ``a && b`` -> [[a...], [b...]]."""
+    out: list[list[str]] = [[]]
+    for token in shlex.split(cmd):
+        if token == "&&":
+            out.append([])
+        else:
+            out[-1].append(token)
+    if any(not c or c[0] != "mlddpg" for c in out):
+        raise UserError(f"stage command {cmd!r}: the sweep runs `mlddpg` calls chained with && only")
+    return out
+
+
+def _files(path: Path) -> list[Path]:
+    if path.is_dir():
+        return sorted(p for p in path.rglob("*") if p.is_file())
+    return [path] if path.is_file() else []
+
+
+def load_stages(root: Path, only: str | None = None) -> dict[str, Stage]:
+    """The stage graph of ``root``'s dvc.yaml with DVC's status; ``only``: a glob over stage
+    names, which keeps the matching stages and what they depend on."""
+    from dvc.repo import Repo
+
+    with Repo(str(root)) as repo:
+        index = repo.index
+        graph = index.graph  # edges point from a stage to the stages it depends on
+        stages = {}
+        for st in index.stages:
+            if not st.cmd:
+                continue
+            deps = [d.def_path for d in st.deps if not _is_code(d.def_path)]
+            stages[st.addressing] = Stage(st.addressing, calls_of(st.cmd), deps,
+                                          [o.def_path for o in st.outs],
+                                          {u.addressing for u in graph.successors(st) if u.cmd})
+        status = repo.status()
+    for name, stage in stages.items():
+        stage.changed = name in status
+    if only is not None:
+        keep = {n for n in stages if fnmatch.fnmatchcase(n, only)}
+        if not keep:
+            raise UserError(f"--only {only!r} matches no stage of dvc.yaml")
+        todo = list(keep)
+        while todo:
+            for up in stages[todo.pop()].upstream - keep:
+                keep.add(up)
+                todo.append(up)
+        stages = {n: s for n, s in stages.items() if n in keep}
+    return stages
+
+
+def _is_code(path: str) -> bool:
+    return path == CODE or path.startswith(CODE + "/")
+
+
+def _option(call: list[str], name: str) -> str | None:
+    flag = f"--{name}"
+    return call[call.index(flag) + 1] if flag in call[:-1] else None
+
+
+def cpus(stage: Stage, params: Params) -> int:
+    """Threads the stage's heaviest call uses: the rule `mlddpg train` applies
+    (``engine.choose`` plus an evaluation worker process), else the command's threads setting."""
+    need = 1
+    for call in stage.calls:
+        command = call[1] if len(call) > 1 else ""
+        if command == "train":
+            steps = _option(call, "steps")
+            cfg = params.train if steps is None else replace(params.train, steps=int(steps))
+            seeds = parse_seeds(_option(call, "seeds") or params.train_defaults.seeds)
+            need = max(need, choose(cfg, len(seeds)).threads + cfg.eval_workers)
+        elif command == "pretrain":
+            need = max(need, params.pretrain.threads)
+        elif command == "eval":
+            need = max(need, params.eval.threads)
+    return need
+
+
+def _die_with_parent() -> None:
+    """In the stage's subprocess: die when the task's worker dies (Linux PR_SET_PDEATHSIG)."""
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)
+    except OSError:
+        pass
+
+
+def _resumable(call: list[str], work: Path) -> list[str]:
+    """A retried training call continues the checkpoint the earlier attempt left."""
+    out = _option(call, "out")
+    if call[1:2] == ["train"] and out and (work / out / "checkpoint.pt").exists() \
+            and "--resume" not in call:
+        return [*call, "--resume"]
+    return call
+
+
+def run_in(work: Path, stage_calls: list[list[str]], inputs: dict[str, bytes],
+           outs: list[str], pythonpath: str) -> dict[str, bytes]:
+    """Run a stage's calls in ``work`` (a task's body): write the inputs, run each call as
+    ``python -m mlddpg.cli ...``, return every output file's bytes by relative path."""
+    for rel, blob in inputs.items():
+        path = work / rel
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(blob)
+    env = os.environ | {"PYTHONPATH": pythonpath, "MLDDPG_SWEEP": "1"}
+    for call in stage_calls:
+        call = _resumable(call, work)
+        proc = subprocess.run([sys.executable, "-m", "mlddpg.cli", *call[1:]], cwd=work, env=env,
+                              capture_output=True, text=True, preexec_fn=_die_with_parent)
+        if proc.returncode != 0:
+            tail = (proc.stderr.strip().splitlines() or ["(no output)"])[-1]
+            raise StageFailed(f"`{shlex.join(call)}` exited {proc.returncode}: {tail}")
+    result = {}
+    for rel in outs:
+        for f in _files(work / rel):
+            result[str(f.relative_to(work))] = f.read_bytes()
+        if not (work / rel).exists():
+            raise StageFailed(f"the stage did not write its output {rel}")
+    return result
+
+
+class StageFailed(Exception):
+    """A stage's command failed (not retried: it would fail again)."""
+
+
+def work_folder(key: str) -> Path:
+    return Path(tempfile.gettempdir()) / WORK_ROOT / key
+
+
+def write_outputs(root: Path, stage: Stage, files: dict[str, bytes]) -> None:
+    """Each output atomically at its path; a folder output is replaced as a whole."""
+    for rel in stage.outs:
+        target = root / rel
+        if target.is_dir():
+            shutil.rmtree(target)
+    for rel, blob in files.items():
+        with atomic_open(root / rel) as f:
+            f.write(blob)
+
+
+def read_inputs(root: Path, stage: Stage) -> dict[str, bytes]:
+    """The stage's data inputs and params.yaml, by relative path."""
+    out = {PARAMS: (root / PARAMS).read_bytes()}
+    for dep in stage.deps:
+        for f in _files(root / dep):
+            out[str(f.relative_to(root))] = f.read_bytes()
+    return out
+
+
+def commit(root: Path, names: list[str]) -> None:
+    """Record finished stages in dvc.lock (and DVC's cache), as `dvc repro` would have."""
+    from dvc.repo import Repo
+
+    logging.getLogger("dvc").setLevel(logging.WARNING)  # no "Updating lock file" per stage
+    with Repo(str(root)) as repo:
+        for name in names:
+            repo.commit(name, force=True)
+
+
+def load_sweep_params(root: Path) -> Params:
+    return load_params(root / PARAMS)

@@ -1,0 +1,110 @@
+"""`mlddpg sweep`: dvc.yaml's stages as Ray tasks give what `dvc repro` gives, survive a killed
+worker, skip what is up to date and leave dvc.lock so that `dvc repro` reruns nothing."""
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+from tinyrepo import BIN, env_of, tiny_repo
+
+from mlddpg import sweep as sw
+from mlddpg.config import Params
+from mlddpg.errors import UserError
+
+P = Params()
+
+
+def _stage(cmd: str) -> sw.Stage:
+    return sw.Stage("s", sw.calls_of(cmd), [], [])
+
+
+def test_chained_commands_split_into_calls():
+    calls = sw.calls_of("mlddpg pretrain --steps 5 --out 'a b.pt' && mlddpg train --algo ddpg")
+    assert calls == [["mlddpg", "pretrain", "--steps", "5", "--out", "a b.pt"],
+                     ["mlddpg", "train", "--algo", "ddpg"]]
+    with pytest.raises(UserError, match="`mlddpg` calls"):
+        sw.calls_of("python other.py && mlddpg report")
+
+
+def test_a_task_asks_for_the_threads_its_stage_uses():
+    """The training engine's rule (engine.choose) plus the evaluation worker: 5 seeds train
+    on 2 threads, 1 seed on 1; with train.eval_workers = 1 one thread plus the worker."""
+    train = "mlddpg train --seeds 0-4 --steps 40000"
+    assert sw.cpus(_stage(train), P) == 2
+    assert sw.cpus(_stage("mlddpg train --seeds 3 --steps 40000"), P) == 1
+    worker = Params(train=P.train.__class__(eval_workers=1))
+    assert sw.cpus(_stage(train), worker) == 2
+    assert sw.cpus(_stage("mlddpg train --seeds 0 --steps 100"), worker) == 2
+    assert sw.cpus(_stage("mlddpg collect --env arm2 && mlddpg pretrain --seeds 0-4"), P) == 1
+
+
+def test_a_retried_training_call_resumes_its_checkpoint(tmp_path):
+    call = ["mlddpg", "train", "--algo", "ddpg", "--out", "data/runs/x"]
+    assert sw._resumable(call, tmp_path) == call
+    (tmp_path / "data/runs/x").mkdir(parents=True)
+    (tmp_path / "data/runs/x/checkpoint.pt").write_bytes(b"")
+    assert sw._resumable(call, tmp_path) == [*call, "--resume"]
+    assert sw._resumable(["mlddpg", "eval", "--out", "data/runs/x"], tmp_path)[-1] != "--resume"
+
+
+def _sweep(repo: Path, *args: str) -> subprocess.Popen:
+    return subprocess.Popen([str(BIN / "mlddpg"), "sweep", *args], cwd=repo, env=env_of(repo),
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def _kill_worker_after_a_checkpoint(proc: subprocess.Popen, run: str, timeout: float = 600) -> bool:
+    """SIGKILL the Ray worker whose stage subprocess trains ``run`` once a checkpoint of it
+    exists in a work folder (the stage then has work left). True if it was killed."""
+    end = time.time() + timeout
+    while time.time() < end and proc.poll() is None:
+        if any(Path(sw.work_folder("x")).parent.glob(f"*/{run}/checkpoint.pt")):
+            found = subprocess.run(["pgrep", "-f", f"mlddpg.cli train .*--out {run}"],
+                                   capture_output=True, text=True).stdout.split()
+            for pid in found:
+                parent = int(Path(f"/proc/{pid}/stat").read_text().split()[3])
+                os.kill(parent, signal.SIGKILL)
+                return True
+        time.sleep(0.02)
+    return False
+
+
+def _curves(repo: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(repo)): p.read_bytes() for p in sorted(repo.glob("data/**/curve.csv"))}
+
+
+@pytest.mark.slow
+def test_sweep_equals_dvc_repro_survives_a_killed_worker_and_skips_when_done(tiny_repro, tmp_path):
+    repo = tiny_repo(tmp_path / "repo")
+    shutil.rmtree(sw.work_folder("x").parent, ignore_errors=True)
+    proc = _sweep(repo)
+    run = "data/runs/arm2-unrelated-1000-ddpg"
+    killed = _kill_worker_after_a_checkpoint(proc, run)
+    out, _ = proc.communicate(timeout=900)
+    assert proc.returncode == 0, out[-3000:]
+    assert killed, "the training stage finished before a checkpoint could be caught"
+    assert f"{len(tiny_repro.ran)} ran, 0 skipped, 0 failed" in out, out[-2000:]
+    # byte-identical curves (the killed stage resumed from its checkpoint) and the same report
+    mine, theirs = _curves(repo), _curves(tiny_repro.path)
+    assert set(mine) == set(theirs) and len(mine) >= 10
+    assert all(mine[k] == theirs[k] for k in mine), [k for k in mine if mine[k] != theirs[k]]
+    for rel in ("data/report/report.md", "data/report/metrics.json"):
+        assert (repo / rel).read_text() == (tiny_repro.path / rel).read_text(), rel
+    assert "Ray" not in out and "INFO" not in out  # Ray's own logs stay in its log folder
+    # a second sweep skips every stage; `dvc repro` after the sweep reruns nothing
+    proc = _sweep(repo)
+    out, _ = proc.communicate(timeout=600)
+    assert proc.returncode == 0 and f"0 ran, {len(tiny_repro.ran)} skipped" in out, out[-2000:]
+    status = subprocess.run([str(BIN / "dvc"), "status", "--json"], cwd=repo, env=env_of(repo),
+                            capture_output=True, text=True, check=True)
+    assert json.loads(status.stdout) == {}
+
+
+def test_sweep_bad_input_one_line_exit_2(tmp_path):
+    r = subprocess.run([str(BIN / "mlddpg"), "sweep"], cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 2 and "no dvc.yaml here" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
