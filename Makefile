@@ -37,11 +37,14 @@ repro: $(STAMP)
 
 # The paper's protocol as a DVC experiment. dvc exp run writes its values into params.yaml and
 # dvc.lock; both go back to the quick default afterwards (also after a failure or Ctrl-C), so
-# the next `make repro` stays quick. The experiment keeps the paper's values (`dvc exp show`).
+# the next `make repro` stays quick. The experiment keeps the paper's values (`dvc exp show`);
+# the run's own params.yaml and dvc.lock are kept as data/.paper-params.yaml and
+# data/.paper-dvc.lock (benchmarks/publish_results.sh copies them into docs/results).
 paper: $(STAMP)
 	@mkdir -p data
 	@cp params.yaml data/.params.quick.yaml && cp dvc.lock data/.dvc.lock.quick
-	@trap 'cp data/.params.quick.yaml params.yaml; cp data/.dvc.lock.quick dvc.lock' EXIT; \
+	@trap 'cp params.yaml data/.paper-params.yaml; cp dvc.lock data/.paper-dvc.lock; \
+	  cp data/.params.quick.yaml params.yaml; cp data/.dvc.lock.quick dvc.lock' EXIT; \
 	  dvc exp run $(PAPER_SET) 2>&1 | $(PY) benchmarks/stage_times.py --stamp data/paper-run.log
 	$(PY) benchmarks/stage_times.py --table data/paper-run.log
 

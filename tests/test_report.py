@@ -1,6 +1,7 @@
 """`mlddpg eval` (recording round trip) and `mlddpg report` on hand-computed runs."""
 
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -221,3 +222,20 @@ def test_eval_bad_recording_path_exit_2(trained_run, tmp_path, params_file):
     assert r.exit_code == 2 and "is a folder" in r.stderr, r.output
     r = runner.invoke(app, ["eval", str(tmp_path / "nowhere"), *defaults])
     assert r.exit_code == 2 and "no final policy" in r.stderr
+
+
+def test_probe_fits_do_not_depend_on_the_machine_s_thread_settings():
+    """The report's least-squares fits give the same digits whatever OMP_NUM_THREADS says
+    (Ray sets it per task; `dvc repro` leaves the machine's): imported before numpy, as every
+    command imports it, mlddpg runs numpy's BLAS on one thread unless OPENBLAS_NUM_THREADS is set."""
+    import subprocess
+    import sys
+
+    code = ("from mlddpg.probe import few_sample_r2, r_squared; import numpy as np; "
+            "g = np.random.default_rng(0); x = g.standard_normal((600, 101)); "
+            "y = x[:, :6] + g.standard_normal((600, 6)); "
+            "print(repr(few_sample_r2(x, y).tolist()), repr(r_squared(x, y).tolist()))")
+    env = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"}
+    out = {subprocess.run([sys.executable, "-c", code], env=env | {"OMP_NUM_THREADS": t},
+                          capture_output=True, text=True, check=True).stdout for t in ("1", "2")}
+    assert len(out) == 1, out
