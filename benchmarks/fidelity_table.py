@@ -25,6 +25,8 @@ from mlddpg.config import load_params
 from mlddpg.envs import with_plant
 from mlddpg.report import build_report
 from mlddpg.runs import load_runs
+from mlddpg.seeding import numpy_rng
+from mlddpg.stats import paired_bootstrap
 
 OCTOPUS_BEFORE = {"ou": {"theta": 0.05, "std_fraction": 0.9608}}  # sigma 0.15: std 0.48
 
@@ -152,6 +154,48 @@ def data_tables(params, results_plants: dict) -> list[str]:
     return lines + octo
 
 
+def _final(run, col: str, n: int = 10) -> np.ndarray:
+    return run.curve[col][:, -n:].mean(axis=1)
+
+
+def per_run(exp: Path) -> dict:
+    """Per (setting, algo): each seed's raw final return per 1000 control steps (the mean
+    reward x 1000, comparable across control rates), the depth of the seed-mean curve's
+    worst evaluation and the critic's mean Q over the realised discounted return."""
+    out = {}
+    for run in load_runs(exp / "report-runs"):
+        if run.path.resolve().parent != (exp / "data" / "runs").resolve():
+            continue  # a linked baseline, not this experiment's run
+        q, g = _final(run, "mean_q"), _final(run, "discounted_return")
+        plant = run.spec.get("plant", {})
+        steps = round(plant["episode_seconds"] / plant["control_dt"]) if "episode_seconds" in plant \
+            else 1000  # the arm's episode in control steps (25 Hz: 500)
+        out[(run.key, run.algo)] = {"seeds": run.seeds, "raw": _final(run, "return") * 1000 / steps,
+                                    "worst": float(run.curve["return"].mean(axis=0).min())
+                                    * 1000 / steps,
+                                    "q_over_g": float(np.mean(q / g))}
+    return out
+
+
+def change_tables(runs: dict, base: str, samples: int = 10000) -> list[str]:
+    """Each experiment minus the defaults, seed by seed, per algorithm (raw final return per
+    1000 control steps)."""
+    lines = ["| experiment | setting | algo | change - defaults, raw R / 1000 steps | worst mean R_j | "
+             "mean Q / realised G |", "| --- | --- | --- | --- | --- | --- |"]
+    ref = runs.get(base, {})
+    for name, by_run in runs.items():
+        for (key, algo), r in sorted(by_run.items()):
+            b = ref.get((key, algo))
+            cell = "-"
+            if b is not None and name != base and r["seeds"] == b["seeds"]:
+                rng = numpy_rng(0, f"fidelity/{name}/{algo}")
+                m, lo, hi = paired_bootstrap(r["raw"] - b["raw"], rng, samples)
+                cell = f"{m:+.1f} [{lo:+.1f}, {hi:+.1f}]"
+            lines.append(f"| {name} | {key[0]} o_{key[1]} {key[2] // 1000}K | {algo} | {cell} | "
+                         f"{r['worst']:.0f} | {r['q_over_g']:.2f} |")
+    return lines
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fidelity", default="data/fidelity", type=Path)
@@ -162,12 +206,14 @@ def main() -> None:
     params = load_params(args.params)
     exps = [d for d in sorted(args.fidelity.iterdir()) if (d / "data" / "runs").is_dir()
             and (not args.only or d.name in args.only)]
-    results, plants = {}, {}
+    results, plants, runs = {}, {}, {}
     for exp in exps:
         results[exp.name] = _report(exp, args.baseline, params)
         run = next(r for r in load_runs(exp / "report-runs") if r.spec.get("plant"))
         plants[exp.name] = (run.key[0], run.spec["plant"])
-    lines = tables(results) + [""] + data_tables(params, plants)
+        runs[exp.name] = per_run(exp)
+    lines = tables(results) + [""] + change_tables(runs, "arm-defaults") + [""] \
+        + data_tables(params, plants)
     text = "\n".join(lines) + "\n"
     print(text)
     write_text(args.fidelity / "summary.md", text)
