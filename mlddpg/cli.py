@@ -324,6 +324,14 @@ def _build_run(p, d, c, data: Path, model: Path | None, allow_plant: bool, objec
     return run, run_params, Transitions.from_erd(erd_, d.obs), state_layer, fields
 
 
+def _save_online_data(source, out: Path) -> None:
+    """Each seed's collected data as an ERD in the run folder (what pretrain and train read)."""
+    from mlddpg import erd
+
+    for k, seed in enumerate(source.data.seeds):
+        erd.save(source.data.erd(k), out / f"data-s{seed}.npz")
+
+
 def _prepare_run_folder(out: Path, resume: bool, force: bool) -> None:
     """A folder holding a checkpoint is continued (--resume) or started over (--force, which
     removes every file of the earlier run first), never overwritten by accident."""
@@ -350,6 +358,17 @@ def _curve_evaluator(run, run_params, tr, evaluation: bool):
                           workers=c.eval_workers, threads=1)
 
 
+def _run_training(run, source, evaluator, out: Path, state_layer, resume: bool) -> None:
+    from mlddpg import trainer
+
+    columns = [TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+               RateColumn("steps"), TextColumn("eval return {task.fields[ret]}"),
+               TimeElapsedColumn(), TimeRemainingColumn()]
+    with Progress(*columns, console=err, transient=True) as bar:
+        trainer.train(run, source, evaluator, out, state_layer, resume=resume,
+                      progress=_train_progress(run, bar))
+
+
 def _train_progress(run, bar):
     task = bar.add_task(f"{run.spec.algo} {run.spec.obs_type} {run.spec.size} seeds "
                         f"{','.join(map(str, run.spec.seeds))}", total=run.train.steps, ret="-")
@@ -360,6 +379,70 @@ def _train_progress(run, bar):
             bar.update(task, ret=f"{ret:.1f}")
 
     return advance
+
+
+def _online_data(p, env: str | None, data: Path | None, size: int | None, seeds, warmup: int,
+                 capacity: int):
+    """The data an online run starts from and its frozen action scaling: the given ERD (prefix)
+    for every seed, or each seed's own ``warmup`` steps of the collection's OU policy (its first
+    ``warmup`` transitions of `mlddpg collect --seed SEED`), scaled by that policy's stationary
+    mean and std (the same for every seed)."""
+    from mlddpg import collect as collecting
+    from mlddpg.envs import make_task, plant, plant_config
+    from mlddpg.online import SeedData
+
+    if data is not None:
+        erd_ = _load_prefix(data, size, p)
+        run_params = _plant_of(p, erd_, data, False)
+        return SeedData.from_erds([erd_], seeds, capacity), run_params, \
+            np.asarray(erd_.action_mean), np.asarray(erd_.action_std)
+    env = env or p.collect.env
+    plant(env)  # a registered plant or a Gymnasium id
+    erds = [collecting.collect(p, env, warmup, s) for s in seeds]
+    task, ou = make_task(env, p, "train"), plant_config(p, env).ou
+    lo = np.broadcast_to(task.action_low, (task.action_dim,)).astype(float)
+    hi = np.broadcast_to(task.action_high, (task.action_dim,)).astype(float)
+    return SeedData.from_erds(erds, seeds, capacity), p, (lo + hi) / 2, \
+        ou.std_fraction * (hi - lo) / 2
+
+
+def _online_source(p, d, c, env, data: Path | None, warmup: int | None, objective: str):
+    """`mlddpg train --online`: the run, its params, its online source, the first layer 1 and
+    the run folder's template fields."""
+    from mlddpg import online, pretrain
+    from mlddpg.algos import algorithm
+    from mlddpg.envs import make_builders, make_task, plant, plant_config
+    from mlddpg.run import RunSpec
+    from mlddpg.schema import to_dict
+    from mlddpg.seeding import parse_seeds
+    from mlddpg.trainer import Run
+
+    seeds, algo, o = parse_seeds(d.seeds), algorithm(d.algo), p.online
+    if algo.layer1 == "random":
+        raise UserError(f"--online trains ddpg or mlddpg, not {d.algo}")
+    warmup = o.warmup if warmup is None else warmup
+    start, run_params, mean, std = _online_data(p, env, data, d.size if data else None, seeds,
+                                                warmup, (d.size if data else warmup) + c.steps)
+    env = start.meta["env"]
+    cfg = plant_config(run_params, plant(env).name)
+    tasks = [make_task(env, run_params, "train") for _ in seeds]
+    builders = [make_builders(env, run_params) for _ in seeds]
+    collector = online.Collector(tasks, builders, seeds, start, cfg.ou.theta,
+                                 o.noise_fraction or cfg.ou.std_fraction)
+    model = None
+    if algo.layer1 == "pretrained":
+        model = pretrain.build_model(len(seeds), start.arrays[f"obs_{d.obs}"].shape[2],
+                                     start.arrays["action"].shape[2], p.network, seeds, objective)
+    source = online.OnlineSource(start, collector, d.obs, mean, std, model,
+                                 p.pretrain, o.model_steps, o.model_sync)
+    if model is not None:
+        source.fit_model(p.pretrain.steps)
+    spec = RunSpec(env, d.algo, d.obs, seeds, str(data) if data else f"warmup:{warmup}", start.n,
+                   None, objective if model is not None else None)
+    run = Run(spec, c, p.network, to_dict(cfg), online=to_dict(o) | {"warmup": warmup})
+    fields = dict(env=file_safe(env), obs=d.obs, size="online", algo=d.algo,
+                  objective=objective_suffix(spec.objective), evaluation=True)
+    return run, run_params, source, source.layer1() if model is not None else None, fields
 
 
 @app.command()
@@ -386,11 +469,15 @@ def train(
     force: bool = typer.Option(False, help="start over in a run folder that holds a checkpoint"),
     plant_mismatch_ok: bool = typer.Option(False, help="train although the params file's plant "
                                            "differs from the ERD's (the ERD's is used)"),
+    online: bool = typer.Option(False, help="learn while collecting: one env step per seed per "
+                                "learning step (from --data, or a --warmup of OU exploration)"),
+    env: str | None = typer.Option(None, help=default("--online without --data: the plant or "
+                                                      "Gymnasium id", "collect.env")),
+    warmup: int | None = typer.Option(None, help=default("--online: OU steps per seed first",
+                                                         "online.warmup")),
     params: Path = ParamsOpt,
 ) -> None:
-    """Train DDPG or ML-DDPG (one loop) on a fixed ERD; writes curve.csv and policy.pt."""
-    from mlddpg import trainer
-
+    """Train DDPG or ML-DDPG (one loop) on a fixed ERD, or --online while collecting."""
     p = _params(params)
     if algo is not None and algo not in ALGORITHMS:
         raise UserError(f"unknown --algo {algo!r}; choose one of {', '.join(ALGORITHMS)}")
@@ -400,19 +487,21 @@ def train(
     c = _override(p.train, steps=steps, eval_interval=eval_interval,
                   checkpoint_interval=checkpoint_interval, tau=tau)
     objective = _objective(objective) if objective else p.pretrain.objective
-    run, run_params, tr, state_layer, fields = _build_run(p, d, c, Path(data or d.data), model,
-                                                          plant_mismatch_ok, objective)
+    if online:
+        run, run_params, tr, state_layer, fields = _online_source(p, d, c, env, data, warmup,
+                                                                  objective)
+    else:
+        run, run_params, tr, state_layer, fields = _build_run(p, d, c, Path(data or d.data), model,
+                                                              plant_mismatch_ok, objective)
     evaluation = fields.pop("evaluation")
     out = Path(out or _template(d.out, **fields))
     _prepare_run_folder(out, resume, force)
-    evaluator = _curve_evaluator(run, run_params, tr, evaluation)
-    columns = [TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-               RateColumn("steps"), TextColumn("eval return {task.fields[ret]}"),
-               TimeElapsedColumn(), TimeRemainingColumn()]
-    with Progress(*columns, console=err, transient=True) as bar:
-        trainer.train(run, tr, evaluator, out, state_layer, resume=resume,
-                      progress=_train_progress(run, bar))
-    err.print(f"wrote {out}/curve.csv, policy.pt, checkpoint.pt, run.json")
+    _run_training(run, tr, _curve_evaluator(run, run_params, tr, evaluation), out, state_layer,
+                  resume)
+    if online:
+        _save_online_data(tr, out)
+    err.print(f"wrote {out}/curve.csv, policy.pt, checkpoint.pt, run.json"
+              + (", data-s*.npz" if online else ""))
 
 
 @app.command("eval")

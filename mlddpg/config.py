@@ -155,6 +155,22 @@ class TrainConfig:
 
 
 @dataclass(frozen=True)
+class OnlineConfig:
+    """`mlddpg train --online`: learning while collecting (mlddpg/online.py, docs/method.md)."""
+
+    warmup: int = 1000           # [ours] OU exploration steps per seed before learning starts
+    noise_fraction: float = 0.0  # [ours] exploration std / half the action range; 0: the
+                                 # plant's collection value (ou.std_fraction, 1/5)
+    model_steps: int = 1         # [ours] model-loss updates per learning step (ML-DDPG)
+    model_sync: int = 1000       # [ours] learning steps between copies of the model's layer 1
+
+    def __post_init__(self) -> None:
+        positive("online", warmup=self.warmup, model_sync=self.model_sync)
+        if self.noise_fraction < 0 or self.model_steps < 0:
+            raise ConfigError("online.noise_fraction and online.model_steps must be >= 0")
+
+
+@dataclass(frozen=True)
 class EvalConfig:
     """`mlddpg eval`: the final policy on the evaluation reference, recorded for Rerun."""
 
@@ -281,6 +297,7 @@ class Params:
     pretrain: PretrainConfig = field(default_factory=PretrainConfig)
     train: TrainConfig = field(default_factory=TrainConfig)
     eval: EvalConfig = field(default_factory=EvalConfig)
+    online: OnlineConfig = field(default_factory=OnlineConfig)
     report: ReportConfig = field(default_factory=ReportConfig)
     grid: GridConfig = field(default_factory=GridConfig)
     octopus_grid: OctopusGridConfig = field(default_factory=OctopusGridConfig)

@@ -102,13 +102,23 @@ def held_out_loss(model: torch.nn.Module, whole: ERD, obs_type: str, size: int,
     return {"held_out": bool(held), "samples": int(hi - lo), "loss": loss.tolist()}
 
 
+def model_update(model: torch.nn.Module, opt: torch.optim.Optimizer, batch, cfg: PretrainConfig,
+                 seeds: Sequence[int], step: int) -> torch.Tensor:
+    """One Adam step of ``cfg.objective`` on ``batch``; (K, 3) losses (total, state, reward)."""
+    loss, st, rt = objective(cfg.objective).loss(model, batch, cfg)
+    _check_finite(loss, seeds, step)
+    opt.zero_grad(set_to_none=True)
+    loss.sum().backward()
+    opt.step()
+    return torch.stack((loss, st, rt), 1).detach()
+
+
 def fit(data: ERD, obs_type: str, seeds: Sequence[int], cfg: PretrainConfig, net: NetworkConfig,
         progress: Callable[[int], None] | None = None) -> PretrainResult:
     """M Adam steps (alpha_m) of ``cfg.objective`` on uniform mini-batches; each seed its own
     init and batches."""
     tr = Transitions.from_erd(data, obs_type)
-    k, loss_of = len(seeds), objective(cfg.objective).loss
-    model = build_model(k, tr.obs.shape[1], tr.action.shape[1], net, seeds, cfg.objective)
+    model = build_model(len(seeds), tr.obs.shape[1], tr.action.shape[1], net, seeds, cfg.objective)
     if net.bn_init == "data":
         model.state.start_stats(tr.obs)
     model.train()
@@ -116,14 +126,9 @@ def fit(data: ERD, obs_type: str, seeds: Sequence[int], cfg: PretrainConfig, net
     gens = [torch_generator(s, "model-batches") for s in seeds]
     rows = []
     for step in range(1, cfg.steps + 1):
-        loss, st, rt = loss_of(model, tr.batch(tr.indices(gens, cfg.batch_size)), cfg)
-        _check_finite(loss, seeds, step)
-        opt.zero_grad(set_to_none=True)
-        loss.sum().backward()
-        opt.step()
+        vals = model_update(model, opt, tr.batch(tr.indices(gens, cfg.batch_size)), cfg, seeds, step)
         if step % cfg.log_interval == 0 or step == 1:
-            vals = torch.stack((loss, st, rt), 1).detach().numpy()
-            rows += [(step, s, *v) for s, v in zip(seeds, vals)]
+            rows += [(step, s, *v) for s, v in zip(seeds, vals.numpy())]
         if progress is not None:
             progress(1)
     return PretrainResult(model, tuple(seeds), np.array(rows, dtype=np.float64))

@@ -56,6 +56,22 @@ class Transitions:
         n = len(self)
         return torch.stack([torch.randint(n, (batch_size,), generator=g) for g in gens])
 
+    def action_dim(self) -> int:
+        return self.action.shape[1]
+
+    def sample(self, gens: Sequence[torch.Generator], batch_size: int) -> Batch:
+        """A uniform mini-batch per seed (the trainer's ``Source``)."""
+        return self.batch(self.indices(gens, batch_size))
+
+    def advance(self, learner, step: int) -> None:
+        """A fixed ERD does not grow."""
+
+    def state(self) -> dict:
+        return {}
+
+    def load_state(self, state: dict) -> None:
+        pass
+
     def batch(self, idx: torch.Tensor) -> Batch:
         """The transitions at ``idx`` (K, B)."""
         return Batch(self.obs[idx], self.action[idx], self.reward[idx], self.next_obs[idx],

@@ -1,11 +1,13 @@
-"""The training loop of DDPG and ML-DDPG on a fixed ERD (one loop; the paper's Sec. IV).
+"""The training loop of DDPG and ML-DDPG (one loop; the paper's Sec. IV).
 
-The caller hands in everything the loop needs: the transitions, the layer 1 to freeze (the
-``state_layer`` seam: None for DDPG, a pre-trained or random layer for ML-DDPG and its
-control) and the learning curve's evaluator (any object with ``submit``, ``results`` and
-``close``; the CLI builds ``evaluate.CurveEvaluator`` on the ERD's plant). The loop imports no
-simulator. It writes into the run folder: curve.csv (every eval_interval steps),
-checkpoint.pt (every checkpoint_interval steps), policy.pt and run.json at the end.
+The caller hands in everything the loop needs: the data source (a fixed ERD,
+``replay.Transitions``, or data that grows while the run learns, ``online.OnlineSource``), the
+layer 1 to freeze (the ``state_layer`` seam: None for DDPG, a pre-trained or random layer for
+ML-DDPG and its control) and the learning curve's evaluator (any object with ``submit``,
+``results`` and ``close``; the CLI builds ``evaluate.CurveEvaluator`` on the ERD's plant). The
+loop imports no simulator. It writes into the run folder: curve.csv (every eval_interval
+steps), checkpoint.pt (every checkpoint_interval steps, with the source's state), policy.pt and
+run.json at the end.
 """
 
 from __future__ import annotations
@@ -26,12 +28,26 @@ from mlddpg.curve import write_curve
 from mlddpg.ddpg import Learner, make_learner
 from mlddpg.errors import DataError, TrainingDiverged
 from mlddpg.policy import save_policy
-from mlddpg.replay import Transitions
 from mlddpg.run import RunSpec, write_run_json
 from mlddpg.runtime import setup_threads
 from mlddpg.schema import to_dict
 
 CHECKPOINT_FORMAT, CHECKPOINT_VERSION = "mlddpg-checkpoint", 2
+
+
+class Source(Protocol):
+    """Where the mini-batches come from. ``advance`` runs before every learning step (a fixed
+    ERD does nothing; an online source steps its environments); its state joins checkpoints."""
+
+    obs: torch.Tensor            # the initial observations (batch-norm statistics, shapes)
+    action_mean: object
+    action_std: object
+
+    def action_dim(self) -> int: ...
+    def advance(self, learner: Learner, step: int) -> None: ...
+    def sample(self, gens, batch_size: int): ...
+    def state(self) -> dict: ...
+    def load_state(self, state: dict) -> None: ...
 
 
 class CurveEvaluation(Protocol):
@@ -50,16 +66,20 @@ class Run:
     train: TrainConfig
     network: NetworkConfig
     plant: dict
+    online: dict | None = None   # learning while collecting: its settings (online.py)
+
+    def _online(self) -> dict:
+        return {} if self.online is None else {"online": self.online}
 
     def identity(self) -> dict:
         """What a checkpoint must match to be resumed (where evaluations run changes nothing)."""
         train = {k: v for k, v in to_dict(self.train).items() if k != "eval_workers"}
         return {"run": self.spec.as_dict(), "train": train, "network": to_dict(self.network),
-                "plant": self.plant}
+                "plant": self.plant} | self._online()
 
     def record(self, engine: engines.Engine) -> dict:
         return {"train": to_dict(self.train), "network": to_dict(self.network),
-                "plant": self.plant, "engine": engine.as_dict()}
+                "plant": self.plant, "engine": engine.as_dict()} | self._online()
 
 
 def _check_finite(seeds, step: int, **losses: torch.Tensor) -> None:
@@ -86,23 +106,25 @@ class _State:
     rows: list
 
 
-def _start(run: Run, tr: Transitions, ckpt: Path, state_layer, resume: bool) -> _State:
-    lr = make_learner(tr.obs.shape[1], tr.action.shape[1], run.spec.seeds, run.network, run.train,
+def _start(run: Run, tr: Source, ckpt: Path, state_layer, resume: bool) -> _State:
+    lr = make_learner(tr.obs.shape[1], tr.action_dim(), run.spec.seeds, run.network, run.train,
                       state_layer, tr.obs)
     if resume and ckpt.exists():
         ck = _load_checkpoint(ckpt, run)
         lr.load_state(ck["learner"])
+        tr.load_state(ck.get("source", {}))
         return _State(lr, engines.Engine.from_dict(ck["engine"]), int(ck["step"]),
                       [list(r) for r in ck["curve"]])
     return _State(lr, engines.choose(run.train, len(run.spec.seeds)), 0, [])
 
 
-def _loop(run: Run, st: _State, tr: Transitions, evaluator: CurveEvaluation, out: Path,
+def _loop(run: Run, st: _State, tr: Source, evaluator: CurveEvaluation, out: Path,
           progress: Callable[[int, float | None], None] | None) -> None:
     cfg, seeds = run.train, run.spec.seeds
     step_fn = engines.step_function(st.engine)
     while st.step < cfg.steps:
-        batch = tr.batch(tr.indices(st.learner.gens, cfg.batch_size))
+        tr.advance(st.learner, st.step)
+        batch = tr.sample(st.learner.gens, cfg.batch_size)
         closs, aloss = step_fn(st.learner, batch, cfg)
         st.step += 1
         _check_finite(seeds, st.step, critic=closs, actor=aloss)
@@ -116,13 +138,14 @@ def _loop(run: Run, st: _State, tr: Transitions, evaluator: CurveEvaluation, out
         if checkpoint:
             save_torch({"format": CHECKPOINT_FORMAT, "version": CHECKPOINT_VERSION,
                         "identity": run.identity(), "engine": st.engine.as_dict(), "step": st.step,
-                        "learner": st.learner.state(), "curve": st.rows}, out / "checkpoint.pt")
+                        "learner": st.learner.state(), "curve": st.rows, "source": tr.state()},
+                       out / "checkpoint.pt")
             write_curve(st.rows, out / "curve.csv")
         if progress is not None:
             progress(1, latest)
 
 
-def train(run: Run, tr: Transitions, evaluator: CurveEvaluation, out: str | Path,
+def train(run: Run, tr: Source, evaluator: CurveEvaluation, out: str | Path,
           state_layer: dict | None = None, resume: bool = False,
           progress: Callable[[int, float | None], None] | None = None) -> Path:
     """Train K seeds for ``run.train.steps`` learning steps into the run folder ``out``."""

@@ -1,0 +1,132 @@
+"""Online ML-DDPG (`mlddpg train --online`): data that grows by one transition per seed per
+step, seeds independent of their batch, exact resume with the buffers, and learning."""
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from typer.testing import CliRunner
+
+from mlddpg import cli, erd, trainer
+from mlddpg.config import Params, load_params
+from mlddpg.curve_eval import CurveEvaluator
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _params(base: Params | None = None, **train) -> Params:
+    p = base or Params()
+    return dataclasses.replace(
+        p, pretrain=dataclasses.replace(p.pretrain, steps=50),
+        online=dataclasses.replace(p.online, warmup=200, model_sync=10),
+        train=dataclasses.replace(p.train, **({"steps": 30, "eval_interval": 10,
+                                                "checkpoint_interval": 10, "tau": 0.01} | train)))
+
+
+def _build(p: Params, algo: str = "mlddpg", seeds: str = "0-1", obs: str = "unrelated"):
+    d = dataclasses.replace(p.train_defaults, algo=algo, seeds=seeds, obs=obs)
+    return cli._online_source(p, d, p.train, "arm2", None, None, "predictive")
+
+
+def _train(p, out, algo="mlddpg", seeds="0-1", progress=None, resume=False):
+    run, run_params, source, layer, _ = _build(p, algo, seeds)
+    c = run.train
+    ev = CurveEvaluator("arm2", run_params, run.spec.obs_type, run.spec.seeds, source.action_mean,
+                        source.action_std, c.gamma, c.saturation_bound)
+    trainer.train(run, source, ev, out, layer, resume=resume, progress=progress)
+    return source
+
+
+def test_data_grows_by_one_transition_per_seed_per_step_and_a_seed_alone_equals_its_batch(tmp_path):
+    p = _params()
+    both = _train(p, tmp_path / "both")
+    assert both.data.n == 200 + 30
+    for k in range(2):
+        seed_erd = both.data.erd(k)
+        assert seed_erd.size == 230 and seed_erd.meta["seed"] == k
+        # the first 200 are the seed's own warm-up: `mlddpg collect --seed k`'s first 200
+        np.testing.assert_array_equal(np.diff(seed_erd.arrays["step"][200:]), 1)
+    assert not np.array_equal(both.data.arrays["action"][0, 200:], both.data.arrays["action"][1, 200:])
+    alone = _train(p, tmp_path / "alone", seeds="1")
+    np.testing.assert_allclose(alone.data.arrays["action"][0, :230], both.data.arrays["action"][1, :230],
+                               rtol=1e-5, atol=1e-6)
+    a = np.loadtxt(tmp_path / "alone" / "curve.csv", delimiter=",", skiprows=1)
+    b = np.loadtxt(tmp_path / "both" / "curve.csv", delimiter=",", skiprows=1)
+    np.testing.assert_allclose(a[:, 2], b[b[:, 1] == 1][:, 2], rtol=1e-5)
+
+
+class Kill(Exception):
+    pass
+
+
+def test_kill_and_resume_is_bit_identical_buffers_and_model_included(tmp_path):
+    p = _params()
+    full = _train(p, tmp_path / "full")
+    done = [0]
+
+    def killer(n, ret):
+        done[0] += n
+        if done[0] == 27:
+            raise Kill
+
+    with pytest.raises(Kill):
+        _train(p, tmp_path / "cut", progress=killer)
+    resumed = _train(p, tmp_path / "cut", resume=True)
+    for name, arr in full.data.arrays.items():
+        np.testing.assert_array_equal(arr[:, :full.data.n], resumed.data.arrays[name][:, :full.data.n],
+                                      err_msg=name)
+    assert (tmp_path / "full" / "curve.csv").read_bytes() == (tmp_path / "cut" / "curve.csv").read_bytes()
+    pa = torch.load(tmp_path / "full" / "policy.pt", weights_only=True)["actor"]
+    pb = torch.load(tmp_path / "cut" / "policy.pt", weights_only=True)["actor"]
+    assert all(torch.equal(pa[k], pb[k]) for k in pa)
+    for k, v in full.model.state_dict().items():
+        assert torch.equal(v, resumed.model.state_dict()[k]), k
+
+
+def test_the_model_keeps_learning_and_reaches_actor_and_critic_at_each_sync(tmp_path):
+    """ML-DDPG online: between syncs layer 1 stays frozen in all four networks; at a sync it
+    becomes the model's current layer 1."""
+    p = _params(steps=10)
+    run, run_params, source, layer, _ = _build(p)
+    before = {k: v.clone() for k, v in source.model.state.state_dict().items()}
+    lr = trainer.make_learner(source.obs.shape[1], source.action_dim(), run.spec.seeds, p.network,
+                              run.train, layer, source.obs)
+    for step in range(9):
+        source.advance(lr, step)
+    assert not torch.equal(source.model.state.linear.weight, before["linear.weight"])
+    assert torch.equal(lr.critic_target.state.linear.weight, before["linear.weight"])
+    source.advance(lr, 9)  # the 10th step: a sync
+    for net in lr.modules().values():
+        assert torch.equal(net.state.linear.weight, source.model.state.linear.weight)
+        assert not net.state.linear.weight.requires_grad
+
+
+def test_cli_online_writes_each_seed_s_data_as_an_erd(tmp_path, params_file):
+    out = tmp_path / "run"
+    r = CliRunner().invoke(cli.app, ["train", "--online", "--algo", "ddpg", "--seeds", "0-1",
+                                     "--steps", "20", "--warmup", "100", "--eval-interval", "10",
+                                     "--out", str(out), "--params", str(params_file)])
+    assert r.exit_code == 0, r.output
+    for seed in (0, 1):
+        data = erd.load(out / f"data-s{seed}.npz")
+        assert data.size == 120 and data.meta["seed"] == seed
+        assert set(data.meta["obs_dims"]) >= {"unrelated", "redundant"}
+    bad = CliRunner().invoke(cli.app, ["train", "--online", "--algo", "mlddpg-random", "--out",
+                                       str(tmp_path / "x"), "--params", str(params_file)])
+    assert bad.exit_code == 2 and "--online trains ddpg or mlddpg" in bad.output
+
+
+@pytest.mark.slow
+def test_online_mlddpg_learns_on_the_arm(tmp_path):
+    """params.yaml's quick tau, 2 seeds, a 1,000-step warm-up, 4,000 learning steps: the mean of
+    the last two evaluations beats the first by at least 25% of its magnitude."""
+    q = load_params(ROOT / "params.yaml")
+    p = dataclasses.replace(q, online=dataclasses.replace(q.online, warmup=1000),
+                            train=dataclasses.replace(q.train, steps=4000, eval_interval=200))
+    _train(p, tmp_path / "run")
+    curve = np.loadtxt(tmp_path / "run" / "curve.csv", delimiter=",", skiprows=1)
+    mean = np.array([curve[curve[:, 0] == s][:, 2].mean() for s in np.unique(curve[:, 0])])
+    first, last = mean[0], mean[-2:].mean()
+    assert last - first >= 0.25 * abs(first), mean
