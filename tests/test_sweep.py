@@ -102,9 +102,33 @@ def test_sweep_equals_dvc_repro_survives_a_killed_worker_and_skips_when_done(tin
     status = subprocess.run([str(BIN / "dvc"), "status", "--json"], cwd=repo, env=env_of(repo),
                             capture_output=True, text=True, check=True)
     assert json.loads(status.stdout) == {}
+    # --only: the matching stages and what they depend on (all up to date here)
+    proc = _sweep(repo, "--only", "eval@*")
+    out, _ = proc.communicate(timeout=600)
+    assert proc.returncode == 0 and "0 ran, 6 skipped" in out, out[-2000:]  # collect, pretrain,
+    proc = _sweep(repo, "--only", "nothing@*")                              # 2 trainings, 2 evals
+    out, _ = proc.communicate(timeout=600)
+    assert proc.returncode == 2 and "matches no stage" in out and len(out.strip().splitlines()) == 1
 
 
 def test_sweep_bad_input_one_line_exit_2(tmp_path):
     r = subprocess.run([str(BIN / "mlddpg"), "sweep"], cwd=tmp_path, capture_output=True, text=True)
     assert r.returncode == 2 and "no dvc.yaml here" in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
+
+
+def test_the_view_counts_stages_and_lists_the_running_and_failed():
+    from rich.console import Console
+
+    from mlddpg.sweep_ray import SweepResult, _view
+
+    result = SweepResult({"collect@arm2": "done", "pretrain@a": "done", "ddpg@a": "running",
+                          "mlddpg@a": "failed", "eval@a-mlddpg": "blocked", "report": "waiting",
+                          "bench-collect@0": "skipped"}, seconds={"mlddpg@a": 12.0})
+    console = Console(width=120, record=True, force_terminal=False)
+    console.print(_view(result, {"ddpg@a": time.time() - 3}))
+    text = console.export_text()
+    assert "done 2" in text and "running 1" in text and "failed 1" in text and "skipped 1" in text
+    lines = {ln.split()[1]: ln.split()[0] for ln in text.splitlines()[1:] if ln.strip()}
+    assert lines == {"ddpg@a": "running", "mlddpg@a": "failed", "eval@a-mlddpg": "blocked"}
+    assert "collect@arm2" not in text  # finished stages are counted, not listed
