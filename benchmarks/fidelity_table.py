@@ -76,7 +76,9 @@ def octopus_data(params, plant: dict, size: int = 10000) -> dict:
     nearest = np.array([dist[ep == e].min() for e in np.unique(ep)])
     return {"episodes": int(len(touched)), "touch_share": float(touched.mean()),
             "nearest_median": float(np.median(nearest)),
+            "nearest_min": float(nearest.min()),
             "steps_within_1m": float((dist < 1.0).mean()),
+            "steps_within_1.5m": float((dist < 1.5).mean()),
             "activation_mean": float(u.mean()), "activation_std": float(u.std()),
             "at_bounds": float(((u <= 0) | (u >= 1)).mean())}
 
@@ -141,14 +143,15 @@ def data_tables(params, results_plants: dict) -> list[str]:
             lines.append(f"| {name} | {d['theta1_std']:.3f} | {d['theta1_beyond_0.5']:.3f} | "
                          f"{', '.join(f'{s:.3f}' for s in d['action_std'])} | {d['limit_in_std']:.2f} |")
         elif env == "octopus" and not octo:
-            octo = ["", "| octopus exploration | episodes | touch share | median nearest D [m] | "
-                    "steps within 1 m | activation mean / std | at 0 or 1 |",
+            octo = ["", "| octopus exploration | episodes | touch share | nearest D per episode: "
+                    "median, min | steps within 1 m / 1.5 m | activation mean / std | at 0 or 1 |",
                     "| --- | --- | --- | --- | --- | --- | --- |"]
             for label, p in (("before: sigma 0.15 (std 0.48)", {**plant, **OCTOPUS_BEFORE}),
                              ("defaults: std 0.1 around 0.5", plant)):
                 d = octopus_data(params, p)
                 octo.append(f"| {label} | {d['episodes']} | {d['touch_share']:.3f} | "
-                            f"{d['nearest_median']:.2f} | {d['steps_within_1m']:.4f} | "
+                            f"{d['nearest_median']:.2f}, {d['nearest_min']:.2f} | "
+                            f"{d['steps_within_1m']:.4f} / {d['steps_within_1.5m']:.3f} | "
                             f"{d['activation_mean']:.3f} / {d['activation_std']:.3f} | "
                             f"{d['at_bounds']:.3f} |")
     return lines + octo

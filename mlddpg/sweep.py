@@ -88,9 +88,7 @@ def _files(path: Path) -> list[Path]:
 def load_stages(root: Path, only: str | None = None) -> dict[str, Stage]:
     """The stage graph of ``root``'s dvc.yaml with DVC's status; ``only``: a glob over stage
     names, which keeps the matching stages and what they depend on."""
-    from dvc.repo import Repo
-
-    with Repo(str(root)) as repo:
+    with open_repo(root) as repo:
         index = repo.index
         graph = index.graph  # edges point from a stage to the stages it depends on
         stages = {}
@@ -214,14 +212,17 @@ def read_inputs(root: Path, stage: Stage) -> dict[str, bytes]:
     return out
 
 
-def commit(root: Path, names: list[str]) -> None:
-    """Record finished stages in dvc.lock (and DVC's cache), as `dvc repro` would have."""
+def open_repo(root: Path):
+    """DVC's repository object for ``root`` (a context manager), quiet about each lock update."""
     from dvc.repo import Repo
 
     logging.getLogger("dvc").setLevel(logging.WARNING)  # no "Updating lock file" per stage
-    with Repo(str(root)) as repo:
-        for name in names:
-            repo.commit(name, force=True)
+    return Repo(str(root))
+
+
+def commit(repo, name: str) -> None:
+    """Record a finished stage in dvc.lock (and DVC's cache), as `dvc repro` would have."""
+    repo.commit(name, force=True)
 
 
 def load_sweep_params(root: Path) -> Params:

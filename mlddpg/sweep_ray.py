@@ -92,8 +92,8 @@ def _view(result: SweepResult, started: dict[str, float]) -> Group:
 
 
 class _Sweep:
-    def __init__(self, root: Path, stages: dict[str, sw.Stage], retries: int):
-        self.root, self.stages, self.retries = root, stages, retries
+    def __init__(self, root: Path, stages: dict[str, sw.Stage], retries: int, repo):
+        self.root, self.stages, self.retries, self.repo = root, stages, retries, repo
         self.params = sw.load_sweep_params(root)
         self.result = SweepResult({n: "waiting" for n in stages})
         self.running: dict[ray.ObjectRef, str] = {}
@@ -139,7 +139,7 @@ class _Sweep:
             self._fail(name, f"{type(exc).__name__} after {self.retries} retries")
             return
         sw.write_outputs(self.root, self.stages[name], files)
-        sw.commit(self.root, [name])
+        sw.commit(self.repo, name)
         self.reran.add(name)
         self.result.state[name] = "done"
 
@@ -168,6 +168,7 @@ def run_sweep(root: Path, console: Console, address: str | None = None, only: st
         return SweepResult({n: "skipped" for n in stages})
     _start_ray(address)
     try:
-        return _Sweep(root, stages, retries).run(console)
+        with sw.open_repo(root) as repo:
+            return _Sweep(root, stages, retries, repo).run(console)
     finally:
         ray.shutdown()
