@@ -225,6 +225,7 @@ stages:
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/eval.json
     plots:
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/fig4.png
+      - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/representation.png
 
   # The octopus arm (docs/benchmarks.md#the-octopus-arm): its own grid (one ERD size), steps and seeds.
   octopus-collect:
@@ -443,6 +444,7 @@ stages:
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/eval.json
     plots:
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/fig4.png
+      - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/representation.png
 
   # Extra benchmarks (params.yaml ``benchmarks``): any Gymnasium id with Box actions, or
   # minari:DATASET_ID, through the same stages as the arm (both observation types, both
@@ -677,6 +679,7 @@ stages:
       - data/eval/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/eval.json
     plots:
       - data/eval/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/fig4.png
+      - data/eval/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/representation.png
 
   # The representation study (params.yaml ``representation``): ML-DDPG on a layer 1
   # pre-trained with each other objective (mlddpg/objectives.py), and the random frozen layer,

@@ -8,3 +8,22 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 __version__ = "0.1.0"
+
+
+def _die_with_parent() -> None:
+    """A stage that `mlddpg sweep` runs (MLDDPG_PARENT_PID set) dies with the process that
+    started it (Linux PR_SET_PDEATHSIG), and so does any process it starts in turn: a killed
+    Ray worker leaves nothing running."""
+    import ctypes
+    import signal
+
+    try:
+        ctypes.CDLL(None).prctl(1, signal.SIGKILL)
+    except (OSError, AttributeError):  # not Linux: the stage may outlive a killed worker
+        return
+    if os.getppid() == 1:  # the parent died before the line above
+        os._exit(1)
+
+
+if os.environ.get("MLDDPG_PARENT_PID"):
+    _die_with_parent()

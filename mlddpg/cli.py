@@ -572,7 +572,15 @@ def sweep(
         raise UserError("--retries must be >= 0")
     if not Path("dvc.yaml").is_file():
         raise UserError("no dvc.yaml here: run mlddpg sweep in the project's root")
-    result = run_sweep(Path("."), err, address, only, retries)
+    try:
+        result = run_sweep(Path("."), err, address, only, retries)
+    except KeyboardInterrupt:
+        err.print("[bold red]interrupted[/]: every finished stage is written and in dvc.lock; "
+                  "a new sweep runs the rest", highlight=False)
+        raise typer.Exit(130) from None
+    for name, calls in result.resumed.items():
+        err.print(f"stage {name}: resumed from its checkpoint after a lost worker "
+                  f"({'; '.join(calls)})", highlight=False, soft_wrap=True)
     for name, why in result.errors.items():
         err.print(f"[bold red]stage failed:[/] {name}: {why}", highlight=False, soft_wrap=True)
     blocked = result.count("blocked")

@@ -20,6 +20,7 @@ from mlddpg.config import Params
 from mlddpg.curve import CURVE_COLUMNS
 from mlddpg.envs import plant, plant_config
 from mlddpg.errors import UserError
+from mlddpg.plant_params import upgrade_recorded
 from mlddpg.policy import PolicyFile
 from mlddpg.policy import load_policy as read_policy
 from mlddpg.rollout import Evaluator, Rollout, zero_action_return
@@ -44,7 +45,8 @@ def load_policy(run_dir: str | Path, params: Params) -> Policy:
         raise UserError(f"{run_dir}: trained on a Minari dataset that names no env; nothing to "
                         "evaluate on (import it with `mlddpg collect --minari ID --eval-env ENV`)")
     section = plant(f.spec.env).section
-    cfg = build(type(plant_config(params, f.spec.env)), f.plant, f"policy.{section}")
+    kind = type(plant_config(params, f.spec.env))
+    cfg = build(kind, upgrade_recorded(kind, f.plant), f"policy.{section}")
     fields = {k.name: getattr(f, k.name) for k in dataclasses.fields(f)}
     return Policy(**fields, params=dataclasses.replace(params, **{section: cfg}))
 

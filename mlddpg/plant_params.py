@@ -3,9 +3,11 @@ gives every value with its provenance."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
-from mlddpg.errors import ConfigError
+from mlddpg.errors import ConfigError, DataError
 from mlddpg.schema import positive
 
 
@@ -25,9 +27,30 @@ class OUConfig:
         positive("ou", std_fraction=self.std_fraction)
 
 
+def upgrade_recorded(cls: type, raw: dict) -> dict:
+    """A plant's constants as ERDs, runs and policies recorded them before the exploration was
+    derived from the action range (ou: theta, sigma, mu; gym: ou_theta, ou_std_fraction), in
+    today's keys: the same process, its stationary std as a fraction of the half range."""
+    raw = dict(raw)
+    if "ou_theta" in raw or "ou_std_fraction" in raw:
+        raw["ou"] = {"theta": raw.pop("ou_theta", 0.6), "std_fraction": raw.pop("ou_std_fraction", 0.2)}
+    ou = raw.get("ou")
+    if isinstance(ou, dict) and "sigma" in ou and hasattr(cls, "ACTION_RANGE"):
+        lo, hi = cls.ACTION_RANGE
+        theta, mu = float(ou["theta"]), float(ou.get("mu", 0.0))
+        if abs(mu - (lo + hi) / 2) > 1e-12:
+            raise DataError(f"recorded exploration OU around {mu}, not the centre of "
+                            f"[{lo}, {hi}]: it has no std_fraction form")
+        std = float(ou["sigma"]) / math.sqrt(2 * theta - theta**2)
+        raw["ou"] = {"theta": theta, "std_fraction": std / ((hi - lo) / 2)}
+    return raw
+
+
 @dataclass(frozen=True)
 class Arm2Config:
     """2-link arm, docs/benchmarks.md#the-2-link-arm (every [ours] value of that table)."""
+
+    ACTION_RANGE: ClassVar[tuple[float, float]] = (-1.0, 1.0)  # u, scaled motor voltage
 
     link_length: tuple[float, float] = (1.0, 1.0)
     link_mass: tuple[float, float] = (0.5, 0.5)
@@ -80,6 +103,8 @@ class Arm2Config:
 class OctopusConfig:
     """Octopus arm, docs/benchmarks.md#the-octopus-arm: the [ours] values (the simulator's found constants
     live in mlddpg/envs/octopus.py, in one block)."""
+
+    ACTION_RANGE: ClassVar[tuple[float, float]] = (0.0, 1.0)  # muscle activations
 
     food: tuple[float, float] = (10.0, -1.0)
     episode_actions: int = 100   # data episodes (end earlier on touch)

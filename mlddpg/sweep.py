@@ -20,7 +20,7 @@ stages, commands and dependencies that `dvc repro` would, side by side where the
 
 from __future__ import annotations
 
-import ctypes
+import contextlib
 import fnmatch
 import hashlib
 import logging
@@ -35,7 +35,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from mlddpg.atomic import atomic_open
-from mlddpg.config import Params, load_params
+from mlddpg.config import Params
 from mlddpg.engine import choose
 from mlddpg.errors import UserError
 from mlddpg.seeding import parse_seeds
@@ -43,6 +43,7 @@ from mlddpg.seeding import parse_seeds
 CODE = "mlddpg"  # deps under the package travel as code (the workers run the same package)
 PARAMS = "params.yaml"
 WORK_ROOT = "mlddpg-sweep"
+PARENT_ENV = "MLDDPG_PARENT_PID"  # a stage's subprocess dies with the task's worker
 
 
 @dataclass
@@ -55,25 +56,38 @@ class Stage:
     outs: list[str]
     upstream: set[str] = field(default_factory=set)
     changed: bool = True
+    code: list[str] = field(default_factory=list)
 
     def key(self, root: Path) -> str:
-        """The stage's work-folder name: its command and the content of its inputs and of
-        params.yaml (a retry finds the folder again; a changed input never resumes it)."""
-        h = hashlib.sha256(repr(self.calls).encode() + (root / PARAMS).read_bytes())
-        for path in sorted(root / d for d in self.deps):
+        """The stage's work-folder name: the project's folder, the command and the content of
+        its inputs, its code and params.yaml. A retry finds the folder again; a changed input
+        or code never resumes it, and another clone never shares it."""
+        h = hashlib.sha256(str(root.resolve()).encode() + repr(self.calls).encode()
+                           + (root / PARAMS).read_bytes())
+        for path in sorted(root / d for d in self.deps + self.code):
             for f in _files(Path(path)):
                 h.update(str(f.relative_to(root)).encode() + b"\0" + f.read_bytes())
         return f"{self.name.replace('@', '_')}-{h.hexdigest()[:16]}"
 
 
-def calls_of(cmd: str) -> list[list[str]]:
-    """A stage command as its `mlddpg` calls: ``a && b`` -> [[a...], [b...]]."""
+SHELL = {">", ">>", "<", "|", "||", ";", "&", "2>", "2>&1", "&>"}
+
+
+def calls_of(cmd: str | list[str]) -> list[list[str]]:
+    """A stage command as its `mlddpg` calls: ``a && b`` (or a list of commands) ->
+    [[a...], [b...]]. Anything a shell would do beyond ``&&`` is refused."""
     out: list[list[str]] = [[]]
-    for token in shlex.split(cmd):
-        if token == "&&":
+    for part in ([cmd] if isinstance(cmd, str) else list(cmd)):
+        if out[-1]:
             out.append([])
-        else:
-            out[-1].append(token)
+        for token in shlex.split(part):
+            if token == "&&":
+                out.append([])
+            elif token in SHELL or "$" in token or token.startswith((">", "<", "|")):
+                raise UserError(f"stage command {cmd!r}: the sweep runs plain `mlddpg` calls "
+                                f"chained with && (not {token!r})")
+            else:
+                out[-1].append(token)
     if any(not c or c[0] != "mlddpg" for c in out):
         raise UserError(f"stage command {cmd!r}: the sweep runs `mlddpg` calls chained with && only")
     return out
@@ -88,18 +102,15 @@ def _files(path: Path) -> list[Path]:
 def load_stages(root: Path, only: str | None = None) -> dict[str, Stage]:
     """The stage graph of ``root``'s dvc.yaml with DVC's status; ``only``: a glob over stage
     names, which keeps the matching stages and what they depend on."""
-    with open_repo(root) as repo:
-        index = repo.index
-        graph = index.graph  # edges point from a stage to the stages it depends on
-        stages = {}
-        for st in index.stages:
-            if not st.cmd:
-                continue
-            deps = [d.def_path for d in st.deps if not _is_code(d.def_path)]
-            stages[st.addressing] = Stage(st.addressing, calls_of(st.cmd), deps,
-                                          [o.def_path for o in st.outs],
-                                          {u.addressing for u in graph.successors(st) if u.cmd})
-        status = repo.status()
+    from dvc.exceptions import DvcException
+
+    try:
+        with open_repo(root) as repo:
+            stages = {st.addressing: _stage(root, st, repo.index.graph)
+                      for st in repo.index.stages if st.cmd}
+            status = repo.status()
+    except DvcException as exc:
+        raise UserError(f"dvc: {str(exc).splitlines()[0]}") from None
     for name, stage in stages.items():
         stage.changed = name in status
     if only is not None:
@@ -113,6 +124,23 @@ def load_stages(root: Path, only: str | None = None) -> dict[str, Stage]:
                 todo.append(up)
         stages = {n: s for n, s in stages.items() if n in keep}
     return stages
+
+
+def _stage(root: Path, st, graph) -> Stage:
+    """Our view of one DVC stage (edges of DVC's graph point to the stages it depends on)."""
+    if Path(st.wdir).resolve() != root.resolve():
+        raise UserError(f"stage {st.addressing}: the sweep runs stages of the root dvc.yaml only "
+                        f"(it has wdir {st.wdir})")
+    paths = [d.def_path for d in st.deps]
+    return Stage(st.addressing, calls_of(st.cmd), [d for d in paths if not _is_code(d)],
+                 [o.def_path for o in st.outs],
+                 {u.addressing for u in graph.successors(st) if u.cmd},
+                 code=[d for d in paths if _is_code(d)])
+
+
+def changed_now(repo, name: str) -> bool:
+    """DVC's own verdict on the stage now (after what it depends on has been recorded)."""
+    return bool(repo.stage.collect(name)[0].changed())
 
 
 def _is_code(path: str) -> bool:
@@ -142,14 +170,6 @@ def cpus(stage: Stage, params: Params) -> int:
     return need
 
 
-def _die_with_parent() -> None:
-    """In the stage's subprocess: die when the task's worker dies (Linux PR_SET_PDEATHSIG)."""
-    try:
-        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)
-    except OSError:
-        pass
-
-
 def _resumable(call: list[str], work: Path) -> list[str]:
     """A retried training call continues the checkpoint the earlier attempt left."""
     out = _option(call, "out")
@@ -159,19 +179,31 @@ def _resumable(call: list[str], work: Path) -> list[str]:
     return call
 
 
+@dataclass
+class Ran:
+    """What a stage's task sends back: its output files and the calls it resumed."""
+
+    files: dict[str, bytes]
+    resumed: list[str]
+
+
 def run_in(work: Path, stage_calls: list[list[str]], inputs: dict[str, bytes],
-           outs: list[str], pythonpath: str) -> dict[str, bytes]:
+           outs: list[str], pythonpath: str) -> Ran:
     """Run a stage's calls in ``work`` (a task's body): write the inputs, run each call as
-    ``python -m mlddpg.cli ...``, return every output file's bytes by relative path."""
+    ``python -m mlddpg.cli ...`` (which dies with this process: runtime.die_with_parent),
+    return every output file's bytes by relative path."""
     for rel, blob in inputs.items():
         path = work / rel
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_bytes(blob)
-    env = os.environ | {"PYTHONPATH": pythonpath, "MLDDPG_SWEEP": "1"}
+    env = os.environ | {"PYTHONPATH": pythonpath, PARENT_ENV: str(os.getpid())}
+    resumed = []
     for call in stage_calls:
         call = _resumable(call, work)
+        if call[-1] == "--resume":
+            resumed.append(shlex.join(call[:-1]))
         proc = subprocess.run([sys.executable, "-m", "mlddpg.cli", *call[1:]], cwd=work, env=env,
-                              capture_output=True, text=True, preexec_fn=_die_with_parent)
+                              capture_output=True, text=True)
         if proc.returncode != 0:
             tail = (proc.stderr.strip().splitlines() or ["(no output)"])[-1]
             raise StageFailed(f"`{shlex.join(call)}` exited {proc.returncode}: {tail}")
@@ -181,7 +213,7 @@ def run_in(work: Path, stage_calls: list[list[str]], inputs: dict[str, bytes],
             result[str(f.relative_to(work))] = f.read_bytes()
         if not (work / rel).exists():
             raise StageFailed(f"the stage did not write its output {rel}")
-    return result
+    return Ran(result, resumed)
 
 
 class StageFailed(Exception):
@@ -189,18 +221,40 @@ class StageFailed(Exception):
 
 
 def work_folder(key: str) -> Path:
-    return Path(tempfile.gettempdir()) / WORK_ROOT / key
+    """The node-local folder a stage runs in ($MLDDPG_SWEEP_WORK, default $TMPDIR/mlddpg-sweep)."""
+    base = os.environ.get("MLDDPG_SWEEP_WORK") or str(Path(tempfile.gettempdir()) / WORK_ROOT)
+    return Path(base) / key
 
 
 def write_outputs(root: Path, stage: Stage, files: dict[str, bytes]) -> None:
-    """Each output atomically at its path; a folder output is replaced as a whole."""
-    for rel in stage.outs:
-        target = root / rel
-        if target.is_dir():
-            shutil.rmtree(target)
+    """Each output atomically at its path; a folder output is built beside its target and
+    swapped in whole."""
+    folders = [rel for rel in stage.outs if any(f.startswith(rel.rstrip("/") + "/") for f in files)]
     for rel, blob in files.items():
-        with atomic_open(root / rel) as f:
+        top = next((d for d in folders if rel.startswith(d.rstrip("/") + "/")), None)
+        target = root / rel if top is None else root / (top + ".sweep-new") / rel[len(top) + 1:]
+        target.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_open(target) as f:
             f.write(blob)
+    for rel in folders:
+        new, old, final = root / (rel + ".sweep-new"), root / (rel + ".sweep-old"), root / rel
+        if final.exists():
+            os.replace(final, old)
+        os.replace(new, final)
+        shutil.rmtree(old, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def deferred_interrupt():
+    """Ctrl-C waits until the block is done (an output and its dvc.lock entry stay together)."""
+    hit: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda *a: hit.append(1))
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if hit:
+        raise KeyboardInterrupt
 
 
 def read_inputs(root: Path, stage: Stage) -> dict[str, bytes]:
@@ -223,7 +277,3 @@ def open_repo(root: Path):
 def commit(repo, name: str) -> None:
     """Record a finished stage in dvc.lock (and DVC's cache), as `dvc repro` would have."""
     repo.commit(name, force=True)
-
-
-def load_sweep_params(root: Path) -> Params:
-    return load_params(root / PARAMS)

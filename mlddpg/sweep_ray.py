@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import ray
+from dvc.exceptions import DvcException
 from rich.console import Console, Group
 from rich.live import Live
 from rich.table import Table
@@ -19,6 +20,7 @@ from rich.text import Text
 
 import mlddpg
 from mlddpg import sweep as sw
+from mlddpg.config import load_params
 from mlddpg.errors import UserError
 
 STYLE = {"done": "green", "skipped": "dim", "running": "yellow", "failed": "bold red",
@@ -26,15 +28,16 @@ STYLE = {"done": "green", "skipped": "dim", "running": "yellow", "failed": "bold
 
 
 @ray.remote
-def stage_task(key: str, calls: list[list[str]], refs: dict, outs: list[str]) -> dict[str, bytes]:
-    """One stage on whichever node Ray picks: inputs in, outputs back, the work folder kept
-    only while the stage has not finished (a retry resumes from it)."""
+def stage_task(key: str, calls: list[list[str]], refs: dict, outs: list[str]) -> sw.Ran:
+    """One stage on whichever node Ray picks: inputs in, outputs back. The work folder stays
+    only while the stage is unfinished and its worker died (the retry resumes from it)."""
     work = sw.work_folder(key)
     work.mkdir(parents=True, exist_ok=True)
     inputs = dict(zip(refs, ray.get(list(refs.values()))))
-    files = sw.run_in(work, calls, inputs, outs, str(Path(mlddpg.__file__).resolve().parent.parent))
-    shutil.rmtree(work, ignore_errors=True)
-    return files
+    try:
+        return sw.run_in(work, calls, inputs, outs, str(Path(mlddpg.__file__).resolve().parent.parent))
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
 
 
 @dataclass
@@ -42,6 +45,7 @@ class SweepResult:
     state: dict[str, str]
     errors: dict[str, str] = field(default_factory=dict)
     seconds: dict[str, float] = field(default_factory=dict)
+    resumed: dict[str, list[str]] = field(default_factory=dict)
 
     def count(self, what: str) -> int:
         return sum(1 for s in self.state.values() if s == what)
@@ -51,17 +55,23 @@ def _start_ray(address: str | None) -> None:
     """A local Ray on this machine's cores, or the cluster at ``address``; the package travels
     to the workers (``py_modules``) so every node runs the driver's code. Ray's own logs go to
     its log folder, not the terminal."""
-    env = {"py_modules": [mlddpg], "env_vars": {"RAY_DEDUP_LOGS": "0"}}
-    quiet = {"log_to_driver": False, "logging_level": logging.ERROR, "runtime_env": env,
-             "configure_logging": True, "include_dashboard": False}
+    quiet = {"log_to_driver": False, "logging_level": logging.ERROR,
+             "runtime_env": {"py_modules": [mlddpg]}, "configure_logging": True,
+             "include_dashboard": False}
     try:
         if address is None:
-            ray.init(num_cpus=os.cpu_count(), **quiet)
+            ray.init(num_cpus=len(os.sched_getaffinity(0)), **quiet)
         else:
             ray.init(address=address, **quiet)
     except (ConnectionError, RuntimeError, ValueError) as exc:
         where = address or "a local Ray"
         raise UserError(f"cannot start {where}: {str(exc).splitlines()[0]}") from None
+
+
+def _largest_node() -> int:
+    """The most CPUs one node has: a stage asking for more would wait for ever."""
+    return int(max((n["Resources"].get("CPU", 0) for n in ray.nodes() if n.get("Alive")),
+                   default=1)) or 1
 
 
 class _Inputs:
@@ -94,12 +104,14 @@ def _view(result: SweepResult, started: dict[str, float]) -> Group:
 class _Sweep:
     def __init__(self, root: Path, stages: dict[str, sw.Stage], retries: int, repo):
         self.root, self.stages, self.retries, self.repo = root, stages, retries, repo
-        self.params = sw.load_sweep_params(root)
+        self.params = load_params(root / sw.PARAMS)
         self.result = SweepResult({n: "waiting" for n in stages})
         self.running: dict[ray.ObjectRef, str] = {}
         self.started: dict[str, float] = {}
+        self.keys: dict[str, str] = {}
         self.reran: set[str] = set()
         self.inputs = _Inputs()
+        self.cpus = _largest_node()
 
     def _schedule(self) -> None:
         state = self.result.state
@@ -115,13 +127,18 @@ class _Sweep:
                     progress = True
 
     def _start(self, name: str) -> None:
+        """Run the stage if it is out of date: by DVC's status at the start, or, once a stage it
+        depends on reran, by DVC's verdict now (identical upstream outputs skip it, as in
+        `dvc repro`)."""
         stage = self.stages[name]
-        if not stage.changed and not (stage.upstream & self.reran):
+        fresh = stage.upstream & self.reran
+        if not (sw.changed_now(self.repo, name) if fresh else stage.changed):
             self.result.state[name] = "skipped"
             return
-        task = stage_task.options(num_cpus=sw.cpus(stage, self.params), max_retries=self.retries,
-                                  name=name)
-        ref = task.remote(stage.key(self.root), stage.calls, self.inputs.of(self.root, stage), stage.outs)
+        task = stage_task.options(num_cpus=min(sw.cpus(stage, self.params), self.cpus),
+                                  max_retries=self.retries, name=name)
+        self.keys[name] = stage.key(self.root)
+        ref = task.remote(self.keys[name], stage.calls, self.inputs.of(self.root, stage), stage.outs)
         self.running[ref] = name
         self.started[name] = time.time()
         self.result.state[name] = "running"
@@ -130,16 +147,26 @@ class _Sweep:
         name = self.running.pop(ref)
         self.result.seconds[name] = time.time() - self.started[name]
         try:
-            files = ray.get(ref)
+            ran = ray.get(ref)
         except ray.exceptions.RayTaskError as exc:
             cause = exc.cause if isinstance(exc.cause, Exception) else exc
             self._fail(name, str(cause).strip().splitlines()[-1] if str(cause).strip() else repr(cause))
             return
         except ray.exceptions.RayError as exc:
-            self._fail(name, f"{type(exc).__name__} after {self.retries} retries")
+            self._fail(name, f"{type(exc).__name__} (Ray gave up on the task)")
             return
-        sw.write_outputs(self.root, self.stages[name], files)
-        sw.commit(self.repo, name)
+        if self.stages[name].key(self.root) != self.keys[name]:
+            self._fail(name, "its inputs, code or params.yaml changed while it ran: not recorded")
+            return
+        try:
+            with sw.deferred_interrupt():
+                sw.write_outputs(self.root, self.stages[name], ran.files)
+                sw.commit(self.repo, name)
+        except (OSError, UserError, DvcException) as exc:
+            self._fail(name, f"writing its outputs: {exc}")
+            return
+        if ran.resumed:
+            self.result.resumed[name] = ran.resumed
         self.reran.add(name)
         self.result.state[name] = "done"
 

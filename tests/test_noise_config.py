@@ -112,3 +112,30 @@ def test_build_is_frozen():
     assert p.arm2.velocity_weight == 0.1
     with pytest.raises(dataclasses.FrozenInstanceError):
         p.arm2.velocity_weight = 1.0
+
+
+def test_plants_recorded_before_the_range_rule_still_load():
+    """ERDs, runs and policies written before the exploration was derived from the action
+    range recorded ou: {theta, sigma, mu} (and gym: ou_theta, ou_std_fraction): they read as the
+    same process in today's keys, so their plant is rebuilt and compared correctly."""
+    from mlddpg.config import Params
+    from mlddpg.envs import plant_differences, with_plant
+    from mlddpg.errors import DataError
+    from mlddpg.plant_params import Arm2Config, GymConfig, OctopusConfig, upgrade_recorded
+    from mlddpg.schema import to_dict
+
+    old_arm = to_dict(Arm2Config()) | {"gear": [15.0, 7.5],
+                                       "ou": {"theta": 0.6, "sigma": 0.3, "mu": 0.0}}
+    p = with_plant(Params(), "arm2", old_arm)
+    assert p.arm2.gear == (15.0, 7.5)
+    assert p.arm2.ou.std_fraction == pytest.approx(0.3 / np.sqrt(0.84))  # std 0.327 of half 1
+    diff = plant_differences(Params(), "arm2", old_arm)
+    assert any(d.startswith("arm2.gear") for d in diff) and any("arm2.ou" in d for d in diff)
+    same = to_dict(Arm2Config()) | {"ou": {"theta": 0.6, "sigma": 0.2 * np.sqrt(0.84), "mu": 0.0}}
+    assert upgrade_recorded(Arm2Config, same)["ou"]["std_fraction"] == pytest.approx(0.2)
+    octo = upgrade_recorded(OctopusConfig, {"ou": {"theta": 0.05, "sigma": 0.15, "mu": 0.5}})
+    assert octo["ou"]["std_fraction"] == pytest.approx(0.15 / np.sqrt(0.0975) / 0.5)
+    gym = upgrade_recorded(GymConfig, {"id": "Pendulum-v1", "ou_theta": 0.6, "ou_std_fraction": 0.2})
+    assert gym == {"id": "Pendulum-v1", "ou": {"theta": 0.6, "std_fraction": 0.2}}
+    with pytest.raises(DataError, match="not the centre"):
+        upgrade_recorded(OctopusConfig, {"ou": {"theta": 0.05, "sigma": 0.15, "mu": 0.3}})

@@ -27,8 +27,24 @@ def test_chained_commands_split_into_calls():
     calls = sw.calls_of("mlddpg pretrain --steps 5 --out 'a b.pt' && mlddpg train --algo ddpg")
     assert calls == [["mlddpg", "pretrain", "--steps", "5", "--out", "a b.pt"],
                      ["mlddpg", "train", "--algo", "ddpg"]]
+    assert sw.calls_of(["mlddpg collect", "mlddpg report"]) == [["mlddpg", "collect"],
+                                                                 ["mlddpg", "report"]]
     with pytest.raises(UserError, match="`mlddpg` calls"):
         sw.calls_of("python other.py && mlddpg report")
+    for shell in ("mlddpg report > log", "mlddpg report | tee x", "mlddpg train --out $OUT"):
+        with pytest.raises(UserError, match="plain `mlddpg` calls"):
+            sw.calls_of(shell)
+
+
+def test_folder_outputs_are_swapped_in_whole(tmp_path):
+    stage = sw.Stage("s", [], [], ["data/figs", "data/one.json"])
+    (tmp_path / "data/figs").mkdir(parents=True)
+    (tmp_path / "data/figs/stale.png").write_bytes(b"old")
+    sw.write_outputs(tmp_path, stage, {"data/figs/a.png": b"A", "data/figs/sub/b.png": b"B",
+                                       "data/one.json": b"{}"})
+    assert sorted(str(p.relative_to(tmp_path)) for p in (tmp_path / "data").rglob("*")
+                  if p.is_file()) == ["data/figs/a.png", "data/figs/sub/b.png", "data/one.json"]
+    assert not list((tmp_path / "data").glob("*.sweep-*"))
 
 
 def test_a_task_asks_for_the_threads_its_stage_uses():
@@ -52,21 +68,27 @@ def test_a_retried_training_call_resumes_its_checkpoint(tmp_path):
     assert sw._resumable(["mlddpg", "eval", "--out", "data/runs/x"], tmp_path)[-1] != "--resume"
 
 
-def _sweep(repo: Path, *args: str) -> subprocess.Popen:
-    return subprocess.Popen([str(BIN / "mlddpg"), "sweep", *args], cwd=repo, env=env_of(repo),
+def _sweep(repo: Path, work: Path, *args: str) -> subprocess.Popen:
+    return subprocess.Popen([str(BIN / "mlddpg"), "sweep", *args], cwd=repo,
+                            env=env_of(repo) | {"MLDDPG_SWEEP_WORK": str(work)},
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
 
-def _kill_worker_after_a_checkpoint(proc: subprocess.Popen, run: str, timeout: float = 600) -> bool:
+def _kill_worker_after_a_checkpoint(proc: subprocess.Popen, work: Path, run: str,
+                                    timeout: float = 600) -> bool:
     """SIGKILL the Ray worker whose stage subprocess trains ``run`` once a checkpoint of it
-    exists in a work folder (the stage then has work left). True if it was killed."""
+    exists in its work folder and the run is unfinished. True if it was killed."""
     end = time.time() + timeout
     while time.time() < end and proc.poll() is None:
-        if any(Path(sw.work_folder("x")).parent.glob(f"*/{run}/checkpoint.pt")):
+        folders = [c.parent for c in work.glob(f"*/{run}/checkpoint.pt")]
+        if folders and not (folders[0] / "policy.pt").exists():
             found = subprocess.run(["pgrep", "-f", f"mlddpg.cli train .*--out {run}"],
                                    capture_output=True, text=True).stdout.split()
             for pid in found:
-                parent = int(Path(f"/proc/{pid}/stat").read_text().split()[3])
+                try:
+                    parent = int(Path(f"/proc/{pid}/stat").read_text().split()[3])
+                except (OSError, ValueError, IndexError):
+                    continue  # it has just finished
                 os.kill(parent, signal.SIGKILL)
                 return True
         time.sleep(0.02)
@@ -78,15 +100,19 @@ def _curves(repo: Path) -> dict[str, bytes]:
 
 
 @pytest.mark.slow
+@pytest.mark.skipif(shutil.which("dvc", path=str(BIN)) is None, reason="dvc is in the dev extra")
 def test_sweep_equals_dvc_repro_survives_a_killed_worker_and_skips_when_done(tiny_repro, tmp_path):
-    repo = tiny_repo(tmp_path / "repo")
-    shutil.rmtree(sw.work_folder("x").parent, ignore_errors=True)
-    proc = _sweep(repo)
+    pytest.importorskip("ray")
+    repo, work = tiny_repo(tmp_path / "repo"), tmp_path / "work"
+    proc = _sweep(repo, work)
     run = "data/runs/arm2-unrelated-1000-ddpg"
-    killed = _kill_worker_after_a_checkpoint(proc, run)
+    killed = _kill_worker_after_a_checkpoint(proc, work, run)
     out, _ = proc.communicate(timeout=900)
     assert proc.returncode == 0, out[-3000:]
     assert killed, "the training stage finished before a checkpoint could be caught"
+    # the retry continued the run from the checkpoint its work folder kept
+    assert "stage ddpg@arm2-unrelated-1000: resumed from its checkpoint" in out, out[-2000:]
+    assert not any(work.iterdir())  # finished stages leave no work folder
     assert f"{len(tiny_repro.ran)} ran, 0 skipped, 0 failed" in out, out[-2000:]
     # byte-identical curves (the killed stage resumed from its checkpoint) and the same report
     mine, theirs = _curves(repo), _curves(tiny_repro.path)
@@ -96,17 +122,17 @@ def test_sweep_equals_dvc_repro_survives_a_killed_worker_and_skips_when_done(tin
         assert (repo / rel).read_text() == (tiny_repro.path / rel).read_text(), rel
     assert "Ray" not in out and "INFO" not in out  # Ray's own logs stay in its log folder
     # a second sweep skips every stage; `dvc repro` after the sweep reruns nothing
-    proc = _sweep(repo)
+    proc = _sweep(repo, work)
     out, _ = proc.communicate(timeout=600)
     assert proc.returncode == 0 and f"0 ran, {len(tiny_repro.ran)} skipped" in out, out[-2000:]
     status = subprocess.run([str(BIN / "dvc"), "status", "--json"], cwd=repo, env=env_of(repo),
                             capture_output=True, text=True, check=True)
     assert json.loads(status.stdout) == {}
     # --only: the matching stages and what they depend on (all up to date here)
-    proc = _sweep(repo, "--only", "eval@*")
+    proc = _sweep(repo, work, "--only", "eval@*")
     out, _ = proc.communicate(timeout=600)
     assert proc.returncode == 0 and "0 ran, 6 skipped" in out, out[-2000:]  # collect, pretrain,
-    proc = _sweep(repo, "--only", "nothing@*")                              # 2 trainings, 2 evals
+    proc = _sweep(repo, work, "--only", "nothing@*")                              # 2 trainings, 2 evals
     out, _ = proc.communicate(timeout=600)
     assert proc.returncode == 2 and "matches no stage" in out and len(out.strip().splitlines()) == 1
 
@@ -118,6 +144,7 @@ def test_sweep_bad_input_one_line_exit_2(tmp_path):
 
 
 def test_the_view_counts_stages_and_lists_the_running_and_failed():
+    pytest.importorskip("ray")
     from rich.console import Console
 
     from mlddpg.sweep_ray import SweepResult, _view

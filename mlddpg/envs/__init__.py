@@ -62,11 +62,13 @@ def make_batch(name: str, params: Params, obs_type: str, k: int, reference: str 
 def with_plant(params: Params, name: str, constants: dict) -> Params:
     """``params`` with plant ``name``'s constants replaced by ``constants`` (e.g. an ERD's);
     the evaluation's own keys (``Plant.eval_keys``) stay those of ``params``."""
+    from mlddpg.plant_params import upgrade_recorded
     from mlddpg.schema import build, to_dict
 
     p = plant(name)
     section, mine = p.section, to_dict(plant_config(params, name))
-    merged = constants | {k: mine[k] for k in p.eval_keys}
+    merged = upgrade_recorded(type(plant_config(params, name)), constants) \
+        | {k: mine[k] for k in p.eval_keys}
     cfg = build(type(plant_config(params, name)), merged, f"{section} (recorded)")
     return dataclasses.replace(params, **{section: cfg})
 
@@ -74,9 +76,11 @@ def with_plant(params: Params, name: str, constants: dict) -> Params:
 def plant_differences(params: Params, name: str, constants: dict) -> list[str]:
     """'key: data X, params Y' for every plant constant of ``params`` that differs from the
     recorded ``constants`` (evaluation keys do not count)."""
+    from mlddpg.plant_params import upgrade_recorded
     from mlddpg.schema import to_dict
 
     p = plant(name)
     mine = to_dict(plant_config(params, name))
+    constants = upgrade_recorded(type(plant_config(params, name)), constants)
     return [f"{p.section}.{k}: data {constants.get(k)!r}, params {v!r}"
             for k, v in mine.items() if k not in p.eval_keys and constants.get(k) != v]
