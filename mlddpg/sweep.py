@@ -140,7 +140,9 @@ def _stage(root: Path, st, graph) -> Stage:
 
 def changed_now(repo, name: str) -> bool:
     """DVC's own verdict on the stage now (after what it depends on has been recorded)."""
-    return bool(repo.stage.collect(name)[0].changed())
+    with repo.lock:
+        stage = repo.stage.collect(name)[0]
+        return bool(stage.changed())
 
 
 def _is_code(path: str) -> bool:
