@@ -180,15 +180,18 @@ def per_run(exp: Path) -> dict:
     return out
 
 
-def change_tables(runs: dict, base: str, samples: int = 10000) -> list[str]:
+BASE = {"arm2": "arm-defaults", "octopus": "octo-defaults"}  # each plant's defaults experiment
+
+
+def change_tables(runs: dict, samples: int = 10000) -> list[str]:
     """Each experiment minus the defaults, seed by seed, per algorithm (raw final return per
     1000 control steps)."""
     lines = ["| experiment | setting | algo | change - defaults, raw R / 1000 steps | worst mean R_j | "
              "mean Q / realised G |", "| --- | --- | --- | --- | --- | --- |"]
-    ref = runs.get(base, {})
     for name, by_run in runs.items():
         for (key, algo), r in sorted(by_run.items()):
-            b = ref.get((key, algo))
+            base = BASE.get(key[0], "")
+            b = runs.get(base, {}).get((key, algo))
             cell = "-"
             if b is not None and name != base and r["seeds"] == b["seeds"]:
                 rng = numpy_rng(0, f"fidelity/{name}/{algo}")
@@ -215,7 +218,7 @@ def main() -> None:
         run = next(r for r in load_runs(exp / "report-runs") if r.spec.get("plant"))
         plants[exp.name] = (run.key[0], run.spec["plant"])
         runs[exp.name] = per_run(exp)
-    lines = tables(results) + [""] + change_tables(runs, "arm-defaults") + [""] \
+    lines = tables(results) + [""] + change_tables(runs) + [""] \
         + data_tables(params, plants)
     text = "\n".join(lines) + "\n"
     print(text)
