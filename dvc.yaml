@@ -111,6 +111,8 @@ stages:
       - mlddpg/trainer.py
       - mlddpg/noise.py
       - mlddpg/objectives.py
+      - mlddpg/collect.py
+      - mlddpg/online.py
     params: &train_params
       - ${item.env}
       - grid.seeds
@@ -175,6 +177,8 @@ stages:
       - mlddpg/trainer.py
       - mlddpg/noise.py
       - mlddpg/objectives.py
+      - mlddpg/collect.py
+      - mlddpg/online.py
     params: *train_params
     outs:
       - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/policy.pt
@@ -330,6 +334,8 @@ stages:
       - mlddpg/trainer.py
       - mlddpg/noise.py
       - mlddpg/objectives.py
+      - mlddpg/collect.py
+      - mlddpg/online.py
     params: &octopus_train_params
       - ${item.env}
       - octopus_grid.seeds
@@ -394,6 +400,8 @@ stages:
       - mlddpg/trainer.py
       - mlddpg/noise.py
       - mlddpg/objectives.py
+      - mlddpg/collect.py
+      - mlddpg/online.py
     params: *octopus_train_params
     outs:
       - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/policy.pt
@@ -552,6 +560,8 @@ stages:
       - mlddpg/schema.py
       - mlddpg/seeding.py
       - mlddpg/objectives.py
+      - mlddpg/collect.py
+      - mlddpg/online.py
     params:
       - gym
       - benchmarks
@@ -615,6 +625,8 @@ stages:
       - mlddpg/schema.py
       - mlddpg/seeding.py
       - mlddpg/objectives.py
+      - mlddpg/collect.py
+      - mlddpg/online.py
     params:
       - gym
       - benchmarks
@@ -764,6 +776,8 @@ stages:
       - mlddpg/runtime.py
       - mlddpg/schema.py
       - mlddpg/seeding.py
+      - mlddpg/collect.py
+      - mlddpg/online.py
     params: &repr_train_params
       - arm2
       - representation.size
@@ -825,6 +839,8 @@ stages:
       - mlddpg/runtime.py
       - mlddpg/schema.py
       - mlddpg/seeding.py
+      - mlddpg/collect.py
+      - mlddpg/online.py
     params: *repr_train_params
     outs:
       - data/representation/runs/arm2-${item.obs}-${representation.size}-mlddpg-random/policy.pt
@@ -962,6 +978,8 @@ stages:
       - mlddpg/trainer.py
       - mlddpg/noise.py
       - mlddpg/objectives.py
+      - mlddpg/collect.py
+      - mlddpg/online.py
     params: *train_params
     outs:
       - data/controls/runs/${item.env}-${item.obs}-${item.size}-mlddpg-random/policy.pt
@@ -1007,6 +1025,8 @@ stages:
       - mlddpg/trainer.py
       - mlddpg/noise.py
       - mlddpg/objectives.py
+      - mlddpg/collect.py
+      - mlddpg/online.py
     params: *train_params
     outs:
       - data/controls/runs/${item.env}-state-${item.size}-ddpg/policy.pt
@@ -1056,6 +1076,8 @@ stages:
       - mlddpg/trainer.py
       - mlddpg/noise.py
       - mlddpg/objectives.py
+      - mlddpg/collect.py
+      - mlddpg/online.py
     params:
       - ${item.env}
       - grid.seeds
@@ -1132,6 +1154,8 @@ stages:
       - mlddpg/trainer.py
       - mlddpg/noise.py
       - mlddpg/objectives.py
+      - mlddpg/collect.py
+      - mlddpg/online.py
     params: *train_params
     outs:
       - data/controls/tau/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
