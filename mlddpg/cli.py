@@ -75,6 +75,8 @@ def user_errors(fn):
     def wrapper(*args, **kwargs):
         try:
             return fn(*args, **kwargs)
+        except typer.Exit:
+            raise
         except (UserError, SimulationError, TrainingDiverged, KeyboardInterrupt) as exc:
             if os.environ.get("MLDDPG_DEBUG") == "1":
                 raise
