@@ -21,8 +21,9 @@ import numpy as np
 
 from mlddpg.atomic import write_text
 from mlddpg.collect import collect
-from mlddpg.config import load_params
+from mlddpg.config import ReportConfig, load_params
 from mlddpg.envs import with_plant
+from mlddpg.metrics import final_window
 from mlddpg.report import build_report
 from mlddpg.runs import load_runs
 from mlddpg.seeding import numpy_rng
@@ -157,7 +158,9 @@ def data_tables(params, results_plants: dict) -> list[str]:
     return lines + octo
 
 
-def _final(run, col: str, n: int = 10) -> np.ndarray:
+def _final(run, col: str) -> np.ndarray:
+    """Each seed's mean of ``col`` over the report's final window."""
+    n = final_window(ReportConfig().final_steps, run.eval_interval)
     return run.curve[col][:, -n:].mean(axis=1)
 
 

@@ -391,6 +391,7 @@ def _online_data(p, env: str | None, data: Path | None, size: int | None, seeds,
     mean and std (the same for every seed)."""
     from mlddpg import collect as collecting
     from mlddpg.envs import make_task, plant, plant_config
+    from mlddpg.noise import centre_half
     from mlddpg.online import SeedData
 
     if data is not None:
@@ -402,10 +403,8 @@ def _online_data(p, env: str | None, data: Path | None, size: int | None, seeds,
     plant(env)  # a registered plant or a Gymnasium id
     erds = [collecting.collect(p, env, warmup, s) for s in seeds]
     task, ou = make_task(env, p, "train"), plant_config(p, env).ou
-    lo = np.broadcast_to(task.action_low, (task.action_dim,)).astype(float)
-    hi = np.broadcast_to(task.action_high, (task.action_dim,)).astype(float)
-    return SeedData.from_erds(erds, seeds, capacity), p, (lo + hi) / 2, \
-        ou.std_fraction * (hi - lo) / 2
+    centre, half = centre_half(task.action_low, task.action_high, task.action_dim)
+    return SeedData.from_erds(erds, seeds, capacity), p, centre, ou.std_fraction * half
 
 
 def _online_source(p, d, c, env, data: Path | None, warmup: int | None, objective: str):

@@ -44,11 +44,19 @@ class OUNoise:
         return self.x.copy()
 
 
-def for_range(low, high, theta: float, std_fraction: float, rng: np.random.Generator,
-              dim: int) -> OUNoise:
-    """OU exploration for actions in [low, high]: mu at the centre, stationary std
-    ``std_fraction`` of the half range (per dimension where the range is per dimension)."""
+def centre_half(low, high, dim: int) -> tuple[np.ndarray, np.ndarray]:
+    """(centre, half width) per dimension of the action range [low, high]."""
     low, high = np.broadcast_to(np.asarray(low, float), (dim,)), \
         np.broadcast_to(np.asarray(high, float), (dim,))
     half = (high - low) / 2
-    return OUNoise(dim, theta, sigma_for_std(theta, std_fraction) * half, rng, mu=low + half)
+    return low + half, half
+
+
+def for_range(low, high, theta: float, std_fraction: float, rng: np.random.Generator,
+              dim: int, mu=None) -> OUNoise:
+    """OU exploration for actions in [low, high]: stationary std ``std_fraction`` of the half
+    range (per dimension where the range is per dimension), around the range's centre (or
+    ``mu``: 0 for noise added to a policy's command)."""
+    centre, half = centre_half(low, high, dim)
+    return OUNoise(dim, theta, sigma_for_std(theta, std_fraction) * half, rng,
+                   mu=centre if mu is None else mu)

@@ -22,7 +22,7 @@ import torch
 
 from mlddpg.config import OBS_TYPES
 from mlddpg.erd import ERD, array_fields, finish
-from mlddpg.noise import OUNoise, sigma_for_std
+from mlddpg.noise import OUNoise, for_range
 from mlddpg.pretrain import model_update
 from mlddpg.replay import Batch
 from mlddpg.seeding import numpy_rng, torch_generator
@@ -93,9 +93,8 @@ class SeedData:
 def exploration_noise(task, theta: float, std_fraction: float, rng: np.random.Generator) -> OUNoise:
     """OU noise around 0 in the actuator's units, stationary std ``std_fraction`` of the half
     range (per dimension), added to the actor's command."""
-    half = (np.broadcast_to(task.action_high, (task.action_dim,))
-            - np.broadcast_to(task.action_low, (task.action_dim,))) / 2
-    return OUNoise(task.action_dim, theta, sigma_for_std(theta, std_fraction) * half, rng, mu=0.0)
+    return for_range(task.action_low, task.action_high, theta, std_fraction, rng,
+                     task.action_dim, mu=0.0)
 
 
 class Collector:

@@ -58,13 +58,16 @@ class Stage:
     changed: bool = True
     code: list[str] = field(default_factory=list)
 
-    def key(self, root: Path) -> str:
-        """The stage's work-folder name: the project's folder, the command and the content of
-        its inputs, its code and params.yaml. A retry finds the folder again; a changed input
-        or code never resumes it, and another clone never shares it."""
-        h = hashlib.sha256(str(root.resolve()).encode() + repr(self.calls).encode()
-                           + (root / PARAMS).read_bytes())
-        for path in sorted(root / d for d in self.deps + self.code):
+    def key(self, root: Path, inputs: dict[str, bytes] | None = None) -> str:
+        """The stage's work-folder name: the project's folder, the command, its inputs with
+        params.yaml (``inputs``: as ``read_inputs`` returned them, else read now) and its code.
+        A retry finds the folder again; a changed input or code never resumes it, and another
+        clone never shares it."""
+        inputs = read_inputs(root, self) if inputs is None else inputs
+        h = hashlib.sha256(str(root.resolve()).encode() + repr(self.calls).encode())
+        for rel, blob in sorted(inputs.items()):
+            h.update(rel.encode() + b"\0" + blob)
+        for path in sorted(root / d for d in self.code):
             for f in _files(Path(path)):
                 h.update(str(f.relative_to(root)).encode() + b"\0" + f.read_bytes())
         return f"{self.name.replace('@', '_')}-{h.hexdigest()[:16]}"

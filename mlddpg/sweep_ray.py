@@ -80,9 +80,9 @@ class _Inputs:
     def __init__(self):
         self.refs: dict[tuple[str, int, float], ray.ObjectRef] = {}
 
-    def of(self, root: Path, stage: sw.Stage) -> dict[str, ray.ObjectRef]:
+    def of(self, root: Path, inputs: dict[str, bytes]) -> dict[str, ray.ObjectRef]:
         out = {}
-        for rel, blob in sw.read_inputs(root, stage).items():
+        for rel, blob in inputs.items():
             st = (root / rel).stat()
             k = (rel, st.st_size, st.st_mtime)
             if k not in self.refs:
@@ -137,8 +137,9 @@ class _Sweep:
             return
         task = stage_task.options(num_cpus=min(sw.cpus(stage, self.params), self.cpus),
                                   max_retries=self.retries, name=name)
-        self.keys[name] = stage.key(self.root)
-        ref = task.remote(self.keys[name], stage.calls, self.inputs.of(self.root, stage), stage.outs)
+        inputs = sw.read_inputs(self.root, stage)  # read once: the key and the task's inputs
+        self.keys[name] = stage.key(self.root, inputs)
+        ref = task.remote(self.keys[name], stage.calls, self.inputs.of(self.root, inputs), stage.outs)
         self.running[ref] = name
         self.started[name] = time.time()
         self.result.state[name] = "running"
