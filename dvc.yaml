@@ -927,6 +927,7 @@ stages:
       - mlddpg/schema.py
       - mlddpg/seeding.py
       - mlddpg/stats.py
+      - mlddpg/online_compare.py
     params:
       - arm2
       - octopus
@@ -1204,6 +1205,7 @@ stages:
       - mlddpg/pretrain.py
       - mlddpg/replay.py
       - mlddpg/representation.py
+      - mlddpg/online_compare.py
     params:
       - arm2
       - octopus
@@ -1217,10 +1219,128 @@ stages:
       - data/controls/report-${item.size}/metrics.json
       - data/controls/tau-report-${item.size}/metrics.json
 
+  # Learning while collecting (README "Learning online"): online_grid's runs x obs x algo, then
+  # offline learning on each online run's final data, seed k on seed k's (`train --replay`).
+  online:
+    matrix:
+      run: ${online_grid.runs}
+      obs: ${online_grid.obs}
+      algo: ${online_grid.algo}
+    cmd: >-
+      mlddpg train --online --env ${item.run.env} --obs ${item.obs} --algo ${item.algo}
+      --seeds ${item.run.seeds} --steps ${item.run.steps}
+      --out data/online/runs/${item.run.name}-${item.obs}-${item.algo}
+    deps:
+      - mlddpg/ddpg.py
+      - mlddpg/online.py
+      - mlddpg/algos.py
+      - mlddpg/atomic.py
+      - mlddpg/collect.py
+      - mlddpg/curve.py
+      - mlddpg/curve_eval.py
+      - mlddpg/engine.py
+      - mlddpg/envs
+      - mlddpg/erd.py
+      - mlddpg/errors.py
+      - mlddpg/layer1.py
+      - mlddpg/nets.py
+      - mlddpg/noise.py
+      - mlddpg/objectives.py
+      - mlddpg/optim.py
+      - mlddpg/plant_params.py
+      - mlddpg/plants.py
+      - mlddpg/policy.py
+      - mlddpg/pretrain.py
+      - mlddpg/replay.py
+      - mlddpg/rollout.py
+      - mlddpg/run.py
+      - mlddpg/runtime.py
+      - mlddpg/schema.py
+      - mlddpg/seeding.py
+      - mlddpg/trainer.py
+    params: &online_params
+      - arm2
+      - octopus
+      - gym
+      - online
+      - online_grid
+      - network
+      - pretrain.steps
+      - pretrain.batch_size
+      - pretrain.lr
+      - pretrain.reward_weight
+      - pretrain.target_gradient
+      - pretrain.objective
+      - collect.size
+      - train.batch_size
+      - train.actor_lr
+      - train.critic_lr
+      - train.gamma
+      - train.tau
+      - train.critic_l2
+      - train.saturation_weight
+      - train.saturation_bound
+      - train.eval_interval
+      - train.checkpoint_interval
+      - train.threads
+      - train.engine
+    outs:
+      - data/online/runs/${item.run.name}-${item.obs}-${item.algo}
+
+  online-replay:
+    matrix:
+      run: ${online_grid.runs}
+      obs: ${online_grid.obs}
+      algo: ${online_grid.algo}
+    cmd: >-
+      mlddpg train --replay data/online/runs/${item.run.name}-${item.obs}-${item.algo}
+      --algo ${item.algo} --steps ${item.run.steps}
+      --out data/online/replay/${item.run.name}-${item.obs}-${item.algo}
+    deps:
+      - data/online/runs/${item.run.name}-${item.obs}-${item.algo}
+      - mlddpg/ddpg.py
+      - mlddpg/online.py
+      - mlddpg/algos.py
+      - mlddpg/atomic.py
+      - mlddpg/collect.py
+      - mlddpg/curve.py
+      - mlddpg/curve_eval.py
+      - mlddpg/engine.py
+      - mlddpg/envs
+      - mlddpg/erd.py
+      - mlddpg/errors.py
+      - mlddpg/layer1.py
+      - mlddpg/nets.py
+      - mlddpg/noise.py
+      - mlddpg/objectives.py
+      - mlddpg/optim.py
+      - mlddpg/plant_params.py
+      - mlddpg/plants.py
+      - mlddpg/policy.py
+      - mlddpg/pretrain.py
+      - mlddpg/replay.py
+      - mlddpg/rollout.py
+      - mlddpg/run.py
+      - mlddpg/runtime.py
+      - mlddpg/schema.py
+      - mlddpg/seeding.py
+      - mlddpg/trainer.py
+    params: *online_params
+    outs:
+      - data/online/replay/${item.run.name}-${item.obs}-${item.algo}/policy.pt
+      - data/online/replay/${item.run.name}-${item.obs}-${item.algo}/checkpoint.pt
+      - data/online/replay/${item.run.name}-${item.obs}-${item.algo}/run.json
+    plots:
+      - data/online/replay/${item.run.name}-${item.obs}-${item.algo}/curve.csv:
+          x: step
+          y: return
+
   report:
-    cmd: mlddpg report --runs data/runs --out data/report
+    cmd: mlddpg report --runs data/runs,data/online/runs,data/online/replay --out data/report
     deps:
       - data/runs
+      - data/online/runs
+      - data/online/replay
       - data/eval
       - data/erd
       - mlddpg/report.py
@@ -1249,6 +1369,7 @@ stages:
       - mlddpg/pretrain.py
       - mlddpg/replay.py
       - mlddpg/representation.py
+      - mlddpg/online_compare.py
     params:
       - arm2
       - octopus

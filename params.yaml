@@ -137,6 +137,17 @@ online:                        # `mlddpg train --online` (README "Learning onlin
   model_steps: 1               # [ours] model-loss updates per learning step (ML-DDPG)
   model_sync: 1000             # [ours] learning steps between copies of the model's layer 1
 
+online_grid:                   # the pipeline's online runs (dvc.yaml online-*): `mlddpg train --online`
+                               # per run x obs x algo, then offline learning on each seed's
+                               # collected data (`--replay`); the report pairs them by seed
+  obs: [unrelated]             # [quick] docs/results: [unrelated, redundant]
+  algo: [ddpg, mlddpg]
+  runs:
+    - name: arm2               # file-safe name of its outputs (data/online/runs/arm2-...)
+      env: arm2                # a registered plant (arm2, octopus) or a Gymnasium id
+      seeds: "0-1"             # [quick] docs/results: 0-4
+      steps: 2000              # [quick] docs/results: 40000 (with train.tau 0.001)
+
 eval:                          # `mlddpg eval RUN_DIR`
   record: true                 # write the Rerun .rrd (dvc.yaml declares it: keep true there)
   threads: 1

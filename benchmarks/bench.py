@@ -13,6 +13,7 @@ import os
 import statistics
 import sys
 import time
+from dataclasses import replace
 
 import mujoco
 import numpy as np
@@ -154,6 +155,96 @@ def bench_learn(rounds: int = 3) -> None:
         print(f"target K = 10 >= 10x SB3: {'met' if ten >= 10 * sb3 else 'NOT met'} ({ten / sb3:.2f}x)")
 
 
+def _online_child(k: int, algo: str) -> None:
+    """Seed-steps/s of `mlddpg train --online` on the arm (o_unrelated): before each update
+    every seed's environment takes one step with its actor's action plus the OU noise and the
+    transition joins its data (ML-DDPG: and one model update); the source and the learner are
+    built as the CLI builds them, after the CLI's 1,000-step warm-up, for a 40,000-step run."""
+    from dataclasses import replace
+
+    from mlddpg import cli, ddpg, engine
+    from mlddpg.runtime import setup_threads
+
+    p = Params()
+    d = replace(p.train_defaults, algo=algo, obs="unrelated", seeds=f"0-{k - 1}")
+    c = replace(p.train, steps=40_000)
+    run, _, source, layer, _ = cli._online_source(p, d, c, "arm2", None, 1000, p.pretrain.objective)
+    eng = engine.choose(c, k)
+    setup_threads(eng.threads)
+    lr = ddpg.make_learner(source.obs.shape[1], source.action_dim(), run.spec.seeds, p.network, c,
+                           layer, source.obs)
+    step_fn, at = engine.step_function(eng), 0
+
+    def go(n: int) -> None:
+        nonlocal at
+        for _ in range(n):
+            source.advance(lr, at)
+            step_fn(lr, source.sample(lr.gens, c.batch_size), c)
+            at += 1
+
+    go(50)  # compile and warm up
+    steps, rates = max(100, 2000 // k), []
+    for _ in range(5):
+        t = time.perf_counter()
+        go(steps)
+        rates.append(k * steps / (time.perf_counter() - t))
+    print(statistics.median(rates))
+
+
+def _online_rate(k: int, algo: str) -> float:
+    import subprocess
+
+    out = subprocess.run([sys.executable, __file__, "_online", str(k), algo], capture_output=True,
+                         text=True, check=True,
+                         preexec_fn=lambda: os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count())))
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+def _sb3_online_rate() -> float | None:
+    import subprocess
+    from pathlib import Path
+
+    py = Path(__file__).parent / ".venv-sb3" / "bin" / "python"
+    if not py.exists():
+        print("(SB3 not installed: `make bench-sb3-env` creates benchmarks/.venv-sb3)")
+        return None
+    out = subprocess.run([str(py), str(Path(__file__).parent / "sb3_ddpg.py"), "online", "2000", "3"],
+                         capture_output=True, text=True, check=True)
+    return float(out.stdout.strip().splitlines()[-1])
+
+
+ONLINE_CASES = ((1, "ddpg"), (10, "ddpg"), (1, "mlddpg"), (10, "mlddpg"))
+
+
+def bench_online(rounds: int = 3) -> None:
+    """Online learning on the arm: seed-steps/s (one environment step and one update per seed)
+    at K = 1 and 10 with the engine rule's threads, beside SB3 DDPG ``learn()`` (train_freq 1,
+    gradient_steps 1) on ``mlddpg/TwoLinkArm-v0``, one thread: interleaved rounds, medians."""
+    seen: dict = {"sb3": []} | {c: [] for c in ONLINE_CASES}
+    for _ in range(rounds):
+        sb3 = _sb3_online_rate()
+        if sb3 is not None:
+            seen["sb3"].append(sb3)
+        for case in ONLINE_CASES:
+            seen[case].append(_online_rate(*case))
+    print("== online learning, arm o_unrelated (one env step + one update per seed) ==")
+    sb3 = statistics.median(seen["sb3"]) if seen["sb3"] else None
+    if sb3:
+        print(f"SB3 DDPG learn(), 1 thread       : {sb3:8,.0f} steps/s "
+              f"(rounds: {', '.join(f'{v:,.0f}' for v in seen['sb3'])})")
+    from mlddpg import engine
+
+    for (k, algo), rates in ((c, seen[c]) for c in ONLINE_CASES):
+        rate = statistics.median(rates)
+        threads = engine.choose(replace(Params().train, steps=40_000), k).threads
+        ratio = f"   {rate / sb3:5.2f}x SB3" if sb3 else ""
+        print(f"mlddpg --online {algo:6s} K = {k:2d}, {threads} thread(s): {rate:8,.0f} seed-steps/s"
+              f"{ratio} (rounds: {', '.join(f'{v:,.0f}' for v in rates)})")
+    if sb3:
+        ten = statistics.median(seen[(10, "ddpg")])
+        print(f"target DDPG K = 10 >= 5x SB3: {'met' if ten >= 5 * sb3 else 'NOT met'} ({ten / sb3:.2f}x)")
+
+
 def bench_octopus(repeats: int = 5) -> None:
     """Octopus ERD collection vs MuJoCo alone (RK4, 25 sub-steps, no extra forces), and the cost
     of one call of the compiled passive-force callback (pressure, drag, gravity)."""
@@ -258,12 +349,14 @@ def _pin() -> None:
 
 
 SECTIONS = {"collect": bench_collect, "octopus": bench_octopus, "learn": bench_learn,
-            "evaluate": bench_evaluate}
+            "evaluate": bench_evaluate, "online": bench_online}
 
 
 def main() -> None:
     if sys.argv[1:2] == ["_learn"]:
         return _learn_child(int(sys.argv[2]), bool(int(sys.argv[3])))
+    if sys.argv[1:2] == ["_online"]:
+        return _online_child(int(sys.argv[2]), sys.argv[3])
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("sections", nargs="*", choices=[[], *SECTIONS], default=[])
     args = ap.parse_args()

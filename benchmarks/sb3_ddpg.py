@@ -1,7 +1,13 @@
-"""Stable-Baselines3 DDPG ``train()`` rate on a same-sized problem (run in benchmarks/.venv-sb3).
+"""Stable-Baselines3 DDPG rates (run in benchmarks/.venv-sb3, which has mlddpg installed).
 
-obs 24, action 2, hidden [100, 100], batch 64, a 30,000-transition buffer of random data,
-one thread. Prints one number: gradient updates per second (median of the repeats).
+    sb3_ddpg.py UPDATES REPEATS           # train(): gradient updates per second
+    sb3_ddpg.py online STEPS REPEATS      # learn(): environment steps + updates per second
+
+train(): obs 24, action 2, hidden [100, 100], batch 64, a 30,000-transition buffer of random
+data, one thread. learn(): our registered ``mlddpg/TwoLinkArm-v0`` (o_unrelated, 18 inputs)
+with train_freq 1 and gradient_steps 1 (one environment step and one update per step), the
+same networks and batch, Gaussian action noise, after 1,000 steps of warm-up. Each prints one
+number: the median of its repeats.
 """
 
 import os
@@ -50,5 +56,29 @@ def main(updates: int = 1000, repeats: int = 3) -> None:
     print(f"{statistics.median(rates):.1f}")
 
 
+def online(steps: int = 2000, repeats: int = 3) -> None:
+    import mlddpg.envs  # noqa: F401  (registers mlddpg/TwoLinkArm-v0)
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    torch.set_num_threads(1)
+    torch.set_flush_denormal(True)
+    env = gym.make("mlddpg/TwoLinkArm-v0", obs_type="unrelated")
+    noise = NormalActionNoise(np.zeros(2), 0.2 * np.ones(2))
+    model = DDPG("MlpPolicy", env, batch_size=64, buffer_size=200_000, learning_starts=1000,
+                 train_freq=1, gradient_steps=1, action_noise=noise,
+                 policy_kwargs={"net_arch": [100, 100]}, device="cpu", seed=0)
+    model.set_logger(configure(None, []))
+    model.learn(total_timesteps=1000 + 100)  # warm-up steps, then the first updates
+    rates = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        model.learn(total_timesteps=steps, reset_num_timesteps=False)
+        rates.append(steps / (time.perf_counter() - t))
+    print(f"{statistics.median(rates):.1f}")
+
+
 if __name__ == "__main__":
-    main(*(int(a) for a in sys.argv[1:]))
+    if sys.argv[1:2] == ["online"]:
+        online(*(int(a) for a in sys.argv[2:]))
+    else:
+        main(*(int(a) for a in sys.argv[1:]))

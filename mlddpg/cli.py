@@ -407,10 +407,29 @@ def _online_data(p, env: str | None, data: Path | None, size: int | None, seeds,
     return SeedData.from_erds(erds, seeds, capacity), p, centre, ou.std_fraction * half
 
 
+def _seed_source(p, data, collector, obs: str, mean, std, algo, objective: str):
+    """The trainer's source over per-seed data (online.OnlineSource): ML-DDPG's model network
+    built and pre-trained on the data so far; it keeps learning only while collecting."""
+    from mlddpg import online, pretrain
+
+    model = None
+    if algo.layer1 == "pretrained":
+        model = pretrain.build_model(len(data.seeds), data.arrays[f"obs_{obs}"].shape[2],
+                                     data.arrays["action"].shape[2], p.network, data.seeds, objective)
+    o = p.online
+    source = online.OnlineSource(data, collector, obs, mean, std, model, p.pretrain,
+                                 o.model_steps if collector is not None else 0, o.model_sync)
+    if model is not None:
+        if p.network.bn_init == "data":
+            model.state.start_stats(source.obs)
+        source.fit_model(p.pretrain.steps)
+    return source
+
+
 def _online_source(p, d, c, env, data: Path | None, warmup: int | None, objective: str):
     """`mlddpg train --online`: the run, its params, its online source, the first layer 1 and
     the run folder's template fields."""
-    from mlddpg import online, pretrain
+    from mlddpg import online
     from mlddpg.algos import algorithm
     from mlddpg.envs import make_builders, make_task, plant, plant_config
     from mlddpg.run import RunSpec
@@ -430,20 +449,51 @@ def _online_source(p, d, c, env, data: Path | None, warmup: int | None, objectiv
     builders = [make_builders(env, run_params) for _ in seeds]
     collector = online.Collector(tasks, builders, seeds, start, cfg.ou.theta,
                                  o.noise_fraction or cfg.ou.std_fraction)
-    model = None
-    if algo.layer1 == "pretrained":
-        model = pretrain.build_model(len(seeds), start.arrays[f"obs_{d.obs}"].shape[2],
-                                     start.arrays["action"].shape[2], p.network, seeds, objective)
-    source = online.OnlineSource(start, collector, d.obs, mean, std, model,
-                                 p.pretrain, o.model_steps, o.model_sync)
-    if model is not None:
-        source.fit_model(p.pretrain.steps)
+    source = _seed_source(p, start, collector, d.obs, mean, std, algo, objective)
+    pretrained = source.model is not None
     spec = RunSpec(env, d.algo, d.obs, seeds, str(data) if data else f"warmup:{warmup}", start.n,
-                   None, objective if model is not None else None)
+                   None, objective if pretrained else None)
     run = Run(spec, c, p.network, to_dict(cfg), online=to_dict(o) | {"warmup": warmup})
     fields = dict(env=file_safe(env), obs=d.obs, size="online", algo=d.algo,
                   objective=objective_suffix(spec.objective), evaluation=True)
-    return run, run_params, source, source.layer1() if model is not None else None, fields
+    return run, run_params, source, source.layer1() if pretrained else None, fields
+
+
+def _replay_source(p, d, c, run_dir: Path, seeds: str | None, obs: str | None, objective: str):
+    """`mlddpg train --replay RUN`: offline learning, seed k on the data online run RUN's seed
+    k collected (RUN/data-s<k>.npz), with that run's frozen action scaling."""
+    from mlddpg import erd
+    from mlddpg.algos import algorithm
+    from mlddpg.envs import plant, plant_config
+    from mlddpg.online import SeedData
+    from mlddpg.policy import load_policy
+    from mlddpg.run import RunSpec, read_run_json
+    from mlddpg.schema import to_dict
+    from mlddpg.seeding import parse_seeds
+    from mlddpg.trainer import Run
+
+    info = read_run_json(run_dir / "run.json")
+    if "online" not in info or "replay_of" in info["online"]:
+        raise UserError(f"{run_dir} is no `mlddpg train --online` run (--replay learns offline "
+                        "on the data an online run collected)")
+    algo, obs = algorithm(d.algo), obs or info["obs_type"]
+    if algo.layer1 == "random":
+        raise UserError(f"--replay trains ddpg or mlddpg, not {d.algo}")
+    seed_list = parse_seeds(seeds) if seeds else list(info["seeds"])
+    erds = [erd.load(run_dir / f"data-s{s}.npz") for s in seed_list]
+    run_params = _plant_of(p, erds[0], run_dir / f"data-s{seed_list[0]}.npz", False)
+    pol = load_policy(run_dir)
+    data = SeedData.from_erds(erds, seed_list, erds[0].size)
+    source = _seed_source(p, data, None, obs, pol.action_mean, pol.action_std, algo, objective)
+    pretrained = source.model is not None
+    env = info["env"]
+    spec = RunSpec(env, d.algo, obs, seed_list, str(run_dir / "data-s{seed}.npz"), data.n, None,
+                   objective if pretrained else None)
+    run = Run(spec, c, p.network, to_dict(plant_config(run_params, plant(env).name)),
+              online={"replay_of": str(run_dir)})
+    fields = dict(env=file_safe(env), obs=obs, size="replay", algo=d.algo,
+                  objective=objective_suffix(spec.objective), evaluation=True)
+    return run, run_params, source, source.layer1() if pretrained else None, fields
 
 
 @app.command()
@@ -476,6 +526,9 @@ def train(
                                                       "Gymnasium id", "collect.env")),
     warmup: int | None = typer.Option(None, help=default("--online: OU steps per seed first",
                                                          "online.warmup")),
+    replay: Path | None = typer.Option(None, help="learn offline on the data an --online run "
+                                       "collected: seed k on RUN/data-s<k>.npz, scaled as that "
+                                       "run [default: --seeds and --obs of that run]"),
     params: Path = ParamsOpt,
 ) -> None:
     """Train DDPG or ML-DDPG (one loop) on a fixed ERD, or --online while collecting."""
@@ -488,9 +541,14 @@ def train(
     c = _override(p.train, steps=steps, eval_interval=eval_interval,
                   checkpoint_interval=checkpoint_interval, tau=tau)
     objective = _objective(objective) if objective else p.pretrain.objective
+    if replay is not None and (online or data is not None or model is not None):
+        raise UserError("--replay learns from an online run's data: without --online, --data, --model")
     if online:
         run, run_params, tr, state_layer, fields = _online_source(p, d, c, env, data, warmup,
                                                                   objective)
+    elif replay is not None:
+        run, run_params, tr, state_layer, fields = _replay_source(p, d, c, replay, seeds,
+                                                                  obs and _obs(obs), objective)
     else:
         run, run_params, tr, state_layer, fields = _build_run(p, d, c, Path(data or d.data), model,
                                                               plant_mismatch_ok, objective)

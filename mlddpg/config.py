@@ -286,6 +286,40 @@ class BenchmarkConfig:
 
 
 @dataclass(frozen=True)
+class OnlineRunConfig:
+    """One plant of dvc.yaml's ``online-*`` stages: `mlddpg train --online` there, then offline
+    learning on each seed's collected data (`--replay`)."""
+
+    name: str                    # file-safe: its outputs are data/online/runs/<name>-<obs>-<algo>
+    env: str                     # a registered plant or a Gymnasium id
+    seeds: str = "0-4"
+    steps: int = 40000           # learning steps (= environment steps per seed after the warm-up)
+
+    def __post_init__(self) -> None:
+        if not self.name or any(c in self.name for c in "/\\ ") or self.name.startswith("."):
+            raise ConfigError(f"online_grid.runs: name {self.name!r} must be a file-safe word")
+        positive(f"online_grid.runs.{self.name}", steps=self.steps)
+
+
+@dataclass(frozen=True)
+class OnlineGridConfig:
+    """Learning while collecting in the pipeline (dvc.yaml ``online-*``): every run x obs x algo."""
+
+    obs: tuple[str, ...] = OBS_TYPES
+    algo: tuple[str, ...] = ("ddpg", "mlddpg")
+    runs: tuple[OnlineRunConfig, ...] = (OnlineRunConfig("arm2", "arm2"),)
+
+    def __post_init__(self) -> None:
+        if any(o not in OBS_TYPES for o in self.obs):
+            raise ConfigError(f"online_grid.obs must be among {', '.join(OBS_TYPES)}")
+        if any(a not in ("ddpg", "mlddpg") for a in self.algo):
+            raise ConfigError("online_grid.algo must be among ddpg, mlddpg")
+        if not self.runs:
+            raise ConfigError("online_grid.runs must name at least one plant (the report reads "
+                              "their folders)")
+
+
+@dataclass(frozen=True)
 class Params:
     """The whole params.yaml."""
 
@@ -304,6 +338,7 @@ class Params:
     controls: ControlsConfig = field(default_factory=ControlsConfig)
     benchmarks: tuple[BenchmarkConfig, ...] = ()
     representation: RepresentationConfig = field(default_factory=RepresentationConfig)
+    online_grid: OnlineGridConfig = field(default_factory=OnlineGridConfig)
     pretrain_defaults: PretrainDefaults = field(default_factory=PretrainDefaults)
     train_defaults: TrainDefaults = field(default_factory=TrainDefaults)
 

@@ -62,6 +62,31 @@ def fig3(runs: list[RunData], env: str, path: Path) -> Path:
     return save_png(fig, path)
 
 
+def online_curves(runs: list[RunData], env: str, path: Path) -> Path:
+    """Learning curves of online runs and of offline learning on their final data (`--replay`),
+    one panel per observation type, mean +- std over seeds."""
+    runs = [r for r in runs if r.key[0] == env]
+    obs_types = sorted({r.key[1] for r in runs}, reverse=True)
+    fig, axes = plt.subplots(1, len(obs_types), figsize=(5.2 * len(obs_types), 3.4), squeeze=False,
+                             sharey="row")
+    colours = {a: f"C{i}" for i, a in enumerate(sorted({r.algo for r in runs}))}
+    for ax, obs in zip(axes[0], obs_types):
+        for r in sorted((r for r in runs if r.key[1] == obs), key=lambda r: (r.mode, r.algo)):
+            ret, x = r.curve["return"], r.steps / 1000
+            mean, std = ret.mean(0), ret.std(0)
+            what = "online" if r.mode == "online" else "offline on the online data"
+            ax.plot(x, mean, ls="-" if r.mode == "online" else "--", color=colours[r.algo],
+                    label=f"{label(r.algo)} {what} ({len(r.seeds)} seeds)")
+            ax.fill_between(x, mean - std, mean + std, color=colours[r.algo], alpha=0.15, lw=0)
+        ax.set_title(f"{env}, o_{obs}, online", fontsize=9)
+        ax.set_xlabel("learning steps [1000]")
+        ax.set_ylabel("evaluation return")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    return save_png(fig, path)
+
+
 def fig4(roll, task, seeds: Sequence[int], title: str, path: str | Path) -> Path:
     """Fig. 4: the tip's x coordinate against its reference (a plant without a tip: its first
     time series), and action 1, every seed's first evaluation episode."""

@@ -207,9 +207,13 @@ class OnlineSource:
     growing data, ``model_steps`` updates of its loss per learning step, and every
     ``model_sync`` steps its layer 1 (weights, bias, batch norm) is copied into actor, critic
     and both targets, which keep it frozen until the next copy.
+
+    Without a ``collector`` the data stays as given: offline learning on each seed's own data
+    (``mlddpg train --replay``, an online run's final data); ML-DDPG's layer 1 then stays the
+    one pre-trained on it.
     """
 
-    def __init__(self, data: SeedData, collector: Collector, obs_type: str, mean, std,
+    def __init__(self, data: SeedData, collector: Collector | None, obs_type: str, mean, std,
                  model=None, pretrain_cfg=None, model_steps: int = 1, model_sync: int = 1000):
         self.data, self.collector, self.obs_type = data, collector, obs_type
         self.action_mean, self.action_std = np.asarray(mean, float), np.asarray(std, float)
@@ -249,6 +253,8 @@ class OnlineSource:
             net.state.load_state_dict(state)
 
     def advance(self, learner, step: int) -> None:
+        if self.collector is None:
+            return
         o = torch.from_numpy(self.collector.current(self.obs_type)).unsqueeze(1)
         a = learner.actor.greedy()(o).numpy().reshape(len(self.data.seeds), -1)
         self.collector.step(a, self.action_mean, self.action_std)
@@ -258,6 +264,8 @@ class OnlineSource:
                 self.sync(learner)
 
     def state(self) -> dict:
+        if self.collector is None:   # a replay's data and model do not change
+            return {}
         out = {"data": self.data.state(), "collector": self.collector.state(),
                "model_gens": [g.get_state() for g in self.model_gens]}
         if self.model is not None:
@@ -265,6 +273,8 @@ class OnlineSource:
         return out
 
     def load_state(self, state: dict) -> None:
+        if self.collector is None:
+            return
         self.data.load_state(state["data"])
         self.collector.load_state(state["collector"])
         for g, s in zip(self.model_gens, state["model_gens"]):

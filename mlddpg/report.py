@@ -14,13 +14,13 @@ from pathlib import Path
 import numpy as np
 
 from mlddpg import erd as erd_mod
-from mlddpg import representation
+from mlddpg import online_compare, representation
 from mlddpg.algos import label
 from mlddpg.atomic import write_text
 from mlddpg.config import Params, ReportConfig
 from mlddpg.envs import eval_episodes, make_builders, make_task, with_plant
 from mlddpg.errors import DataError
-from mlddpg.figures import fig3, size_label
+from mlddpg.figures import fig3, online_curves, size_label
 from mlddpg.plants import file_safe
 from mlddpg.policy import load_policy
 from mlddpg.probe import probe_run
@@ -148,10 +148,10 @@ def _probe_section(probes: dict) -> list[str]:
 
 
 def _markdown(table: dict, zero: dict, probes: dict, evals: dict, figures: list[str],
-              cfg: ReportConfig, limits: dict, bound: float, losses: dict) -> str:
+              cfg: ReportConfig, limits: dict, bound: float, losses: dict, online: list[str]) -> str:
     lines = (_table2(table, cfg) + _beyond(table, cfg) + _paired_section(table, zero, cfg)
              + _limits_section(limits, bound) + _evals_section(evals) + _probe_section(probes)
-             + representation.section(table, probes, losses, cfg))
+             + representation.section(table, probes, losses, cfg) + online)
     lines += ["", "## Figures", ""] + [f"![{f}]({f})" for f in figures] + [""]
     return "\n".join(lines)
 
@@ -251,25 +251,42 @@ def _metrics(table: dict, zero: dict, probes: dict) -> dict:
     return metrics
 
 
+def _online(runs: list[RunData], zero: dict, cfg: ReportConfig, out: Path) -> tuple[list[str], dict]:
+    """The online section's lines (with its figures written) and its metrics."""
+    tab = online_compare.table(runs, zero, cfg)
+    envs = sorted({r.key[0] for r in runs})
+    figures = [f"figures/online-{file_safe(env)}.png" for env in envs]
+    for env, name in zip(envs, figures):
+        online_curves(runs, env, out / name)
+    return online_compare.section(tab, cfg, figures), online_compare.metrics(tab)
+
+
 def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: ReportConfig,
                  probe: bool = True) -> dict:
     """Read every run under ``runs_dir``; write report.md, figures/fig3-<env>.png and
     metrics.json in ``out``. The `mlddpg eval` results in ``cfg.evals`` join the report only
-    for the runs it reports on."""
-    runs, out = load_runs(runs_dir), Path(out)
-    envs = sorted({r.key[0] for r in runs})
-    zero = _zero_returns(runs, params)
+    for the runs it reports on. Online and replay runs (``RunData.mode``) have a section of
+    their own (``online_compare``)."""
+    everything, out = load_runs(runs_dir), Path(out)
+    runs = [r for r in everything if r.mode == "offline"]
+    zero = _zero_returns(everything, params)
     table = _table(runs, zero, cfg)
     probes = _probes(runs, params, cfg) if probe else {}
+    envs = sorted({r.key[0] for r in runs})
     figures = [f"figures/fig3-{file_safe(env)}.png" for env in envs]
     for env, name in zip(envs, figures):
         fig3(runs, env, out / name)
-    bound = float(runs[0].spec.get("train", {}).get("saturation_bound", params.train.saturation_bound))
-    limits = _limits(runs, params, bound)
+    bound = float(everything[0].spec.get("train", {}).get("saturation_bound",
+                                                          params.train.saturation_bound))
+    limits = _limits(everything, params, bound)
+    online_lines, online_metrics = _online([r for r in everything if r.mode != "offline"], zero,
+                                           cfg, out)
     metrics = _metrics(table, zero, probes) | {"saturation_limits": limits}
+    if online_metrics:
+        metrics["online"] = online_metrics
     write_text(out / "metrics.json", json.dumps(metrics, indent=2) + "\n")
     evals = load_evals(cfg.evals, [r.path for r in runs])
     losses = representation.held_out_losses(runs)
     write_text(out / "report.md", _markdown(table, zero, probes, evals, figures, cfg, limits, bound,
-                                            losses))
+                                            losses, online_lines))
     return metrics

@@ -33,6 +33,14 @@ class RunData:
         return run_algo(self.spec["algo"], self.spec.get("objective"))
 
     @property
+    def mode(self) -> str:
+        """How the run met its data: "offline" (a fixed ERD, the paper's protocol), "online"
+        (`mlddpg train --online`, collecting while learning) or "replay" (`--replay`: offline
+        on the data an online run collected; ``replay_of`` names that run)."""
+        o = self.spec.get("online")
+        return "offline" if o is None else "replay" if "replay_of" in o else "online"
+
+    @property
     def seeds(self) -> list[int]:
         return list(self.spec["seeds"])
 

@@ -2,6 +2,7 @@
 step, seeds independent of their batch, exact resume with the buffers, and learning."""
 
 import dataclasses
+import json
 from pathlib import Path
 
 import numpy as np
@@ -12,6 +13,7 @@ from typer.testing import CliRunner
 from mlddpg import cli, erd, trainer
 from mlddpg.config import Params, load_params
 from mlddpg.curve_eval import CurveEvaluator
+from mlddpg.policy import load_policy
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -130,3 +132,61 @@ def test_online_mlddpg_learns_on_the_arm(tmp_path):
     mean = np.array([curve[curve[:, 0] == s][:, 2].mean() for s in np.unique(curve[:, 0])])
     first, last = mean[0], mean[-2:].mean()
     assert last - first >= 0.25 * abs(first), mean
+
+
+def _invoke(*args):
+    r = CliRunner().invoke(cli.app, [str(a) for a in args])
+    assert r.exit_code == 0, r.output
+    return r
+
+
+def _curve(path: Path) -> np.ndarray:
+    return np.loadtxt(path / "curve.csv", delimiter=",", skiprows=1)
+
+
+@pytest.mark.slow
+def test_replay_learns_each_seed_on_its_own_online_data_and_the_report_pairs_them(tmp_path,
+                                                                                  params_file):
+    """`--replay` trains seed k on the online run's data-s<k>.npz with that run's scaling; the
+    report's online section pairs online ML-DDPG with online DDPG and each online run with its
+    replay, seed by seed, and its numbers are the curves' own."""
+    common = ["--seeds", "0-1", "--steps", "120", "--eval-interval", "20", "--params", params_file]
+    online, replay = tmp_path / "online", tmp_path / "replay"
+    for algo in ("ddpg", "mlddpg"):
+        _invoke("train", "--online", "--algo", algo, "--warmup", "150", "--out",
+                online / f"arm2-{algo}", *common)
+        _invoke("train", "--replay", online / f"arm2-{algo}", "--algo", algo, "--out",
+                replay / f"arm2-{algo}", *common)
+    run_json = json.loads((replay / "arm2-mlddpg" / "run.json").read_text())
+    assert run_json["online"]["replay_of"] == str(online / "arm2-mlddpg")
+    assert run_json["size"] == 270 and run_json["seeds"] == [0, 1]
+
+    # the replay's source holds seed k's own data, scaled as the online run
+    p = dataclasses.replace(Params(), pretrain=dataclasses.replace(Params().pretrain, steps=5))
+    d = dataclasses.replace(p.train_defaults, algo="ddpg")
+    _, _, src, _, _ = cli._replay_source(p, d, p.train, online / "arm2-ddpg", None, None, "predictive")
+    for k in (0, 1):
+        own = erd.load(online / "arm2-ddpg" / f"data-s{k}.npz")
+        np.testing.assert_array_equal(src.data.arrays["action"][k, :src.data.n], own.arrays["action"])
+    pol = load_policy(online / "arm2-ddpg")
+    np.testing.assert_array_equal(src.action_mean, pol.action_mean)
+    assert not np.array_equal(own.action_std, pol.action_std)  # not the final data's statistics
+
+    rep, short = tmp_path / "report", tmp_path / "short.yaml"
+    short.write_text("report: {final_steps: 60}\n")  # the final window: the last 3 evaluations
+    _invoke("report", "--runs", f"{online},{replay}", "--out", rep, "--no-probe", "--params", short)
+    text, m = (rep / "report.md").read_text(), json.loads((rep / "metrics.json").read_text())
+    assert "## Online learning" in text and (rep / "figures" / "online-arm2.png").stat().st_size > 0
+    node = m["online"]["arm2"]["unrelated"]
+    assert set(node["paired"]) == {"online/mlddpg - online/ddpg", "online/ddpg - replay/ddpg",
+                                   "online/mlddpg - replay/mlddpg", "replay/mlddpg - replay/ddpg"}
+    def final(path):
+        c = _curve(path)
+        return np.array([c[c[:, 1] == s][-3:, 2].mean() for s in (0, 1)])
+
+    n = int(m["online"]["arm2"]["unrelated"]["online/ddpg"]["n_seeds"])
+    assert n == 2
+    diff = final(online / "arm2-ddpg") - final(replay / "arm2-ddpg")
+    got = node["paired"]["online/ddpg - replay/ddpg"]["raw_final_return"]["mean"]
+    assert got == pytest.approx(diff.mean(), rel=1e-9)
+    assert node["online/ddpg"]["data_per_seed"] == 270 and node["replay/ddpg"]["data_per_seed"] == 270

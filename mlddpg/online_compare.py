@@ -1,0 +1,113 @@
+"""The report's online section: online DDPG against online ML-DDPG, and each online run against
+offline learning on its own final data, all seed by seed.
+
+An online run (`mlddpg train --online`) collects while it learns; a replay run (`mlddpg train
+--replay RUN`) learns offline, seed k on the data that RUN's seed k collected, with RUN's action
+scaling. Pairing a replay with its online run separates what the data give from what learning
+while collecting gives. The numbers are those of the offline table (``stats.run_numbers``, the
+paper's Appendix metrics beside ours) and the intervals the same seed bootstrap.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from mlddpg.algos import label
+from mlddpg.config import ReportConfig
+from mlddpg.errors import DataError
+from mlddpg.runs import RunData
+from mlddpg.stats import paired, run_numbers
+
+# (baseline, compared): the mean of compared minus baseline, seed by seed
+PAIRS = (("online/ddpg", "online/mlddpg"), ("replay/ddpg", "online/ddpg"),
+         ("replay/mlddpg", "online/mlddpg"), ("replay/ddpg", "replay/mlddpg"))
+
+
+def _name(r: RunData) -> str:
+    return f"{r.mode}/{r.algo}"
+
+
+def _describe(name: str) -> str:
+    mode, algo = name.split("/", 1)
+    return f"{label(algo)} {'online' if mode == 'online' else 'offline on its online data'}"
+
+
+def _replays_match(runs: dict[str, RunData], a: str, b: str) -> bool:
+    """A replay pairs with an online run only if it learned from that run's data."""
+    for x, y in ((a, b), (b, a)):
+        if x.startswith("replay/") and y.startswith("online/"):
+            return Path(runs[x].spec["online"]["replay_of"]).resolve() == runs[y].path.resolve()
+    return True
+
+
+def table(runs: list[RunData], zero: dict, cfg: ReportConfig) -> dict:
+    """Per (env, obs): each run's numbers by "mode/algo" and the paired differences of PAIRS."""
+    out: dict = {}
+    order = sorted(runs, key=lambda r: (r.key[0], r.key[1] != "unrelated", r.mode, r.algo))
+    for r in order:
+        entry = out.setdefault(r.key[:2], {"runs": {}, "numbers": {}, "paired": {}})
+        if _name(r) in entry["runs"]:
+            raise DataError(f"{r.path}: a second {_name(r)} run for {r.key[:2]}")
+        entry["runs"][_name(r)] = r
+        entry["numbers"][_name(r)] = run_numbers(r, zero[r.key[0]][0], cfg) | {"data_per_seed": _data_size(r)}
+    for key, entry in out.items():
+        for a, b in PAIRS:
+            if a in entry["runs"] and b in entry["runs"] and _replays_match(entry["runs"], a, b):
+                p = paired(entry["numbers"], cfg, (*key, "online"), (a, b))
+                if p is not None:
+                    entry["paired"][f"{b} - {a}"] = p
+    return out
+
+
+def _data_size(r: RunData) -> int:
+    """Transitions per seed at the end: a replay learns from them all; an online run starts
+    from its warm-up (or given ERD) and adds one per learning step."""
+    return int(r.spec["size"]) + (int(r.spec.get("steps", 0)) if r.mode == "online" else 0)
+
+
+def section(tab: dict, cfg: ReportConfig, figures: list[str]) -> list[str]:
+    if not tab:
+        return []
+    lines = ["", "## Online learning (`mlddpg train --online`, `--replay`)", "",
+             "Online runs collect while they learn (one environment step per seed per learning "
+             "step, the actor's action plus OU exploration noise); \"offline on its online data\" "
+             "learns offline, seed k on the data the online run's seed k collected, scaled as that "
+             f"run. Final window: the last {cfg.final_steps} steps; times in thousands of steps.", "",
+             "| env | obs | run | seeds | data per seed | tau_rise | tau_s | R_f | raw R | "
+             "tip distance [m] | overestimation |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    fmt = lambda v, d=2: "-" if v is None or not np.isfinite(v) else f"{v:.{d}f}"  # noqa: E731
+    for key, entry in tab.items():
+        for name, n in entry["numbers"].items():
+            lines.append(f"| {key[0]} | {key[1]} | {_describe(name)} | {n['n_seeds']} | "
+                         f"{n['data_per_seed']:,} | {fmt(n['rise_time'] / 1000, 1)} | "
+                         f"{fmt(n['settling_time'] / 1000, 1)} | {fmt(n['final_return'])} | "
+                         f"{n['raw_final_return']:.1f} +- {n['raw_final_return_std']:.1f} | "
+                         f"{fmt(n['final_distance'], 3)} | {n['overestimation']:.1f} |")
+    lines += ["", f"Paired by seed: mean difference and {cfg.bootstrap_samples}-sample bootstrap "
+              "95% interval (positive return = the first named better; negative distance = "
+              "closer).", "",
+              "| env | obs | comparison | pairs | raw final return | normalised R_f | final tip distance |",
+              "| --- | --- | --- | --- | --- | --- | --- |"]
+    c = lambda m: "-" if not np.isfinite(m["mean"]) else \
+        f"{m['mean']:+.3g} [{m['ci_low']:+.3g}, {m['ci_high']:+.3g}]"  # noqa: E731
+    for key, entry in tab.items():
+        for what, p in entry["paired"].items():
+            b, a = what.split(" - ")
+            lines.append(f"| {key[0]} | {key[1]} | {_describe(b)} minus {_describe(a)} | "
+                         f"{p['n_pairs']} | {c(p['raw_final_return'])} | {c(p['final_return'])} | "
+                         f"{c(p['final_distance'])} |")
+    return lines + [""] + [f"![{f}]({f})" for f in figures]
+
+
+def metrics(tab: dict) -> dict:
+    """metrics.json's "online" entry: env -> obs -> numbers by run and the paired differences."""
+    out: dict = {}
+    for key, entry in tab.items():
+        node = out.setdefault(key[0], {}).setdefault(key[1], {})
+        for name, n in entry["numbers"].items():
+            node[name] = {k: v for k, v in n.items() if k not in ("per_seed", "seeds")}
+        node["paired"] = entry["paired"]
+    return out
