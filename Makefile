@@ -19,7 +19,9 @@ PAPER_SET := -S 'grid.size=[15000,30000,90000]' -S grid.seeds=0-4 -S collect.siz
 	-S 'representation.objectives=[reconstruction,inverse,reward,next-observation]' \
 	-S 'representation.obs=[unrelated,redundant]' \
 	-S 'octopus_grid.size=[90000]' -S octopus_grid.seeds=0-2 -S octopus_grid.steps=30000 \
-	-S octopus_grid.collect_size=90000
+	-S octopus_grid.collect_size=90000 \
+	-S 'online_grid.obs=[unrelated,redundant]' \
+	-S 'online_grid.runs=[{name:arm2,env:arm2,seeds:0-4,steps:40000}]'
 
 .PHONY: install repro paper paper-set fidelity test bench bench-sb3-env clean-venv
 
@@ -71,3 +73,4 @@ bench-sb3-env: benchmarks/.venv-sb3/bin/python
 benchmarks/.venv-sb3/bin/python:
 	$(PYTHON) -m venv benchmarks/.venv-sb3
 	benchmarks/.venv-sb3/bin/pip install -q torch==2.13.0 stable-baselines3==2.9.2 gymnasium==1.4.0
+	benchmarks/.venv-sb3/bin/pip install -q -e .   # bench.py online: SB3 on mlddpg/TwoLinkArm-v0

@@ -496,6 +496,10 @@ def _replay_source(p, d, c, run_dir: Path, seeds: str | None, obs: str | None, o
     return run, run_params, source, source.layer1() if pretrained else None, fields
 
 
+REPLAY_HELP = ("learn offline on the data an --online run collected: seed k on RUN/data-s<k>.npz, "
+               "scaled as that run [default: --seeds and --obs of that run]")
+
+
 @app.command()
 @user_errors
 def train(
@@ -526,9 +530,7 @@ def train(
                                                       "Gymnasium id", "collect.env")),
     warmup: int | None = typer.Option(None, help=default("--online: OU steps per seed first",
                                                          "online.warmup")),
-    replay: Path | None = typer.Option(None, help="learn offline on the data an --online run "
-                                       "collected: seed k on RUN/data-s<k>.npz, scaled as that "
-                                       "run [default: --seeds and --obs of that run]"),
+    replay: Path | None = typer.Option(None, help=REPLAY_HELP),
     params: Path = ParamsOpt,
 ) -> None:
     """Train DDPG or ML-DDPG (one loop) on a fixed ERD, or --online while collecting."""
@@ -541,17 +543,15 @@ def train(
     c = _override(p.train, steps=steps, eval_interval=eval_interval,
                   checkpoint_interval=checkpoint_interval, tau=tau)
     objective = _objective(objective) if objective else p.pretrain.objective
-    if replay is not None and (online or data is not None or model is not None):
-        raise UserError("--replay learns from an online run's data: without --online, --data, --model")
-    if online:
-        run, run_params, tr, state_layer, fields = _online_source(p, d, c, env, data, warmup,
-                                                                  objective)
-    elif replay is not None:
-        run, run_params, tr, state_layer, fields = _replay_source(p, d, c, replay, seeds,
-                                                                  obs and _obs(obs), objective)
+    if replay is not None:
+        if online or data is not None or model is not None:
+            raise UserError("--replay learns from an online run's data: no --online, --data, --model")
+        built = _replay_source(p, d, c, replay, seeds, obs and _obs(obs), objective)
+    elif online:
+        built = _online_source(p, d, c, env, data, warmup, objective)
     else:
-        run, run_params, tr, state_layer, fields = _build_run(p, d, c, Path(data or d.data), model,
-                                                              plant_mismatch_ok, objective)
+        built = _build_run(p, d, c, Path(data or d.data), model, plant_mismatch_ok, objective)
+    run, run_params, tr, state_layer, fields = built
     evaluation = fields.pop("evaluation")
     out = Path(out or _template(d.out, **fields))
     _prepare_run_folder(out, resume, force)

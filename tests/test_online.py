@@ -118,6 +118,16 @@ def test_cli_online_writes_each_seed_s_data_as_an_erd(tmp_path, params_file):
     bad = CliRunner().invoke(cli.app, ["train", "--online", "--algo", "mlddpg-random", "--out",
                                        str(tmp_path / "x"), "--params", str(params_file)])
     assert bad.exit_code == 2 and "--online trains ddpg or mlddpg" in bad.output
+    both = CliRunner().invoke(cli.app, ["train", "--online", "--replay", str(out), "--params",
+                                        str(params_file)])
+    assert both.exit_code == 2 and "no --online, --data, --model" in both.output
+    (tmp_path / "offline").mkdir()
+    spec = json.loads((out / "run.json").read_text())
+    spec.pop("online")
+    (tmp_path / "offline" / "run.json").write_text(json.dumps(spec))
+    not_online = CliRunner().invoke(cli.app, ["train", "--replay", str(tmp_path / "offline"),
+                                              "--params", str(params_file)])
+    assert not_online.exit_code == 2 and "is no `mlddpg train --online` run" in not_online.output
 
 
 @pytest.mark.slow

@@ -18,6 +18,10 @@ def _set(repo: Path, section: str, key: str, value) -> None:
     p.write_text(yaml.safe_dump(params, sort_keys=False))
 
 
+def metrics_of(repo: Path) -> dict:
+    return json.loads((repo / "data/report/metrics.json").read_text())
+
+
 @pytest.mark.slow
 @pytest.mark.skipif(shutil.which("dvc", path=str(BIN)) is None, reason="dvc is in the dev extra")
 def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
@@ -38,9 +42,15 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
     repr_training = {"repr-mlddpg@unrelated-reward", "repr-random@unrelated",
                      "repr-eval@unrelated-reward", "repr-report"}
     bench |= repr_training | {"repr-pretrain@unrelated-reward"}
-    every = training | bench | {"collect@arm2", f"pretrain@{arm}", "octopus-collect",
-                                f"octopus-pretrain@{octo}"}
+    online = {f"{stage}@run0-unrelated-{algo}" for stage in ("online", "online-replay")
+              for algo in ("ddpg", "mlddpg")}
+    every = training | bench | online | {"collect@arm2", f"pretrain@{arm}", "octopus-collect",
+                                         f"octopus-pretrain@{octo}"}
     assert ran == every
+    assert "## Online learning" in (repo / "data/report/report.md").read_text()
+    assert set(metrics_of(repo)["online"]["arm2"]["unrelated"]["paired"]) == {
+        "online/mlddpg - online/ddpg", "online/ddpg - replay/ddpg", "online/mlddpg - replay/mlddpg",
+        "replay/mlddpg - replay/ddpg"}
     assert "| Pendulum-v1 | redundant | 0.6K | ML-DDPG | 1 |" in (repo / "data/report/report.md").read_text()
     metrics = json.loads((repo / "data/report/metrics.json").read_text())
     cell = metrics["arm2"]["unrelated"]["1000"]
@@ -64,7 +74,7 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
 
     _set(repo, "train", "actor_lr", 2e-4)
     ran, _ = repro(repo)
-    assert ran == training | repr_training | {b for b in bench if b.startswith(
+    assert ran == training | repr_training | online | {b for b in bench if b.startswith(
         ("bench-ddpg", "bench-mlddpg", "bench-eval"))}
 
     # a model parameter: only the pre-training stages are out of date (their dependants follow
@@ -74,6 +84,8 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
                        capture_output=True, text=True, check=True)
     assert set(json.loads(r.stdout)) == {f"pretrain@{arm}", f"octopus-pretrain@{octo}",
                                          "bench-pretrain@bench0-unrelated", "bench-pretrain@bench0-redundant",
-                                         "repr-pretrain@unrelated-reward"}
+                                         "repr-pretrain@unrelated-reward"} | {
+        f"{stage}@run0-unrelated-{algo}" for stage in ("online", "online-replay")
+        for algo in ("ddpg", "mlddpg")}  # their model pre-trains inside the stage
     rep = (repo / "data/representation/report/report.md").read_text()
     assert "| arm2 | unrelated | 1000 | ML-DDPG (reward) |" in rep and "discriminates" in rep

@@ -26,6 +26,9 @@ TINY = {
     "gym": {"eval_episodes": 2},
     "representation": {"objectives": ["reward"], "obs": ["unrelated"], "size": 1000},
     "benchmarks": [{"name": "pendulum", "env": "Pendulum-v1", "size": 600, "seeds": "0", "steps": 100}],
+    "online": {"warmup": 200},
+    "online_grid": {"obs": ["unrelated"], "runs": [{"name": "arm2", "env": "arm2", "seeds": "0-1",
+                                                    "steps": 200}]},
 }
 
 
