@@ -35,10 +35,14 @@ def _describe(name: str) -> str:
 
 
 def _replays_match(runs: dict[str, RunData], a: str, b: str) -> bool:
-    """A replay pairs with an online run only if it learned from that run's data."""
+    """A replay pairs with an online run only if it learned from that run's data: the run
+    folder it names has the online run's name (the report may read the folders from elsewhere
+    than where they were written) and holds as many transitions per seed as the run ended with."""
     for x, y in ((a, b), (b, a)):
         if x.startswith("replay/") and y.startswith("online/"):
-            return Path(runs[x].spec["online"]["replay_of"]).resolve() == runs[y].path.resolve()
+            rep, onl = runs[x], runs[y]
+            return (Path(rep.spec["online"]["replay_of"]).name == onl.path.name
+                    and int(rep.spec["size"]) == _data_size(onl))
     return True
 
 

@@ -151,8 +151,8 @@ def _markdown(table: dict, zero: dict, probes: dict, evals: dict, figures: list[
               cfg: ReportConfig, limits: dict, bound: float, losses: dict, online: list[str]) -> str:
     lines = (_table2(table, cfg) + _beyond(table, cfg) + _paired_section(table, zero, cfg)
              + _limits_section(limits, bound) + _evals_section(evals) + _probe_section(probes)
-             + representation.section(table, probes, losses, cfg) + online)
-    lines += ["", "## Figures", ""] + [f"![{f}]({f})" for f in figures] + [""]
+             + representation.section(table, probes, losses, cfg))
+    lines += ["", "## Figures", ""] + [f"![{f}]({f})" for f in figures] + online + [""]
     return "\n".join(lines)
 
 
@@ -180,9 +180,10 @@ def _zero_returns(runs: list[RunData], params: Params) -> dict[str, tuple[float,
 
 def _limits(runs: list[RunData], params: Params, bound: float) -> dict[str, list[list[float]]]:
     """Per env, each action dimension's [mean - bound std, mean + bound std] of its data (in
-    the actuator's units, from the first run's policy) beside the action space [low, high]."""
+    the actuator's units, from the first run's policy, an offline one where there is one)
+    beside the action space [low, high]."""
     out = {}
-    for r in sorted(runs, key=_order):
+    for r in sorted(runs, key=lambda r: (r.mode != "offline", _order(r))):
         env = r.key[0]
         if env in out or not (r.path / "policy.pt").is_file():
             continue

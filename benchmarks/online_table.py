@@ -1,0 +1,58 @@
+"""The online runs beside the offline ones, from one report's metrics.json (docs/results/online.md).
+
+    .venv/bin/python benchmarks/online_table.py data/report/metrics.json [ENV]
+
+Per observation type: the offline runs of every ERD size (the paper's protocol), the online runs
+and offline learning on the online data (`--replay`), each algorithm's raw final return (mean
++- std over seeds), the paper's normalised R_f, tau_rise and tau_s (thousands of steps), the
+final tip distance and the overestimation; then the online section's paired differences.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+NAMES = {"online": "online", "replay": "offline on the online data"}
+LABEL = {"ddpg": "DDPG", "mlddpg": "ML-DDPG"}
+
+
+def _row(obs: str, data: str, algo: str, n: dict) -> str:
+    t = lambda v: "-" if v is None else f"{v / 1000:.1f}"  # noqa: E731
+    return (f"| o_{obs} | {data} | {LABEL.get(algo, algo)} | {n['n_seeds']} | "
+            f"{n['raw_final_return']:.1f} +- {n['raw_final_return_std']:.1f} | {n['final_return']:.3f} | "
+            f"{t(n['rise_time'])} | {t(n['settling_time'])} | {n['final_distance']:.3f} | "
+            f"{n['overestimation']:.1f} |")
+
+
+def table(m: dict, env: str) -> list[str]:
+    lines = ["| obs | data | algo | seeds | raw final return | R_f | tau_rise | tau_s | "
+             "tip distance [m] | overestimation |", "|" + " --- |" * 10]
+    online = m.get("online", {}).get(env, {})
+    for obs in sorted(set(m.get(env, {})) | set(online), key=lambda o: o != "unrelated"):
+        for size, cell in sorted(m.get(env, {}).get(obs, {}).items(), key=lambda kv: int(kv[0])):
+            for algo in ("ddpg", "mlddpg"):
+                if algo in cell:
+                    lines.append(_row(obs, f"ERD {int(size) // 1000}K (offline)", algo, cell[algo]))
+        for name, n in online.get(obs, {}).items():
+            if name == "paired":
+                continue
+            mode, algo = name.split("/")
+            lines.append(_row(obs, f"{NAMES[mode]} ({n['data_per_seed']:,} per seed)", algo, n))
+    lines += ["", "| obs | comparison (first minus second) | pairs | raw final return | R_f |",
+              "| --- | --- | --- | --- | --- |"]
+    for obs, node in online.items():
+        for what, p in node.get("paired", {}).items():
+            a, b = what.split(" - ")
+            name = lambda x: f"{LABEL[x.split('/')[1]]} {NAMES[x.split('/')[0]]}"  # noqa: E731
+            c = lambda d: f"{d['mean']:+.1f} [{d['ci_low']:+.1f}, {d['ci_high']:+.1f}]"  # noqa: E731
+            r = p["final_return"]
+            lines.append(f"| o_{obs} | {name(a)} minus {name(b)} | {p['n_pairs']} | "
+                         f"{c(p['raw_final_return'])} | {r['mean']:+.3f} [{r['ci_low']:+.3f}, "
+                         f"{r['ci_high']:+.3f}] |")
+    return lines
+
+
+if __name__ == "__main__":
+    metrics = json.loads(open(sys.argv[1]).read())
+    print("\n".join(table(metrics, sys.argv[2] if len(sys.argv) > 2 else "arm2")))
