@@ -113,6 +113,7 @@ stages:
       - mlddpg/objectives.py
       - mlddpg/collect.py
       - mlddpg/online.py
+      - mlddpg/online_build.py
     params: &train_params
       - ${item.env}
       - grid.seeds
@@ -179,6 +180,7 @@ stages:
       - mlddpg/objectives.py
       - mlddpg/collect.py
       - mlddpg/online.py
+      - mlddpg/online_build.py
     params: *train_params
     outs:
       - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/policy.pt
@@ -336,6 +338,7 @@ stages:
       - mlddpg/objectives.py
       - mlddpg/collect.py
       - mlddpg/online.py
+      - mlddpg/online_build.py
     params: &octopus_train_params
       - ${item.env}
       - octopus_grid.seeds
@@ -402,6 +405,7 @@ stages:
       - mlddpg/objectives.py
       - mlddpg/collect.py
       - mlddpg/online.py
+      - mlddpg/online_build.py
     params: *octopus_train_params
     outs:
       - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/policy.pt
@@ -562,6 +566,7 @@ stages:
       - mlddpg/objectives.py
       - mlddpg/collect.py
       - mlddpg/online.py
+      - mlddpg/online_build.py
     params:
       - gym
       - benchmarks
@@ -627,6 +632,7 @@ stages:
       - mlddpg/objectives.py
       - mlddpg/collect.py
       - mlddpg/online.py
+      - mlddpg/online_build.py
     params:
       - gym
       - benchmarks
@@ -778,6 +784,7 @@ stages:
       - mlddpg/seeding.py
       - mlddpg/collect.py
       - mlddpg/online.py
+      - mlddpg/online_build.py
     params: &repr_train_params
       - arm2
       - representation.size
@@ -841,6 +848,7 @@ stages:
       - mlddpg/seeding.py
       - mlddpg/collect.py
       - mlddpg/online.py
+      - mlddpg/online_build.py
     params: *repr_train_params
     outs:
       - data/representation/runs/arm2-${item.obs}-${representation.size}-mlddpg-random/policy.pt
@@ -981,6 +989,7 @@ stages:
       - mlddpg/objectives.py
       - mlddpg/collect.py
       - mlddpg/online.py
+      - mlddpg/online_build.py
     params: *train_params
     outs:
       - data/controls/runs/${item.env}-${item.obs}-${item.size}-mlddpg-random/policy.pt
@@ -1028,6 +1037,7 @@ stages:
       - mlddpg/objectives.py
       - mlddpg/collect.py
       - mlddpg/online.py
+      - mlddpg/online_build.py
     params: *train_params
     outs:
       - data/controls/runs/${item.env}-state-${item.size}-ddpg/policy.pt
@@ -1079,6 +1089,7 @@ stages:
       - mlddpg/objectives.py
       - mlddpg/collect.py
       - mlddpg/online.py
+      - mlddpg/online_build.py
     params:
       - ${item.env}
       - grid.seeds
@@ -1157,6 +1168,7 @@ stages:
       - mlddpg/objectives.py
       - mlddpg/collect.py
       - mlddpg/online.py
+      - mlddpg/online_build.py
     params: *train_params
     outs:
       - data/controls/tau/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
@@ -1258,12 +1270,12 @@ stages:
       - mlddpg/schema.py
       - mlddpg/seeding.py
       - mlddpg/trainer.py
-    params: &online_params
+      - mlddpg/online_build.py
+    params:
       - arm2
       - octopus
       - gym
       - online
-      - online_grid
       - network
       - pretrain.steps
       - pretrain.batch_size
@@ -1271,7 +1283,6 @@ stages:
       - pretrain.reward_weight
       - pretrain.target_gradient
       - pretrain.objective
-      - collect.size
       - train.batch_size
       - train.actor_lr
       - train.critic_lr
@@ -1294,7 +1305,7 @@ stages:
       algo: ${online_grid.algo}
     cmd: >-
       mlddpg train --replay data/online/runs/${item.run.name}-${item.obs}-${item.algo}
-      --algo ${item.algo} --steps ${item.run.steps}
+      --algo ${item.algo} --seeds ${item.run.seeds} --steps ${item.run.steps}
       --out data/online/replay/${item.run.name}-${item.obs}-${item.algo}
     deps:
       - data/online/runs/${item.run.name}-${item.obs}-${item.algo}
@@ -1325,7 +1336,30 @@ stages:
       - mlddpg/schema.py
       - mlddpg/seeding.py
       - mlddpg/trainer.py
-    params: *online_params
+      - mlddpg/online_build.py
+    params:
+      - arm2
+      - octopus
+      - gym
+      - network
+      - pretrain.steps
+      - pretrain.batch_size
+      - pretrain.lr
+      - pretrain.reward_weight
+      - pretrain.target_gradient
+      - pretrain.objective
+      - train.batch_size
+      - train.actor_lr
+      - train.critic_lr
+      - train.gamma
+      - train.tau
+      - train.critic_l2
+      - train.saturation_weight
+      - train.saturation_bound
+      - train.eval_interval
+      - train.checkpoint_interval
+      - train.threads
+      - train.engine
     outs:
       - data/online/replay/${item.run.name}-${item.obs}-${item.algo}/policy.pt
       - data/online/replay/${item.run.name}-${item.obs}-${item.algo}/checkpoint.pt

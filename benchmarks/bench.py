@@ -162,17 +162,17 @@ def _online_child(k: int, algo: str) -> None:
     built as the CLI builds them, after the CLI's 1,000-step warm-up, for a 40,000-step run."""
     from dataclasses import replace
 
-    from mlddpg import cli, ddpg, engine
+    from mlddpg import ddpg, engine, online_build
     from mlddpg.runtime import setup_threads
 
     p = Params()
     d = replace(p.train_defaults, algo=algo, obs="unrelated", seeds=f"0-{k - 1}")
     c = replace(p.train, steps=40_000)
-    run, _, source, layer, _ = cli._online_source(p, d, c, "arm2", None, 1000, p.pretrain.objective)
-    eng = engine.choose(c, k)
+    b = online_build.online_run(p, d, c, "arm2", None, p, None, 1000, p.pretrain.objective)
+    eng, source = engine.choose(c, k), b.source
     setup_threads(eng.threads)
-    lr = ddpg.make_learner(source.obs.shape[1], source.action_dim(), run.spec.seeds, p.network, c,
-                           layer, source.obs)
+    lr = ddpg.make_learner(source.obs.shape[-1], source.action_dim(), b.run.spec.seeds, p.network,
+                           c, b.state_layer, source.obs)
     step_fn, at = engine.step_function(eng), 0
 
     def go(n: int) -> None:

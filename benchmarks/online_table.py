@@ -13,13 +13,14 @@ from __future__ import annotations
 import json
 import sys
 
+from mlddpg.algos import label
+
 NAMES = {"online": "online", "replay": "offline on the online data"}
-LABEL = {"ddpg": "DDPG", "mlddpg": "ML-DDPG"}
 
 
 def _row(obs: str, data: str, algo: str, n: dict) -> str:
     t = lambda v: "-" if v is None else f"{v / 1000:.1f}"  # noqa: E731
-    return (f"| o_{obs} | {data} | {LABEL.get(algo, algo)} | {n['n_seeds']} | "
+    return (f"| o_{obs} | {data} | {label(algo)} | {n['n_seeds']} | "
             f"{n['raw_final_return']:.1f} +- {n['raw_final_return_std']:.1f} | {n['final_return']:.3f} | "
             f"{t(n['rise_time'])} | {t(n['settling_time'])} | {n['final_distance']:.3f} | "
             f"{n['overestimation']:.1f} |")
@@ -44,7 +45,7 @@ def table(m: dict, env: str) -> list[str]:
     for obs, node in online.items():
         for what, p in node.get("paired", {}).items():
             a, b = what.split(" - ")
-            name = lambda x: f"{LABEL[x.split('/')[1]]} {NAMES[x.split('/')[0]]}"  # noqa: E731
+            name = lambda x: f"{label(x.split('/')[1])} {NAMES[x.split('/')[0]]}"  # noqa: E731
             c = lambda d: f"{d['mean']:+.1f} [{d['ci_low']:+.1f}, {d['ci_high']:+.1f}]"  # noqa: E731
             r = p["final_return"]
             lines.append(f"| o_{obs} | {name(a)} minus {name(b)} | {p['n_pairs']} | "

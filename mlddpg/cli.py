@@ -326,14 +326,6 @@ def _build_run(p, d, c, data: Path, model: Path | None, allow_plant: bool, objec
     return run, run_params, Transitions.from_erd(erd_, d.obs), state_layer, fields
 
 
-def _save_online_data(source, out: Path) -> None:
-    """Each seed's collected data as an ERD in the run folder (what pretrain and train read)."""
-    from mlddpg import erd
-
-    for k, seed in enumerate(source.data.seeds):
-        erd.save(source.data.erd(k), out / f"data-s{seed}.npz")
-
-
 def _prepare_run_folder(out: Path, resume: bool, force: bool) -> None:
     """A folder holding a checkpoint is continued (--resume) or started over (--force, which
     removes every file of the earlier run first), never overwritten by accident."""
@@ -345,6 +337,8 @@ def _prepare_run_folder(out: Path, resume: bool, force: bool) -> None:
     if force and not resume:
         for name in ("policy.pt", "run.json", "curve.csv", "checkpoint.pt"):
             (out / name).unlink(missing_ok=True)
+        for stale in out.glob("data-s*.npz"):  # an online run's data
+            stale.unlink()
     ensure_parent(out / "curve.csv")
 
 
@@ -383,117 +377,34 @@ def _train_progress(run, bar):
     return advance
 
 
-def _online_data(p, env: str | None, data: Path | None, size: int | None, seeds, warmup: int,
-                 capacity: int):
-    """The data an online run starts from and its frozen action scaling: the given ERD (prefix)
-    for every seed, or each seed's own ``warmup`` steps of the collection's OU policy (its first
-    ``warmup`` transitions of `mlddpg collect --seed SEED`), scaled by that policy's stationary
-    mean and std (the same for every seed)."""
-    from mlddpg import collect as collecting
-    from mlddpg.envs import make_task, plant, plant_config
-    from mlddpg.noise import centre_half
-    from mlddpg.online import SeedData
+def _online_build(p, d, c, env: str | None, data: Path | None, warmup: int | None, objective: str):
+    """`mlddpg train --online`: the given ERD prefix (its plant) or a warm-up on ``env``."""
+    from mlddpg import online_build
 
-    if data is not None:
-        erd_ = _load_prefix(data, size, p)
-        run_params = _plant_of(p, erd_, data, False)
-        return SeedData.from_erds([erd_], seeds, capacity), run_params, \
-            np.asarray(erd_.action_mean), np.asarray(erd_.action_std)
-    env = env or p.collect.env
-    plant(env)  # a registered plant or a Gymnasium id
-    erds = [collecting.collect(p, env, warmup, s) for s in seeds]
-    task, ou = make_task(env, p, "train"), plant_config(p, env).ou
-    centre, half = centre_half(task.action_low, task.action_high, task.action_dim)
-    return SeedData.from_erds(erds, seeds, capacity), p, centre, ou.std_fraction * half
+    if data is None:
+        return online_build.online_run(p, d, c, env or p.collect.env, None, p, None, warmup,
+                                       objective)
+    erd_ = _load_prefix(data, d.size, p)
+    return online_build.online_run(p, d, c, erd_.meta["env"], erd_, _plant_of(p, erd_, data, False),
+                                   str(data), warmup, objective)
 
 
-def _seed_source(p, data, collector, obs: str, mean, std, algo, objective: str):
-    """The trainer's source over per-seed data (online.OnlineSource): ML-DDPG's model network
-    built and pre-trained on the data so far; it keeps learning only while collecting."""
-    from mlddpg import online, pretrain
-
-    model = None
-    if algo.layer1 == "pretrained":
-        model = pretrain.build_model(len(data.seeds), data.arrays[f"obs_{obs}"].shape[2],
-                                     data.arrays["action"].shape[2], p.network, data.seeds, objective)
-    o = p.online
-    source = online.OnlineSource(data, collector, obs, mean, std, model, p.pretrain,
-                                 o.model_steps if collector is not None else 0, o.model_sync)
-    if model is not None:
-        if p.network.bn_init == "data":
-            model.state.start_stats(source.obs)
-        source.fit_model(p.pretrain.steps)
-    return source
-
-
-def _online_source(p, d, c, env, data: Path | None, warmup: int | None, objective: str):
-    """`mlddpg train --online`: the run, its params, its online source, the first layer 1 and
-    the run folder's template fields."""
-    from mlddpg import online
-    from mlddpg.algos import algorithm
-    from mlddpg.envs import make_builders, make_task, plant, plant_config
-    from mlddpg.run import RunSpec
-    from mlddpg.schema import to_dict
+def _replay_build(p, d, c, run_dir: Path, seeds: str | None, obs: str | None, steps: int | None,
+                  objective: str):
+    """`mlddpg train --replay RUN`: RUN's seeds and obs unless given, its data's plant."""
+    from mlddpg import online_build
+    from mlddpg.run import read_run_json
     from mlddpg.seeding import parse_seeds
-    from mlddpg.trainer import Run
-
-    seeds, algo, o = parse_seeds(d.seeds), algorithm(d.algo), p.online
-    if algo.layer1 == "random":
-        raise UserError(f"--online trains ddpg or mlddpg, not {d.algo}")
-    warmup = o.warmup if warmup is None else warmup
-    start, run_params, mean, std = _online_data(p, env, data, d.size if data else None, seeds,
-                                                warmup, (d.size if data else warmup) + c.steps)
-    env = start.meta["env"]
-    cfg = plant_config(run_params, plant(env).name)
-    tasks = [make_task(env, run_params, "train") for _ in seeds]
-    builders = [make_builders(env, run_params) for _ in seeds]
-    collector = online.Collector(tasks, builders, seeds, start, cfg.ou.theta,
-                                 o.noise_fraction or cfg.ou.std_fraction)
-    source = _seed_source(p, start, collector, d.obs, mean, std, algo, objective)
-    pretrained = source.model is not None
-    spec = RunSpec(env, d.algo, d.obs, seeds, str(data) if data else f"warmup:{warmup}", start.n,
-                   None, objective if pretrained else None)
-    run = Run(spec, c, p.network, to_dict(cfg), online=to_dict(o) | {"warmup": warmup})
-    fields = dict(env=file_safe(env), obs=d.obs, size="online", algo=d.algo,
-                  objective=objective_suffix(spec.objective), evaluation=True)
-    return run, run_params, source, source.layer1() if pretrained else None, fields
-
-
-def _replay_source(p, d, c, run_dir: Path, seeds: str | None, obs: str | None, objective: str):
-    """`mlddpg train --replay RUN`: offline learning, seed k on the data online run RUN's seed
-    k collected (RUN/data-s<k>.npz), with that run's frozen action scaling."""
-    from mlddpg import erd
-    from mlddpg.algos import algorithm
-    from mlddpg.envs import plant, plant_config
-    from mlddpg.online import SeedData
-    from mlddpg.policy import load_policy
-    from mlddpg.run import RunSpec, read_run_json
-    from mlddpg.schema import to_dict
-    from mlddpg.seeding import parse_seeds
-    from mlddpg.trainer import Run
 
     info = read_run_json(run_dir / "run.json")
     if "online" not in info or "replay_of" in info["online"]:
         raise UserError(f"{run_dir} is no `mlddpg train --online` run (--replay learns offline "
                         "on the data an online run collected)")
-    algo, obs = algorithm(d.algo), obs or info["obs_type"]
-    if algo.layer1 == "random":
-        raise UserError(f"--replay trains ddpg or mlddpg, not {d.algo}")
     seed_list = parse_seeds(seeds) if seeds else list(info["seeds"])
-    erds = [erd.load(run_dir / f"data-s{s}.npz") for s in seed_list]
+    erds = online_build.replay_erds(run_dir, info, seed_list)
     run_params = _plant_of(p, erds[0], run_dir / f"data-s{seed_list[0]}.npz", False)
-    pol = load_policy(run_dir)
-    data = SeedData.from_erds(erds, seed_list, erds[0].size)
-    source = _seed_source(p, data, None, obs, pol.action_mean, pol.action_std, algo, objective)
-    pretrained = source.model is not None
-    env = info["env"]
-    spec = RunSpec(env, d.algo, obs, seed_list, str(run_dir / "data-s{seed}.npz"), data.n, None,
-                   objective if pretrained else None)
-    run = Run(spec, c, p.network, to_dict(plant_config(run_params, plant(env).name)),
-              online={"replay_of": str(run_dir)})
-    fields = dict(env=file_safe(env), obs=obs, size="replay", algo=d.algo,
-                  objective=objective_suffix(spec.objective), evaluation=True)
-    return run, run_params, source, source.layer1() if pretrained else None, fields
+    return online_build.replay_run(p, d, online_build.replay_steps(c, info, steps), run_dir, erds,
+                                   run_params, seed_list, obs or info["obs_type"], objective)
 
 
 REPLAY_HELP = ("learn offline on the data an --online run collected: seed k on RUN/data-s<k>.npz, "
@@ -543,22 +454,23 @@ def train(
     c = _override(p.train, steps=steps, eval_interval=eval_interval,
                   checkpoint_interval=checkpoint_interval, tau=tau)
     objective = _objective(objective) if objective else p.pretrain.objective
-    if replay is not None:
-        if online or data is not None or model is not None:
-            raise UserError("--replay learns from an online run's data: no --online, --data, --model")
-        built = _replay_source(p, d, c, replay, seeds, obs and _obs(obs), objective)
-    elif online:
-        built = _online_source(p, d, c, env, data, warmup, objective)
+    if replay is not None or online:
+        if replay is not None and (online or any(v is not None for v in (data, model, size, env,
+                                                                         warmup))):
+            raise UserError("--replay learns from an online run's data: no --online, --data, "
+                            "--model, --size, --env, --warmup")
+        b = _replay_build(p, d, c, replay, seeds, obs and _obs(obs), steps, objective) if replay \
+            else _online_build(p, d, c, env, data, warmup, objective)
+        run, run_params, tr, state_layer, fields = b.run, b.params, b.source, b.state_layer, \
+            b.fields | {"evaluation": True}
     else:
-        built = _build_run(p, d, c, Path(data or d.data), model, plant_mismatch_ok, objective)
-    run, run_params, tr, state_layer, fields = built
+        run, run_params, tr, state_layer, fields = _build_run(p, d, c, Path(data or d.data), model,
+                                                              plant_mismatch_ok, objective)
     evaluation = fields.pop("evaluation")
     out = Path(out or _template(d.out, **fields))
     _prepare_run_folder(out, resume, force)
     _run_training(run, tr, _curve_evaluator(run, run_params, tr, evaluation), out, state_layer,
                   resume)
-    if online:
-        _save_online_data(tr, out)
     err.print(f"wrote {out}/curve.csv, policy.pt, checkpoint.pt, run.json"
               + (", data-s*.npz" if online else ""))
 

@@ -317,6 +317,9 @@ class OnlineGridConfig:
         if not self.runs:
             raise ConfigError("online_grid.runs must name at least one plant (the report reads "
                               "their folders)")
+        names = [r.name for r in self.runs]
+        if len(set(names)) != len(names):
+            raise ConfigError(f"online_grid.runs: the names {names} must differ (output folders)")
 
 
 @dataclass(frozen=True)

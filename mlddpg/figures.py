@@ -35,6 +35,14 @@ def save_png(fig, path: str | Path) -> Path:
     return Path(path)
 
 
+def _band(ax, r: RunData, name: str, alpha: float = 0.25, **style) -> None:
+    """One run's learning curve: the mean over seeds and a +- std band."""
+    ret, x = r.curve["return"], r.steps / 1000
+    mean, std = ret.mean(0), ret.std(0)
+    line, = ax.plot(x, mean, label=name, **style)
+    ax.fill_between(x, mean - std, mean + std, color=line.get_color(), alpha=alpha, lw=0)
+
+
 def fig3(runs: list[RunData], env: str, path: Path) -> Path:
     """Fig. 3: learning curves per setting, mean +- std over seeds, both algorithms."""
     runs = [r for r in runs if r.key[0] == env]
@@ -46,12 +54,8 @@ def fig3(runs: list[RunData], env: str, path: Path) -> Path:
         for j, size in enumerate(sizes):
             ax = axes[i, j]
             for r in runs:
-                if r.key[1:] != (obs, size):
-                    continue
-                ret, x = r.curve["return"], r.steps / 1000
-                mean, std = ret.mean(0), ret.std(0)
-                line, = ax.plot(x, mean, label=f"{label(r.algo)} ({len(r.seeds)} seeds)")
-                ax.fill_between(x, mean - std, mean + std, color=line.get_color(), alpha=0.25, lw=0)
+                if r.key[1:] == (obs, size):
+                    _band(ax, r, f"{label(r.algo)} ({len(r.seeds)} seeds)")
             ax.set_title(f"{env}, o_{obs}, ERD {size_label(size)}", fontsize=9)
             ax.set_xlabel("learning steps [1000]")
             if j == 0:
@@ -72,12 +76,9 @@ def online_curves(runs: list[RunData], env: str, path: Path) -> Path:
     colours = {a: f"C{i}" for i, a in enumerate(sorted({r.algo for r in runs}))}
     for ax, obs in zip(axes[0], obs_types):
         for r in sorted((r for r in runs if r.key[1] == obs), key=lambda r: (r.mode, r.algo)):
-            ret, x = r.curve["return"], r.steps / 1000
-            mean, std = ret.mean(0), ret.std(0)
             what = "online" if r.mode == "online" else "offline on the online data"
-            ax.plot(x, mean, ls="-" if r.mode == "online" else "--", color=colours[r.algo],
-                    label=f"{label(r.algo)} {what} ({len(r.seeds)} seeds)")
-            ax.fill_between(x, mean - std, mean + std, color=colours[r.algo], alpha=0.15, lw=0)
+            _band(ax, r, f"{label(r.algo)} {what} ({len(r.seeds)} seeds, {r.spec.get('steps', 0) // 1000}K "
+                  "steps)", 0.15, ls="-" if r.mode == "online" else "--", color=colours[r.algo])
         ax.set_title(f"{env}, o_{obs}, online", fontsize=9)
         ax.set_xlabel("learning steps [1000]")
         ax.set_ylabel("evaluation return")

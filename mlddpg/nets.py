@@ -99,11 +99,12 @@ class StateLayer(nn.Module):
     @torch.no_grad()
     def start_stats(self, obs: torch.Tensor) -> None:
         """Start batch norm's running statistics at the mean and (unbiased) variance of the
-        observations ``obs`` (N, n) instead of (0, 1), for every seed (``network.bn_init: data``)."""
+        observations instead of (0, 1) (``network.bn_init: data``): ``obs`` (N, n) for every
+        seed, or (K, N, n), seed k from its own."""
         if self.norm is not None:
             k = self.norm.running_mean.shape[0]
-            self.norm.running_mean.copy_(obs.mean(0).expand(k, 1, -1))
-            self.norm.running_var.copy_(obs.var(0).expand(k, 1, -1))
+            self.norm.running_mean.copy_(obs.mean(-2).reshape(-1, 1, obs.shape[-1]).expand(k, 1, -1))
+            self.norm.running_var.copy_(obs.var(-2).reshape(-1, 1, obs.shape[-1]).expand(k, 1, -1))
 
     def freeze(self) -> None:
         """Fix the map o -> s: no gradients, and batch norm always on its running statistics."""

@@ -16,12 +16,14 @@ schedule and the observation histories bit for bit.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 import torch
 
 from mlddpg.config import OBS_TYPES
 from mlddpg.erd import ERD, array_fields, finish
+from mlddpg.erd import save as save_erd
 from mlddpg.noise import OUNoise, for_range
 from mlddpg.pretrain import model_update
 from mlddpg.replay import Batch
@@ -217,7 +219,7 @@ class OnlineSource:
                  model=None, pretrain_cfg=None, model_steps: int = 1, model_sync: int = 1000):
         self.data, self.collector, self.obs_type = data, collector, obs_type
         self.action_mean, self.action_std = np.asarray(mean, float), np.asarray(std, float)
-        self.obs = torch.from_numpy(data.arrays[f"obs_{obs_type}"][0, :data.n].astype(np.float32))
+        self.obs = torch.from_numpy(data.arrays[f"obs_{obs_type}"][:, :data.n].astype(np.float32))
         self.model, self.cfg = model, pretrain_cfg
         self.model_steps, self.model_sync = model_steps, model_sync
         self.opt = torch.optim.Adam(model.parameters(), lr=pretrain_cfg.lr) if model else None
@@ -262,6 +264,13 @@ class OnlineSource:
             self.fit_model(self.model_steps, step * self.model_steps + 1)
             if (step + 1) % self.model_sync == 0:
                 self.sync(learner)
+
+    def save(self, out) -> None:
+        """Each seed's collected data as an ERD in the run folder (``data-s<seed>.npz``, what
+        pretrain and train read); a replay's data stay where they are."""
+        if self.collector is not None:
+            for k, seed in enumerate(self.data.seeds):
+                save_erd(self.data.erd(k), Path(out) / f"data-s{seed}.npz")
 
     def state(self) -> dict:
         if self.collector is None:   # a replay's data and model do not change

@@ -21,8 +21,9 @@ from mlddpg.runs import RunData
 from mlddpg.stats import paired, run_numbers
 
 # (baseline, compared): the mean of compared minus baseline, seed by seed
+# (a replay of online DDPG and one of online ML-DDPG learn from different data: not a pair)
 PAIRS = (("online/ddpg", "online/mlddpg"), ("replay/ddpg", "online/ddpg"),
-         ("replay/mlddpg", "online/mlddpg"), ("replay/ddpg", "replay/mlddpg"))
+         ("replay/mlddpg", "online/mlddpg"))
 
 
 def _name(r: RunData) -> str:
@@ -46,14 +47,23 @@ def _replays_match(runs: dict[str, RunData], a: str, b: str) -> bool:
     return True
 
 
+def _setting(r: RunData) -> tuple:
+    """What makes runs comparable: plant, observations, learning steps and the data per seed
+    at the end (so runs of other lengths or warm-ups are reported apart)."""
+    return r.key[0], r.key[1], int(r.spec.get("steps", 0)), _data_size(r)
+
+
 def table(runs: list[RunData], zero: dict, cfg: ReportConfig) -> dict:
-    """Per (env, obs): each run's numbers by "mode/algo" and the paired differences of PAIRS."""
+    """Per setting (env, obs, steps, data per seed): each run's numbers by "mode/algo" and the
+    paired differences of PAIRS."""
     out: dict = {}
-    order = sorted(runs, key=lambda r: (r.key[0], r.key[1] != "unrelated", r.mode, r.algo))
+    order = sorted(runs, key=lambda r: (r.key[0], r.key[1] != "unrelated", _setting(r)[2:], r.mode,
+                                        r.algo))
     for r in order:
-        entry = out.setdefault(r.key[:2], {"runs": {}, "numbers": {}, "paired": {}})
+        entry = out.setdefault(_setting(r), {"runs": {}, "numbers": {}, "paired": {}})
         if _name(r) in entry["runs"]:
-            raise DataError(f"{r.path}: a second {_name(r)} run for {r.key[:2]}")
+            raise DataError(f"{r.path}: a second {_name(r)} run of the same setting as "
+                            f"{entry['runs'][_name(r)].path}; report them apart")
         entry["runs"][_name(r)] = r
         entry["numbers"][_name(r)] = run_numbers(r, zero[r.key[0]][0], cfg) | {"data_per_seed": _data_size(r)}
     for key, entry in out.items():
@@ -107,10 +117,14 @@ def section(tab: dict, cfg: ReportConfig, figures: list[str]) -> list[str]:
 
 
 def metrics(tab: dict) -> dict:
-    """metrics.json's "online" entry: env -> obs -> numbers by run and the paired differences."""
+    """metrics.json's "online" entry: env -> obs (-> "<steps> steps" when an env and obs have
+    several settings) -> numbers by run and the paired differences."""
     out: dict = {}
+    several = {k[:2] for k in tab if sum(1 for j in tab if j[:2] == k[:2]) > 1}
     for key, entry in tab.items():
         node = out.setdefault(key[0], {}).setdefault(key[1], {})
+        if key[:2] in several:
+            node = node.setdefault(f"{key[2]} steps, {key[3]} per seed", {})
         for name, n in entry["numbers"].items():
             node[name] = {k: v for k, v in n.items() if k not in ("per_seed", "seeds")}
         node["paired"] = entry["paired"]

@@ -66,6 +66,9 @@ class Transitions:
     def advance(self, learner, step: int) -> None:
         """A fixed ERD does not grow."""
 
+    def save(self, out) -> None:
+        """The ERD stays where it is."""
+
     def state(self) -> dict:
         return {}
 

@@ -39,7 +39,8 @@ class Source(Protocol):
     """Where the mini-batches come from. ``advance`` runs before every learning step (a fixed
     ERD does nothing; an online source steps its environments); its state joins checkpoints."""
 
-    obs: torch.Tensor            # the initial observations (batch-norm statistics, shapes)
+    obs: torch.Tensor            # the initial observations, (N, n) or per seed (K, N, n)
+                                 # (batch-norm statistics, shapes)
     action_mean: object
     action_std: object
 
@@ -48,6 +49,7 @@ class Source(Protocol):
     def sample(self, gens, batch_size: int): ...
     def state(self) -> dict: ...
     def load_state(self, state: dict) -> None: ...
+    def save(self, out: Path) -> None: ...   # what the run folder keeps of the data, if anything
 
 
 class CurveEvaluation(Protocol):
@@ -107,7 +109,7 @@ class _State:
 
 
 def _start(run: Run, tr: Source, ckpt: Path, state_layer, resume: bool) -> _State:
-    lr = make_learner(tr.obs.shape[1], tr.action_dim(), run.spec.seeds, run.network, run.train,
+    lr = make_learner(tr.obs.shape[-1], tr.action_dim(), run.spec.seeds, run.network, run.train,
                       state_layer, tr.obs)
     if resume and ckpt.exists():
         ck = _load_checkpoint(ckpt, run)
@@ -160,6 +162,7 @@ def train(run: Run, tr: Source, evaluator: CurveEvaluation, out: str | Path,
     finally:
         evaluator.close()
     record = run.record(st.engine)
+    tr.save(out)   # before run.json, which says the run folder is complete
     save_policy(out / "policy.pt", run.spec, record, st.learner.actor, st.learner.critic,
                 tr.action_mean, tr.action_std)
     write_run_json(out / "run.json", run.spec.as_dict() | record | {

@@ -10,7 +10,7 @@ import pytest
 import torch
 from typer.testing import CliRunner
 
-from mlddpg import cli, erd, trainer
+from mlddpg import cli, erd, online_build, trainer
 from mlddpg.config import Params, load_params
 from mlddpg.curve_eval import CurveEvaluator
 from mlddpg.policy import load_policy
@@ -29,7 +29,8 @@ def _params(base: Params | None = None, **train) -> Params:
 
 def _build(p: Params, algo: str = "mlddpg", seeds: str = "0-1", obs: str = "unrelated"):
     d = dataclasses.replace(p.train_defaults, algo=algo, seeds=seeds, obs=obs)
-    return cli._online_source(p, d, p.train, "arm2", None, None, "predictive")
+    b = online_build.online_run(p, d, p.train, "arm2", None, p, None, None, "predictive")
+    return b.run, b.params, b.source, b.state_layer, b.fields
 
 
 def _train(p, out, algo="mlddpg", seeds="0-1", progress=None, resume=False):
@@ -93,7 +94,7 @@ def test_the_model_keeps_learning_and_reaches_actor_and_critic_at_each_sync(tmp_
     p = _params(steps=10)
     run, run_params, source, layer, _ = _build(p)
     before = {k: v.clone() for k, v in source.model.state.state_dict().items()}
-    lr = trainer.make_learner(source.obs.shape[1], source.action_dim(), run.spec.seeds, p.network,
+    lr = trainer.make_learner(source.obs.shape[-1], source.action_dim(), run.spec.seeds, p.network,
                               run.train, layer, source.obs)
     for step in range(9):
         source.advance(lr, step)
@@ -128,6 +129,38 @@ def test_cli_online_writes_each_seed_s_data_as_an_erd(tmp_path, params_file):
     not_online = CliRunner().invoke(cli.app, ["train", "--replay", str(tmp_path / "offline"),
                                               "--params", str(params_file)])
     assert not_online.exit_code == 2 and "is no `mlddpg train --online` run" in not_online.output
+    for args, says in ((["--seeds", "2"], "ran seeds [0, 1], not 2"),
+                       (["--obs", "state"], "--replay learns from observations")):
+        r = CliRunner().invoke(cli.app, ["train", "--replay", str(out), "--algo", "ddpg", *args,
+                                         "--params", str(params_file)])
+        assert r.exit_code == 2 and says in r.output, r.output
+    # a folder whose data another run overwrote is refused, not learned from
+    erd.save(erd.load(out / "data-s0.npz").prefix(100), out / "data-s1.npz")
+    stale = CliRunner().invoke(cli.app, ["train", "--replay", str(out), "--algo", "ddpg",
+                                         "--params", str(params_file)])
+    assert stale.exit_code == 2 and "data-s1.npz holds 100 transitions of seed 0" in stale.output
+    # --force starts over: the earlier run's data go with its other files
+    again = CliRunner().invoke(cli.app, ["train", "--online", "--algo", "ddpg", "--seeds", "0",
+                                         "--steps", "10", "--warmup", "100", "--eval-interval", "10",
+                                         "--force", "--out", str(out), "--params", str(params_file)])
+    assert again.exit_code == 0, again.output
+    assert sorted(f.name for f in out.glob("data-s*.npz")) == ["data-s0.npz"]
+
+
+def test_batch_norm_starts_each_seed_from_its_own_data():
+    """network.bn_init: data with per-seed data (K, N, n): seed k's running statistics are its
+    own data's, so a seed does not depend on the seeds beside it."""
+    from mlddpg.nets import StateLayer
+
+    gens = [torch.Generator().manual_seed(s) for s in (0, 1)]
+    layer = StateLayer(2, 3, 4, gens, True, 0.01)
+    obs = torch.stack([torch.zeros(50, 3), torch.arange(150.0).reshape(50, 3)])
+    layer.start_stats(obs)
+    np.testing.assert_allclose(layer.norm.running_mean[0, 0], [0, 0, 0])
+    np.testing.assert_allclose(layer.norm.running_mean[1, 0], obs[1].mean(0))
+    np.testing.assert_allclose(layer.norm.running_var[1, 0], obs[1].var(0))
+    layer.start_stats(obs[1])  # (N, n): every seed the same
+    np.testing.assert_allclose(layer.norm.running_mean[0, 0], obs[1].mean(0))
 
 
 @pytest.mark.slow
@@ -174,7 +207,10 @@ def test_replay_learns_each_seed_on_its_own_online_data_and_the_report_pairs_the
     # the replay's source holds seed k's own data, scaled as the online run
     p = dataclasses.replace(Params(), pretrain=dataclasses.replace(Params().pretrain, steps=5))
     d = dataclasses.replace(p.train_defaults, algo="ddpg")
-    _, _, src, _, _ = cli._replay_source(p, d, p.train, online / "arm2-ddpg", None, None, "predictive")
+    info = json.loads((online / "arm2-ddpg" / "run.json").read_text())
+    erds = online_build.replay_erds(online / "arm2-ddpg", info, [0, 1])
+    src = online_build.replay_run(p, d, p.train, online / "arm2-ddpg", erds, p, [0, 1], "unrelated",
+                                  "predictive").source
     for k in (0, 1):
         own = erd.load(online / "arm2-ddpg" / f"data-s{k}.npz")
         np.testing.assert_array_equal(src.data.arrays["action"][k, :src.data.n], own.arrays["action"])
@@ -189,7 +225,7 @@ def test_replay_learns_each_seed_on_its_own_online_data_and_the_report_pairs_the
     assert "## Online learning" in text and (rep / "figures" / "online-arm2.png").stat().st_size > 0
     node = m["online"]["arm2"]["unrelated"]
     assert set(node["paired"]) == {"online/mlddpg - online/ddpg", "online/ddpg - replay/ddpg",
-                                   "online/mlddpg - replay/mlddpg", "replay/mlddpg - replay/ddpg"}
+                                   "online/mlddpg - replay/mlddpg"}
     def final(path):
         c = _curve(path)
         return np.array([c[c[:, 1] == s][-3:, 2].mean() for s in (0, 1)])

@@ -49,8 +49,7 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
     assert ran == every
     assert "## Online learning" in (repo / "data/report/report.md").read_text()
     assert set(metrics_of(repo)["online"]["arm2"]["unrelated"]["paired"]) == {
-        "online/mlddpg - online/ddpg", "online/ddpg - replay/ddpg", "online/mlddpg - replay/mlddpg",
-        "replay/mlddpg - replay/ddpg"}
+        "online/mlddpg - online/ddpg", "online/ddpg - replay/ddpg", "online/mlddpg - replay/mlddpg"}
     assert "| Pendulum-v1 | redundant | 0.6K | ML-DDPG | 1 |" in (repo / "data/report/report.md").read_text()
     metrics = json.loads((repo / "data/report/metrics.json").read_text())
     cell = metrics["arm2"]["unrelated"]["1000"]
@@ -86,6 +85,7 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
                                          "bench-pretrain@bench0-unrelated", "bench-pretrain@bench0-redundant",
                                          "repr-pretrain@unrelated-reward"} | {
         f"{stage}@run0-unrelated-{algo}" for stage in ("online", "online-replay")
-        for algo in ("ddpg", "mlddpg")}  # their model pre-trains inside the stage
+        for algo in ("ddpg", "mlddpg")}  # ML-DDPG's model pre-trains inside the stage (one
+    # params list for both algorithms of the matrix)
     rep = (repo / "data/representation/report/report.md").read_text()
     assert "| arm2 | unrelated | 1000 | ML-DDPG (reward) |" in rep and "discriminates" in rep
