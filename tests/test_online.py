@@ -236,3 +236,19 @@ def test_replay_learns_each_seed_on_its_own_online_data_and_the_report_pairs_the
     got = node["paired"]["online/ddpg - replay/ddpg"]["raw_final_return"]["mean"]
     assert got == pytest.approx(diff.mean(), rel=1e-9)
     assert node["online/ddpg"]["data_per_seed"] == 270 and node["replay/ddpg"]["data_per_seed"] == 270
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("env", ["octopus", "Pendulum-v1"])
+def test_online_and_replay_run_on_the_octopus_and_a_gymnasium_env(tmp_path, params_file, env):
+    """Every plant kind: a registered MuJoCo plant with its own task (the octopus) and any
+    Gymnasium env; the data grow by one transition per seed per step and a replay reads them."""
+    out, rep = tmp_path / "online", tmp_path / "replay"
+    common = ["--algo", "mlddpg", "--steps", "30", "--eval-interval", "15", "--params", params_file]
+    _invoke("train", "--online", "--env", env, "--seeds", "0-1", "--warmup", "60", "--out", out, *common)
+    for seed in (0, 1):
+        data = erd.load(out / f"data-s{seed}.npz")
+        assert data.size == 90 and data.meta["env"] == env and data.meta["seed"] == seed
+    _invoke("train", "--replay", out, "--out", rep, *common)
+    assert json.loads((rep / "run.json").read_text())["size"] == 90
+    assert _curve(rep).shape[0] == 2 * 2  # 2 evaluations x 2 seeds
