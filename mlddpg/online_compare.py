@@ -47,10 +47,17 @@ def _replays_match(runs: dict[str, RunData], a: str, b: str) -> bool:
     return True
 
 
+# train settings that change nothing a run learns
+_NOT_LEARNING = {"eval_workers", "threads", "engine", "checkpoint_interval"}
+
+
 def _setting(r: RunData) -> tuple:
-    """What makes runs comparable: plant, observations, learning steps and the data per seed
-    at the end (so runs of other lengths or warm-ups are reported apart)."""
-    return r.key[0], r.key[1], int(r.spec.get("steps", 0)), _data_size(r)
+    """What makes runs comparable: plant, observations, learning steps, the data per seed at
+    the end and the learning hyperparameters (so runs of other lengths, warm-ups or settings
+    are reported apart)."""
+    train = tuple(sorted((k, str(v)) for k, v in r.spec.get("train", {}).items()
+                         if k not in _NOT_LEARNING))
+    return r.key[0], r.key[1], int(r.spec.get("steps", 0)), _data_size(r), train
 
 
 def table(runs: list[RunData], zero: dict, cfg: ReportConfig) -> dict:
@@ -69,7 +76,7 @@ def table(runs: list[RunData], zero: dict, cfg: ReportConfig) -> dict:
     for key, entry in out.items():
         for a, b in PAIRS:
             if a in entry["runs"] and b in entry["runs"] and _replays_match(entry["runs"], a, b):
-                p = paired(entry["numbers"], cfg, (*key, "online"), (a, b))
+                p = paired(entry["numbers"], cfg, (*key[:4], "online"), (a, b))
                 if p is not None:
                     entry["paired"][f"{b} - {a}"] = p
     return out
@@ -95,7 +102,8 @@ def section(tab: dict, cfg: ReportConfig, figures: list[str]) -> list[str]:
     fmt = lambda v, d=2: "-" if v is None or not np.isfinite(v) else f"{v:.{d}f}"  # noqa: E731
     for key, entry in tab.items():
         for name, n in entry["numbers"].items():
-            lines.append(f"| {key[0]} | {key[1]} | {_describe(name)} | {n['n_seeds']} | "
+            lines.append(f"| {key[0]} | {key[1]} | {_describe(name)}{_setting_note(key, tab)} | "
+                         f"{n['n_seeds']} | "
                          f"{n['data_per_seed']:,} | {fmt(n['rise_time'] / 1000, 1)} | "
                          f"{fmt(n['settling_time'] / 1000, 1)} | {fmt(n['final_return'])} | "
                          f"{n['raw_final_return']:.1f} +- {n['raw_final_return_std']:.1f} | "
@@ -110,21 +118,35 @@ def section(tab: dict, cfg: ReportConfig, figures: list[str]) -> list[str]:
     for key, entry in tab.items():
         for what, p in entry["paired"].items():
             b, a = what.split(" - ")
-            lines.append(f"| {key[0]} | {key[1]} | {_describe(b)} minus {_describe(a)} | "
-                         f"{p['n_pairs']} | {c(p['raw_final_return'])} | {c(p['final_return'])} | "
-                         f"{c(p['final_distance'])} |")
+            lines.append(f"| {key[0]} | {key[1]} | {_describe(b)} minus {_describe(a)}"
+                         f"{_setting_note(key, tab)} | {p['n_pairs']} | {c(p['raw_final_return'])} | "
+                         f"{c(p['final_return'])} | {c(p['final_distance'])} |")
     return lines + [""] + [f"![{f}]({f})" for f in figures]
 
 
+def _label(key: tuple, group: list[tuple]) -> str:
+    """A setting's name among the others of its env and obs: steps, data per seed and the
+    learning hyperparameters in which they differ."""
+    differ = {k for g in group for k, v in g[4] if (k, v) not in key[4]}
+    return ", ".join([f"{key[2]} steps", f"{key[3]} per seed"]
+                     + [f"{k} {v}" for k, v in key[4] if k in differ])
+
+
+def _setting_note(key: tuple, tab: dict) -> str:
+    """" (<setting>)" where its env and obs have several settings, else nothing."""
+    group = [k for k in tab if k[:2] == key[:2]]
+    return f" ({_label(key, group)})" if len(group) > 1 else ""
+
+
 def metrics(tab: dict) -> dict:
-    """metrics.json's "online" entry: env -> obs (-> "<steps> steps" when an env and obs have
-    several settings) -> numbers by run and the paired differences."""
+    """metrics.json's "online" entry: env -> obs (-> the setting's name when an env and obs
+    have several) -> numbers by run and the paired differences."""
     out: dict = {}
-    several = {k[:2] for k in tab if sum(1 for j in tab if j[:2] == k[:2]) > 1}
     for key, entry in tab.items():
         node = out.setdefault(key[0], {}).setdefault(key[1], {})
-        if key[:2] in several:
-            node = node.setdefault(f"{key[2]} steps, {key[3]} per seed", {})
+        group = [k for k in tab if k[:2] == key[:2]]
+        if len(group) > 1:
+            node = node.setdefault(_label(key, group), {})
         for name, n in entry["numbers"].items():
             node[name] = {k: v for k, v in n.items() if k not in ("per_seed", "seeds")}
         node["paired"] = entry["paired"]

@@ -237,6 +237,16 @@ def test_replay_learns_each_seed_on_its_own_online_data_and_the_report_pairs_the
     assert got == pytest.approx(diff.mean(), rel=1e-9)
     assert node["online/ddpg"]["data_per_seed"] == 270 and node["replay/ddpg"]["data_per_seed"] == 270
 
+    # a replay with other learning hyperparameters is another setting: reported, not paired
+    other = tmp_path / "other"
+    _invoke("train", "--replay", online / "arm2-ddpg", "--algo", "ddpg", "--tau", "0.5", "--out",
+            other / "arm2-ddpg", *common)
+    _invoke("report", "--runs", f"{online},{other}", "--out", tmp_path / "rep2", "--no-probe",
+            "--params", short)
+    m2 = json.loads((tmp_path / "rep2" / "metrics.json").read_text())["online"]["arm2"]["unrelated"]
+    pairs = {p for setting in m2.values() for p in setting.get("paired", {})}
+    assert len(m2) == 2 and pairs == {"online/mlddpg - online/ddpg"}
+
 
 @pytest.mark.slow
 @pytest.mark.parametrize("env", ["octopus", "Pendulum-v1"])
