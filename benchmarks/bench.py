@@ -209,7 +209,11 @@ def _sb3_online_rate() -> float | None:
         print("(SB3 not installed: `make bench-sb3-env` creates benchmarks/.venv-sb3)")
         return None
     out = subprocess.run([str(py), str(Path(__file__).parent / "sb3_ddpg.py"), "online", "2000", "3"],
-                         capture_output=True, text=True, check=True)
+                         capture_output=True, text=True)
+    if out.returncode != 0:  # e.g. a venv made before it installed the project
+        print(f"(SB3 learn() failed: {out.stderr.strip().splitlines()[-1]}; "
+              "`benchmarks/.venv-sb3/bin/pip install -e .` installs mlddpg there)")
+        return None
     return float(out.stdout.strip().splitlines()[-1])
 
 
