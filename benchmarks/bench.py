@@ -90,15 +90,19 @@ def _arm_transitions():
     return Transitions.from_erd(collect.collect(Params(), "arm2", 30_000, seed=0), "redundant")  # 24, 2
 
 
-def _child_rate(k: int, compiled: bool) -> float:
-    """One configuration in a fresh process started on every core (OpenMP binds its threads to
-    the mask it starts with), with the threads engine.choose gives K seeds."""
+def _child(*args: str) -> float:
+    """One configuration (``bench.py _learn|_online ...``) in a fresh process started on every
+    core (OpenMP binds its threads to the mask it starts with); its last printed number."""
     import subprocess
 
-    out = subprocess.run([sys.executable, __file__, "_learn", str(k), str(int(compiled))],
-                         capture_output=True, text=True, check=True,
+    out = subprocess.run([sys.executable, __file__, *args], capture_output=True, text=True, check=True,
                          preexec_fn=lambda: os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count())))
     return float(out.stdout.strip().splitlines()[-1])
+
+
+def _child_rate(k: int, compiled: bool) -> float:
+    """The learning step at K seeds with the threads engine.choose gives them."""
+    return _child("_learn", str(k), str(int(compiled)))
 
 
 def _learn_child(k: int, compiled: bool) -> None:
@@ -109,7 +113,8 @@ def _learn_child(k: int, compiled: bool) -> None:
     print(_ours_rate(_arm_transitions(), k, threads, steps, 7, compiled))
 
 
-def _sb3_rate() -> float | None:
+def _sb3(*args: str) -> float | None:
+    """``sb3_ddpg.py ARGS`` in benchmarks/.venv-sb3 (None, with a hint, where it cannot run)."""
     import subprocess
     from pathlib import Path
 
@@ -118,9 +123,30 @@ def _sb3_rate() -> float | None:
     if not py.exists():
         print("(SB3 not installed: `make bench-sb3-env` creates benchmarks/.venv-sb3)")
         return None
-    out = subprocess.run([str(py), str(here / "sb3_ddpg.py"), "1000", "3"], capture_output=True,
-                         text=True, check=True)
+    out = subprocess.run([str(py), str(here / "sb3_ddpg.py"), *args], capture_output=True, text=True)
+    if out.returncode != 0:  # e.g. a venv made before it installed the project
+        print(f"(SB3 failed: {(out.stderr.strip().splitlines() or ['?'])[-1]}; "
+              "`benchmarks/.venv-sb3/bin/pip install -e .` installs mlddpg there)")
+        return None
     return float(out.stdout.strip().splitlines()[-1])
+
+
+def _interleaved(cases, rate, sb3, rounds: int) -> tuple[float | None, list[float], dict]:
+    """``rounds`` rounds of SB3 and every case one after the other (all see the same machine
+    load): SB3's median (None without SB3), its rounds, and each case's rounds."""
+    seen: dict = {"sb3": []} | {c: [] for c in cases}
+    for _ in range(rounds):
+        v = sb3()
+        if v is not None:
+            seen["sb3"].append(v)
+        for case in cases:
+            seen[case].append(rate(*case))
+    ref = seen.pop("sb3")
+    return (statistics.median(ref) if ref else None), ref, seen
+
+
+def _rounds(rates: list[float]) -> str:
+    return ", ".join(f"{v:,.0f}" for v in rates)
 
 
 LEARN_CASES = ((1, True), (10, True), (30, True), (10, False))
@@ -130,18 +156,10 @@ def bench_learn(rounds: int = 3) -> None:
     """Seed-updates/s of the one learning step (compiled; eager at K = 10 for reference) at
     K = 1, 10, 30 with the engine rule's threads, beside SB3 DDPG's ``train()`` on one thread:
     ``rounds`` interleaved rounds of every case, medians."""
-    seen: dict = {"sb3": []} | {c: [] for c in LEARN_CASES}
-    for _ in range(rounds):
-        sb3 = _sb3_rate()
-        if sb3 is not None:
-            seen["sb3"].append(sb3)
-        for case in LEARN_CASES:
-            seen[case].append(_child_rate(*case))
+    sb3, ref, seen = _interleaved(LEARN_CASES, _child_rate, lambda: _sb3("1000", "3"), rounds)
     print("== learning updates (obs 24, act 2, hidden 100, batch 64) ==")
-    sb3 = statistics.median(seen["sb3"]) if seen["sb3"] else None
     if sb3:
-        print(f"SB3 DDPG train(), 1 thread          : {sb3:8,.0f} updates/s "
-              f"(rounds: {', '.join(f'{v:,.0f}' for v in seen['sb3'])})")
+        print(f"SB3 DDPG train(), 1 thread          : {sb3:8,.0f} updates/s (rounds: {_rounds(ref)})")
     from mlddpg import engine
 
     for (k, compiled), rates in ((c, seen[c]) for c in LEARN_CASES):
@@ -149,7 +167,7 @@ def bench_learn(rounds: int = 3) -> None:
         ratio = f"   {rate / sb3:5.2f}x SB3" if sb3 else ""
         name = "compiled" if compiled else "eager   "
         print(f"mlddpg {name} K = {k:2d}, {threads} thread(s): {rate:8,.0f} seed-updates/s{ratio} "
-              f"(rounds: {', '.join(f'{v:,.0f}' for v in rates)})")
+              f"(rounds: {_rounds(rates)})")
     if sb3:
         ten = statistics.median(seen[(10, True)])
         print(f"target K = 10 >= 10x SB3: {'met' if ten >= 10 * sb3 else 'NOT met'} ({ten / sb3:.2f}x)")
@@ -160,8 +178,6 @@ def _online_child(k: int, algo: str) -> None:
     every seed's environment takes one step with its actor's action plus the OU noise and the
     transition joins its data (ML-DDPG: and one model update); the source and the learner are
     built as the CLI builds them, after the CLI's 1,000-step warm-up, for a 40,000-step run."""
-    from dataclasses import replace
-
     from mlddpg import ddpg, engine, online_build
     from mlddpg.runtime import setup_threads
 
@@ -192,29 +208,7 @@ def _online_child(k: int, algo: str) -> None:
 
 
 def _online_rate(k: int, algo: str) -> float:
-    import subprocess
-
-    out = subprocess.run([sys.executable, __file__, "_online", str(k), algo], capture_output=True,
-                         text=True, check=True,
-                         preexec_fn=lambda: os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count())))
-    return float(out.stdout.strip().splitlines()[-1])
-
-
-def _sb3_online_rate() -> float | None:
-    import subprocess
-    from pathlib import Path
-
-    py = Path(__file__).parent / ".venv-sb3" / "bin" / "python"
-    if not py.exists():
-        print("(SB3 not installed: `make bench-sb3-env` creates benchmarks/.venv-sb3)")
-        return None
-    out = subprocess.run([str(py), str(Path(__file__).parent / "sb3_ddpg.py"), "online", "2000", "3"],
-                         capture_output=True, text=True)
-    if out.returncode != 0:  # e.g. a venv made before it installed the project
-        print(f"(SB3 learn() failed: {out.stderr.strip().splitlines()[-1]}; "
-              "`benchmarks/.venv-sb3/bin/pip install -e .` installs mlddpg there)")
-        return None
-    return float(out.stdout.strip().splitlines()[-1])
+    return _child("_online", str(k), algo)
 
 
 ONLINE_CASES = ((1, "ddpg"), (10, "ddpg"), (1, "mlddpg"), (10, "mlddpg"))
@@ -224,18 +218,11 @@ def bench_online(rounds: int = 3) -> None:
     """Online learning on the arm: seed-steps/s (one environment step and one update per seed)
     at K = 1 and 10 with the engine rule's threads, beside SB3 DDPG ``learn()`` (train_freq 1,
     gradient_steps 1) on ``mlddpg/TwoLinkArm-v0``, one thread: interleaved rounds, medians."""
-    seen: dict = {"sb3": []} | {c: [] for c in ONLINE_CASES}
-    for _ in range(rounds):
-        sb3 = _sb3_online_rate()
-        if sb3 is not None:
-            seen["sb3"].append(sb3)
-        for case in ONLINE_CASES:
-            seen[case].append(_online_rate(*case))
+    sb3, ref, seen = _interleaved(ONLINE_CASES, _online_rate, lambda: _sb3("online", "2000", "3"),
+                                  rounds)
     print("== online learning, arm o_unrelated (one env step + one update per seed) ==")
-    sb3 = statistics.median(seen["sb3"]) if seen["sb3"] else None
     if sb3:
-        print(f"SB3 DDPG learn(), 1 thread       : {sb3:8,.0f} steps/s "
-              f"(rounds: {', '.join(f'{v:,.0f}' for v in seen['sb3'])})")
+        print(f"SB3 DDPG learn(), 1 thread       : {sb3:8,.0f} steps/s (rounds: {_rounds(ref)})")
     from mlddpg import engine
 
     for (k, algo), rates in ((c, seen[c]) for c in ONLINE_CASES):
@@ -243,7 +230,7 @@ def bench_online(rounds: int = 3) -> None:
         threads = engine.choose(replace(Params().train, steps=40_000), k).threads
         ratio = f"   {rate / sb3:5.2f}x SB3" if sb3 else ""
         print(f"mlddpg --online {algo:6s} K = {k:2d}, {threads} thread(s): {rate:8,.0f} seed-steps/s"
-              f"{ratio} (rounds: {', '.join(f'{v:,.0f}' for v in rates)})")
+              f"{ratio} (rounds: {_rounds(rates)})")
     if sb3:
         ten = statistics.median(seen[(10, "ddpg")])
         print(f"target DDPG K = 10 >= 5x SB3: {'met' if ten >= 5 * sb3 else 'NOT met'} ({ten / sb3:.2f}x)")

@@ -461,12 +461,12 @@ def train(
                             "--model, --size, --env, --warmup")
         b = _replay_build(p, d, c, replay, seeds, obs and _obs(obs), steps, objective) if replay \
             else _online_build(p, d, c, env, data, warmup, objective)
-        run, run_params, tr, state_layer, fields = b.run, b.params, b.source, b.state_layer, \
-            b.fields | {"evaluation": True}
+        run, run_params, tr, state_layer, fields = b.run, b.params, b.source, b.state_layer, b.fields
+        evaluation = True  # a plant to step is a plant to evaluate on
     else:
         run, run_params, tr, state_layer, fields = _build_run(p, d, c, Path(data or d.data), model,
                                                               plant_mismatch_ok, objective)
-    evaluation = fields.pop("evaluation")
+        evaluation = fields.pop("evaluation")
     out = Path(out or _template(d.out, **fields))
     _prepare_run_folder(out, resume, force)
     _run_training(run, tr, _curve_evaluator(run, run_params, tr, evaluation), out, state_layer,

@@ -269,6 +269,12 @@ class RepresentationConfig:
         positive("representation", size=self.size)
 
 
+def file_safe_name(where: str, name: str) -> None:
+    """A name that becomes part of output paths: one word, no separators, not hidden."""
+    if not name or any(c in name for c in "/\\ ") or name.startswith("."):
+        raise ConfigError(f"{where}: name {name!r} must be a file-safe word")
+
+
 @dataclass(frozen=True)
 class BenchmarkConfig:
     """One extra benchmark of dvc.yaml's ``bench-*`` stages: a Gymnasium id or minari:ID."""
@@ -280,8 +286,7 @@ class BenchmarkConfig:
     steps: int = 20000
 
     def __post_init__(self) -> None:
-        if not self.name or any(c in self.name for c in "/\\ ") or self.name.startswith("."):
-            raise ConfigError(f"benchmarks: name {self.name!r} must be a file-safe word")
+        file_safe_name("benchmarks", self.name)
         positive(f"benchmarks.{self.name}", size=self.size, steps=self.steps)
 
 
@@ -296,8 +301,7 @@ class OnlineRunConfig:
     steps: int = 40000           # learning steps (= environment steps per seed after the warm-up)
 
     def __post_init__(self) -> None:
-        if not self.name or any(c in self.name for c in "/\\ ") or self.name.startswith("."):
-            raise ConfigError(f"online_grid.runs: name {self.name!r} must be a file-safe word")
+        file_safe_name("online_grid.runs", self.name)
         positive(f"online_grid.runs.{self.name}", steps=self.steps)
 
 

@@ -26,7 +26,7 @@ from mlddpg.erd import ERD, array_fields, finish
 from mlddpg.erd import save as save_erd
 from mlddpg.noise import OUNoise, for_range
 from mlddpg.pretrain import model_update
-from mlddpg.replay import Batch
+from mlddpg.replay import Batch, as_f32, uniform_indices
 from mlddpg.seeding import numpy_rng, torch_generator
 
 
@@ -57,12 +57,15 @@ class SeedData:
     def capacity(self) -> int:
         return self.arrays["reward"].shape[1]
 
-    def append(self, rows: dict[str, np.ndarray]) -> None:
-        """One transition per seed: rows[name] has leading K."""
+    def put(self, k: int, row: dict) -> None:
+        """Seed k's next transition, written in place at n (``grow`` makes it count once
+        every seed has one)."""
         if self.n >= self.capacity:
             raise ValueError("SeedData is full")
-        for name, a in self.arrays.items():
-            a[:, self.n] = rows[name]
+        for name, v in row.items():
+            self.arrays[name][k, self.n] = v
+
+    def grow(self) -> None:
         self.n += 1
 
     def erd(self, k: int) -> ERD:
@@ -74,12 +77,10 @@ class SeedData:
     def batch(self, idx: np.ndarray, obs_type: str, mean: np.ndarray, std: np.ndarray) -> Batch:
         """The transitions at ``idx`` (K, B), row k from seed k's data; actions scaled with the
         frozen (mean, std)."""
-        ks = np.arange(idx.shape[0])[:, None]
-        a = self.arrays
-        f32 = lambda x: torch.from_numpy(np.ascontiguousarray(x, dtype=np.float32))  # noqa: E731
-        return Batch(f32(a[f"obs_{obs_type}"][ks, idx]), f32((a["action"][ks, idx] - mean) / std),
-                     f32(a["reward"][ks, idx]), f32(a[f"next_obs_{obs_type}"][ks, idx]),
-                     f32(a["terminated"][ks, idx]))
+        ks, a = np.arange(idx.shape[0])[:, None], self.arrays
+        return Batch(as_f32(a[f"obs_{obs_type}"][ks, idx]), as_f32((a["action"][ks, idx] - mean) / std),
+                     as_f32(a["reward"][ks, idx]), as_f32(a[f"next_obs_{obs_type}"][ks, idx]),
+                     as_f32(a["terminated"][ks, idx]))
 
     def state(self) -> dict:
         """As tensors (checkpoints load with torch's weights-only reader)."""
@@ -150,7 +151,6 @@ class Collector:
 
     def step(self, a_scaled: np.ndarray, mean: np.ndarray, std: np.ndarray) -> None:
         """Act (u = clip(mean + std a + noise)) in every seed's env and append the transitions."""
-        rows: dict[str, list] = {name: [] for name in self.data.arrays}
         ended = []
         for i, task in enumerate(self.tasks):
             u = np.clip(mean + std * a_scaled[i] + self.ou[i].sample(), task.action_low,
@@ -158,20 +158,14 @@ class Collector:
             prev_obs, prev_state, t = self.obs[i], self.state_now[i], self.step_in_episode[i]
             nxt, reward, terminated, truncated = self._advance(i, u)
             self.obs[i], self.state_now[i] = nxt, task.state()
-            for ty in OBS_TYPES:
-                rows[f"obs_{ty}"].append(prev_obs[ty])
-                rows[f"next_obs_{ty}"].append(nxt[ty])
-            rows["action"].append(u)
-            rows["reward"].append(reward)
-            rows["state"].append(prev_state)
-            rows["next_state"].append(self.state_now[i])
-            rows["episode"].append(self.episode[i])
-            rows["step"].append(t)
-            rows["terminated"].append(terminated)
-            rows["truncated"].append(truncated)
+            self.data.put(i, {**{f"obs_{ty}": prev_obs[ty] for ty in OBS_TYPES},
+                              **{f"next_obs_{ty}": nxt[ty] for ty in OBS_TYPES},
+                              "action": u, "reward": reward, "state": prev_state,
+                              "next_state": self.state_now[i], "episode": self.episode[i],
+                              "step": t, "terminated": terminated, "truncated": truncated})
             if terminated or truncated:
                 ended.append(i)
-        self.data.append({name: np.stack(v) for name, v in rows.items()})
+        self.data.grow()
         for i in ended:
             self.episode[i] += 1
             self._reset(i)
@@ -194,7 +188,7 @@ class Collector:
             self.step_in_episode[i] = 0
             for j in range(self.start[i], self.data.n):
                 self.obs[i], _, _, _ = self._advance(i, self.data.arrays["action"][i, j])
-                self.state_now[i] = self.tasks[i].state()
+            self.state_now[i] = self.tasks[i].state()
             x, rng_state = state["ou"][i]
             self.ou[i].x[:] = x.numpy()
             self.ou[i].rng.bit_generator.state = rng_state
@@ -219,7 +213,8 @@ class OnlineSource:
                  model=None, pretrain_cfg=None, model_steps: int = 1, model_sync: int = 1000):
         self.data, self.collector, self.obs_type = data, collector, obs_type
         self.action_mean, self.action_std = np.asarray(mean, float), np.asarray(std, float)
-        self.obs = torch.from_numpy(data.arrays[f"obs_{obs_type}"][:, :data.n].astype(np.float32))
+        # the data so far, (K, n, dim), a view (appends write beyond it): shapes and batch norm
+        self.obs = torch.from_numpy(data.arrays[f"obs_{obs_type}"][:, :data.n])
         self.model, self.cfg = model, pretrain_cfg
         self.model_steps, self.model_sync = model_steps, model_sync
         self.opt = torch.optim.Adam(model.parameters(), lr=pretrain_cfg.lr) if model else None
@@ -228,13 +223,9 @@ class OnlineSource:
     def action_dim(self) -> int:
         return self.data.arrays["action"].shape[2]
 
-    def _indices(self, gens, batch_size: int) -> np.ndarray:
-        return torch.stack([torch.randint(self.data.n, (batch_size,), generator=g)
-                            for g in gens]).numpy()
-
     def sample(self, gens, batch_size: int) -> Batch:
-        return self.data.batch(self._indices(gens, batch_size), self.obs_type, self.action_mean,
-                               self.action_std)
+        idx = uniform_indices(self.data.n, gens, batch_size).numpy()
+        return self.data.batch(idx, self.obs_type, self.action_mean, self.action_std)
 
     def fit_model(self, steps: int, first: int = 1) -> None:
         """``steps`` updates of the model's loss on the data so far (the pre-training, and the

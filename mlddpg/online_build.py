@@ -68,33 +68,31 @@ def source_over(p: Params, data: online.SeedData, collector, obs: str, mean, std
     return source
 
 
-def warmup_data(p: Params, env: str, seeds, warmup: int, capacity: int):
+def warmup_data(p: Params, env: str, seeds, warmup: int, capacity: int, task):
     """Each seed's own ``warmup`` steps of the collection's OU policy (the first ``warmup``
     transitions `mlddpg collect --seed SEED` stores), and that policy's stationary mean and std
-    as the frozen action scaling (the same for every seed)."""
-    plant(env)  # a registered plant or a Gymnasium id
+    on ``task``'s action range as the frozen action scaling (the same for every seed)."""
     erds = [collecting.collect(p, env, warmup, s) for s in seeds]
-    task, ou = make_task(env, p, "train"), plant_config(p, env).ou
     centre, half = centre_half(task.action_low, task.action_high, task.action_dim)
-    return online.SeedData.from_erds(erds, seeds, capacity), centre, ou.std_fraction * half
+    return online.SeedData.from_erds(erds, seeds, capacity), centre, \
+        plant_config(p, env).ou.std_fraction * half
 
 
 def online_run(p: Params, d: TrainDefaults, c: TrainConfig, env: str, start_erd, run_params: Params,
                data_name: str | None, warmup: int | None, objective: str) -> Built:
-    """`mlddpg train --online`: from ``start_erd`` (an ERD prefix, every seed; its own scaling)
-    or from each seed's warm-up on plant ``env``."""
+    """`mlddpg train --online` on plant ``env``: from ``start_erd`` (an ERD prefix of that
+    plant, every seed; its own scaling) or from each seed's warm-up."""
     seeds, o = parse_seeds(d.seeds), p.online
     algo = _algorithm(d.algo, "--online", d.obs)
     warmup = o.warmup if warmup is None else warmup
+    cfg = plant_config(run_params, plant(env).name)  # a registered plant or a Gymnasium id
+    tasks = [make_task(env, run_params, "train") for _ in seeds]
+    builders = [make_builders(env, run_params) for _ in seeds]
     if start_erd is not None:
         start = online.SeedData.from_erds([start_erd], seeds, start_erd.size + c.steps)
         mean, std = np.asarray(start_erd.action_mean), np.asarray(start_erd.action_std)
     else:
-        start, mean, std = warmup_data(p, env, seeds, warmup, warmup + c.steps)
-    env = start.meta["env"]
-    cfg = plant_config(run_params, plant(env).name)
-    tasks = [make_task(env, run_params, "train") for _ in seeds]
-    builders = [make_builders(env, run_params) for _ in seeds]
+        start, mean, std = warmup_data(p, env, seeds, warmup, warmup + c.steps, tasks[0])
     collector = online.Collector(tasks, builders, seeds, start, cfg.ou.theta,
                                  o.noise_fraction or cfg.ou.std_fraction)
     source = source_over(p, start, collector, d.obs, mean, std, algo, objective)

@@ -12,13 +12,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
-
 from mlddpg.algos import label
 from mlddpg.config import ReportConfig
 from mlddpg.errors import DataError
 from mlddpg.runs import RunData
-from mlddpg.stats import paired, run_numbers
+from mlddpg.stats import interval_cell, number_cell, paired, run_numbers
 
 # (baseline, compared): the mean of compared minus baseline, seed by seed
 # (a replay of online DDPG and one of online ML-DDPG learn from different data: not a pair)
@@ -36,15 +34,13 @@ def _describe(name: str) -> str:
 
 
 def _replays_match(runs: dict[str, RunData], a: str, b: str) -> bool:
-    """A replay pairs with an online run only if it learned from that run's data: the run
-    folder it names has the online run's name (the report may read the folders from elsewhere
-    than where they were written) and holds as many transitions per seed as the run ended with."""
-    for x, y in ((a, b), (b, a)):
-        if x.startswith("replay/") and y.startswith("online/"):
-            rep, onl = runs[x], runs[y]
-            return (Path(rep.spec["online"]["replay_of"]).name == onl.path.name
-                    and int(rep.spec["size"]) == _data_size(onl))
-    return True
+    """A replay (always the baseline of its pair) pairs with an online run only if it learned
+    from that run's data: the run folder it names has the online run's name (the report may
+    read the folders from elsewhere than where they were written; equal data per seed is
+    already part of the setting)."""
+    if not a.startswith("replay/"):
+        return True
+    return Path(runs[a].spec["online"]["replay_of"]).name == runs[b].path.name
 
 
 # train settings that change nothing a run learns
@@ -61,8 +57,8 @@ def _setting(r: RunData) -> tuple:
 
 
 def table(runs: list[RunData], zero: dict, cfg: ReportConfig) -> dict:
-    """Per setting (env, obs, steps, data per seed): each run's numbers by "mode/algo" and the
-    paired differences of PAIRS."""
+    """Per setting (``_setting``): each run's numbers by "mode/algo" and the paired
+    differences of PAIRS."""
     out: dict = {}
     order = sorted(runs, key=lambda r: (r.key[0], r.key[1] != "unrelated", _setting(r)[2:], r.mode,
                                         r.algo))
@@ -99,11 +95,10 @@ def section(tab: dict, cfg: ReportConfig, figures: list[str]) -> list[str]:
              "| env | obs | run | seeds | data per seed | tau_rise | tau_s | R_f | raw R | "
              "tip distance [m] | overestimation |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
-    fmt = lambda v, d=2: "-" if v is None or not np.isfinite(v) else f"{v:.{d}f}"  # noqa: E731
+    fmt, notes = number_cell, _notes(tab)
     for key, entry in tab.items():
         for name, n in entry["numbers"].items():
-            lines.append(f"| {key[0]} | {key[1]} | {_describe(name)}{_setting_note(key, tab)} | "
-                         f"{n['n_seeds']} | "
+            lines.append(f"| {key[0]} | {key[1]} | {_describe(name)}{notes[key]} | {n['n_seeds']} | "
                          f"{n['data_per_seed']:,} | {fmt(n['rise_time'] / 1000, 1)} | "
                          f"{fmt(n['settling_time'] / 1000, 1)} | {fmt(n['final_return'])} | "
                          f"{n['raw_final_return']:.1f} +- {n['raw_final_return_std']:.1f} | "
@@ -113,40 +108,42 @@ def section(tab: dict, cfg: ReportConfig, figures: list[str]) -> list[str]:
               "closer).", "",
               "| env | obs | comparison | pairs | raw final return | normalised R_f | final tip distance |",
               "| --- | --- | --- | --- | --- | --- | --- |"]
-    c = lambda m: "-" if not np.isfinite(m["mean"]) else \
-        f"{m['mean']:+.3g} [{m['ci_low']:+.3g}, {m['ci_high']:+.3g}]"  # noqa: E731
+    c = interval_cell
     for key, entry in tab.items():
         for what, p in entry["paired"].items():
             b, a = what.split(" - ")
-            lines.append(f"| {key[0]} | {key[1]} | {_describe(b)} minus {_describe(a)}"
-                         f"{_setting_note(key, tab)} | {p['n_pairs']} | {c(p['raw_final_return'])} | "
-                         f"{c(p['final_return'])} | {c(p['final_distance'])} |")
+            lines.append(f"| {key[0]} | {key[1]} | {_describe(b)} minus {_describe(a)}{notes[key]} | "
+                         f"{p['n_pairs']} | {c(p['raw_final_return'])} | {c(p['final_return'])} | "
+                         f"{c(p['final_distance'])} |")
     return lines + [""] + [f"![{f}]({f})" for f in figures]
 
 
-def _label(key: tuple, group: list[tuple]) -> str:
-    """A setting's name among the others of its env and obs: steps, data per seed and the
-    learning hyperparameters in which they differ."""
-    differ = {k for g in group for k, v in g[4] if (k, v) not in key[4]}
-    return ", ".join([f"{key[2]} steps", f"{key[3]} per seed"]
-                     + [f"{k} {v}" for k, v in key[4] if k in differ])
+def _labels(tab: dict) -> dict[tuple, str]:
+    """Each setting's name where its env and obs have several (steps, data per seed and the
+    learning hyperparameters in which they differ), else ""."""
+    out = {}
+    for key in tab:
+        group = [k for k in tab if k[:2] == key[:2]]
+        differ = {k for g in group for k, v in g[4] if (k, v) not in key[4]}
+        out[key] = "" if len(group) == 1 else ", ".join(
+            [f"{key[2]} steps", f"{key[3]} per seed"] + [f"{k} {v}" for k, v in key[4] if k in differ])
+    return out
 
 
-def _setting_note(key: tuple, tab: dict) -> str:
-    """" (<setting>)" where its env and obs have several settings, else nothing."""
-    group = [k for k in tab if k[:2] == key[:2]]
-    return f" ({_label(key, group)})" if len(group) > 1 else ""
+def _notes(tab: dict) -> dict[tuple, str]:
+    """" (<setting>)" after a run's name where its env and obs have several settings."""
+    return {k: f" ({v})" if v else "" for k, v in _labels(tab).items()}
 
 
 def metrics(tab: dict) -> dict:
     """metrics.json's "online" entry: env -> obs (-> the setting's name when an env and obs
     have several) -> numbers by run and the paired differences."""
     out: dict = {}
+    labels = _labels(tab)
     for key, entry in tab.items():
         node = out.setdefault(key[0], {}).setdefault(key[1], {})
-        group = [k for k in tab if k[:2] == key[:2]]
-        if len(group) > 1:
-            node = node.setdefault(_label(key, group), {})
+        if labels[key]:
+            node = node.setdefault(labels[key], {})
         for name, n in entry["numbers"].items():
             node[name] = {k: v for k, v in n.items() if k not in ("per_seed", "seeds")}
         node["paired"] = entry["paired"]

@@ -3,11 +3,11 @@ gives every value with its provenance."""
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import ClassVar
 
 from mlddpg.errors import ConfigError, DataError
+from mlddpg.noise import sigma_for_std
 from mlddpg.schema import positive
 
 
@@ -41,7 +41,7 @@ def upgrade_recorded(cls: type, raw: dict) -> dict:
         if abs(mu - (lo + hi) / 2) > 1e-12:
             raise DataError(f"recorded exploration OU around {mu}, not the centre of "
                             f"[{lo}, {hi}]: it has no std_fraction form")
-        std = float(ou["sigma"]) / math.sqrt(2 * theta - theta**2)
+        std = float(ou["sigma"]) / sigma_for_std(theta, 1.0)
         raw["ou"] = {"theta": theta, "std_fraction": std / ((hi - lo) / 2)}
     return raw
 

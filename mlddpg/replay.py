@@ -16,6 +16,16 @@ import torch
 from mlddpg.erd import ERD
 
 
+def as_f32(x) -> torch.Tensor:
+    """A float32 tensor of an array (a contiguous copy where it has to be)."""
+    return torch.from_numpy(np.ascontiguousarray(x, dtype=np.float32))
+
+
+def uniform_indices(n: int, gens: Sequence[torch.Generator], batch_size: int) -> torch.Tensor:
+    """(K, B) uniform indices into n transitions, row k drawn from seed k's own generator."""
+    return torch.stack([torch.randint(n, (batch_size,), generator=g) for g in gens])
+
+
 class Batch(NamedTuple):
     """One mini-batch per seed: every field has leading (K, B)."""
 
@@ -44,17 +54,15 @@ class Transitions:
         o, o2 = erd.obs(obs_type)
         mean, std = scaling if scaling is not None else (erd.action_mean, erd.action_std)
         a = (erd.arrays["action"] - mean) / std
-        f32 = lambda x: torch.from_numpy(np.ascontiguousarray(x, dtype=np.float32))  # noqa: E731
-        return cls(f32(o), f32(a), f32(erd.arrays["reward"]), f32(o2),
-                   f32(erd.arrays["terminated"]), mean, std)
+        return cls(as_f32(o), as_f32(a), as_f32(erd.arrays["reward"]), as_f32(o2),
+                   as_f32(erd.arrays["terminated"]), mean, std)
 
     def __len__(self) -> int:
         return len(self.reward)
 
     def indices(self, gens: Sequence[torch.Generator], batch_size: int) -> torch.Tensor:
         """(K, B) uniform indices, row k drawn from seed k's own generator."""
-        n = len(self)
-        return torch.stack([torch.randint(n, (batch_size,), generator=g) for g in gens])
+        return uniform_indices(len(self), gens, batch_size)
 
     def action_dim(self) -> int:
         return self.action.shape[1]

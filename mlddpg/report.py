@@ -26,7 +26,8 @@ from mlddpg.policy import load_policy
 from mlddpg.probe import probe_run
 from mlddpg.rollout import zero_action_return
 from mlddpg.runs import RunData, load_evals, load_runs
-from mlddpg.stats import paired, run_numbers
+from mlddpg.stats import interval_cell, paired, run_numbers
+from mlddpg.stats import number_cell as _fmt
 
 # The paper's Table II (2-link arm): (tau_rise [1000 steps], tau_s [1000 steps], R_f)
 PAPER_TABLE2 = {
@@ -38,10 +39,6 @@ PAPER_TABLE2 = {
     ("arm2", "redundant", 90000): {"ddpg": (5.9, 6.2, -0.19), "mlddpg": (11.3, 12.2, -0.15)},
 }
 
-
-
-def _fmt(v: float | None, digits: int = 2) -> str:
-    return "-" if v is None or not np.isfinite(v) else f"{v:.{digits}f}"
 
 
 def _table2(table: dict, cfg: ReportConfig) -> list[str]:
@@ -104,8 +101,7 @@ def _paired_section(table: dict, zero: dict, cfg: ReportConfig) -> list[str]:
         p = algos.get("paired")
         if p is None:
             continue
-        c = lambda m: "-" if not np.isfinite(m["mean"]) else \
-            f"{m['mean']:+.3g} [{m['ci_low']:+.3g}, {m['ci_high']:+.3g}]"  # noqa: E731
+        c = interval_cell
         lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {p['n_pairs']} | "
                      f"{c(p['raw_final_return'])} | {c(p['final_return'])} | {c(p['final_distance'])} |")
     return lines

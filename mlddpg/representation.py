@@ -17,7 +17,7 @@ from mlddpg.config import ReportConfig
 from mlddpg.errors import DataError
 from mlddpg.runs import RunData
 from mlddpg.seeding import numpy_rng
-from mlddpg.stats import mean_interval, paired
+from mlddpg.stats import interval_cell, mean_interval, number_cell, paired
 
 PROBES = ("r2", "next_r2", "few_r2", "noise_weight_share")
 BASE, RANDOM = "mlddpg", "mlddpg-random"
@@ -43,12 +43,6 @@ def held_out_losses(runs: list[RunData]) -> dict:
     return out
 
 
-def _cell(p: dict | None) -> str:
-    if not p or not np.isfinite(p["mean"]):
-        return "-"
-    return f"{p['mean']:+.3g} [{p['ci_low']:+.3g}, {p['ci_high']:+.3g}]"
-
-
 def _rows(key, algos: dict, probes: dict, losses: dict, cfg: ReportConfig) -> list[str]:
     lines = []
     for algo, n in algos.items():
@@ -56,8 +50,8 @@ def _rows(key, algos: dict, probes: dict, losses: dict, cfg: ReportConfig) -> li
         pr = probes.get((key, algo), {})
         loss = losses.get((key, algo))
         cells = [f"{n['raw_final_return']:.1f} +- {n['raw_final_return_std']:.1f}",
-                 "-" if not np.isfinite(n["final_distance"]) else f"{n['final_distance']:.3f}",
-                 _cell(d and d["raw_final_return"]), "-" if loss is None else f"{loss:.4g}"]
+                 number_cell(n["final_distance"], 3),
+                 interval_cell(d and d["raw_final_return"]), "-" if loss is None else f"{loss:.4g}"]
         cells += ["-" if pr.get(p) is None else f"{pr[p]:.3f}" for p in PROBES]
         lines.append(f"| {key[0]} | {key[1]} | {key[2]} | {label(algo)} | " + " | ".join(cells) + " |")
     return lines

@@ -13,6 +13,18 @@ from mlddpg.runs import RunData
 from mlddpg.seeding import numpy_rng
 
 
+def number_cell(v: float | None, digits: int = 2) -> str:
+    """A table cell: the value, or "-" where there is none (None, NaN)."""
+    return "-" if v is None or not np.isfinite(v) else f"{v:.{digits}f}"
+
+
+def interval_cell(m: dict | None) -> str:
+    """A table cell of ``paired``'s {mean, ci_low, ci_high}: "+m [+lo, +hi]", or "-"."""
+    if not m or not np.isfinite(m["mean"]):
+        return "-"
+    return f"{m['mean']:+.3g} [{m['ci_low']:+.3g}, {m['ci_high']:+.3g}]"
+
+
 def mean_interval(values, rng: np.random.Generator, samples: int = 10000) -> tuple[float, float, float]:
     """Mean over seeds and its 95% percentile bootstrap interval."""
     return paired_bootstrap(np.asarray(values, dtype=np.float64), rng, samples)

@@ -3,6 +3,7 @@ import dataclasses
 import numpy as np
 import pytest
 import torch
+from killing import Kill, kill_after
 
 from mlddpg import collect, ddpg, pretrain, trainer
 from mlddpg.config import NetworkConfig, Params
@@ -221,22 +222,11 @@ def _train(run, tr, out, layer=None, resume=False, progress=None):
     return trainer.train(run, tr, ev, out, layer, resume=resume, progress=progress)
 
 
-class Kill(Exception):
-    pass
-
-
 def test_kill_and_resume_is_bit_identical(tr, tmp_path):
     cfg = _cfg(steps=50, eval_interval=10, checkpoint_interval=20)
     _train(_spec(cfg), tr, tmp_path / "full")
-    done = [0]
-
-    def killer(n, ret):
-        done[0] += n
-        if done[0] == 47:
-            raise Kill
-
     with pytest.raises(Kill):
-        _train(_spec(cfg), tr, tmp_path / "cut", progress=killer)
+        _train(_spec(cfg), tr, tmp_path / "cut", progress=kill_after(47))
     ck = torch.load(tmp_path / "cut" / "checkpoint.pt", weights_only=True)
     assert ck["step"] == 40 and not (tmp_path / "cut" / "policy.pt").exists()
     _train(_spec(cfg), tr, tmp_path / "cut", resume=True)

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from killing import Kill, kill_after
 from typer.testing import CliRunner
 
 from mlddpg import cli, erd, online_build, trainer
@@ -55,27 +56,16 @@ def test_data_grows_by_one_transition_per_seed_per_step_and_a_seed_alone_equals_
     alone = _train(p, tmp_path / "alone", seeds="1")
     np.testing.assert_allclose(alone.data.arrays["action"][0, :230], both.data.arrays["action"][1, :230],
                                rtol=1e-5, atol=1e-6)
-    a = np.loadtxt(tmp_path / "alone" / "curve.csv", delimiter=",", skiprows=1)
-    b = np.loadtxt(tmp_path / "both" / "curve.csv", delimiter=",", skiprows=1)
+    a = _curve(tmp_path / "alone")
+    b = _curve(tmp_path / "both")
     np.testing.assert_allclose(a[:, 2], b[b[:, 1] == 1][:, 2], rtol=1e-5)
-
-
-class Kill(Exception):
-    pass
 
 
 def test_kill_and_resume_is_bit_identical_buffers_and_model_included(tmp_path):
     p = _params()
     full = _train(p, tmp_path / "full")
-    done = [0]
-
-    def killer(n, ret):
-        done[0] += n
-        if done[0] == 27:
-            raise Kill
-
     with pytest.raises(Kill):
-        _train(p, tmp_path / "cut", progress=killer)
+        _train(p, tmp_path / "cut", progress=kill_after(27))
     resumed = _train(p, tmp_path / "cut", resume=True)
     for name, arr in full.data.arrays.items():
         np.testing.assert_array_equal(arr[:, :full.data.n], resumed.data.arrays[name][:, :full.data.n],
@@ -171,7 +161,7 @@ def test_online_mlddpg_learns_on_the_arm(tmp_path):
     p = dataclasses.replace(q, online=dataclasses.replace(q.online, warmup=1000),
                             train=dataclasses.replace(q.train, steps=4000, eval_interval=200))
     _train(p, tmp_path / "run")
-    curve = np.loadtxt(tmp_path / "run" / "curve.csv", delimiter=",", skiprows=1)
+    curve = _curve(tmp_path / "run")
     mean = np.array([curve[curve[:, 0] == s][:, 2].mean() for s in np.unique(curve[:, 0])])
     first, last = mean[0], mean[-2:].mean()
     assert last - first >= 0.25 * abs(first), mean
