@@ -60,6 +60,7 @@ fidelity: $(STAMP)
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check mlddpg tests benchmarks
+	$(VENV)/bin/lint-imports
 	$(PY) -m pytest -q
 
 bench: $(STAMP) bench-sb3-env

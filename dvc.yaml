@@ -1,12 +1,10 @@
 # The whole experiment: collect -> pretrain -> ddpg / mlddpg -> eval -> report over params.yaml's
 # grid (benchmark x observation type x ERD size x algorithm); the seeds of grid.seeds are a batch
 # dimension inside each stage.
-# Code deps: each stage lists every file its command can run, derived from the imports by
-# mlddpg/depgraph.py (tests/test_dvc_deps.py fails when a stage misses one); regenerate them with
-# `python -m mlddpg.depgraph --write dvc.yaml`. Exempt: cli.py and config.py (their values reach
-# stages as tracked params), clihelp.py (help texts and hints only) and __init__.py (only the
-# version), so editing them reruns nothing:
-# deps-exempt: mlddpg/cli.py mlddpg/clihelp.py mlddpg/config.py mlddpg/__init__.py
+# Code deps: each stage lists every module its command can run, derived from the import graph
+# by mlddpg/pipeline/deps.py (a subpackage it needs whole as its folder; mlddpg/envs always whole);
+# tests/test_dvc_deps.py fails when a stage misses one. Regenerate them with
+# `python -m mlddpg.pipeline.deps --write`. Nothing is exempt.
 # .rrd recordings are outputs only: they are not byte-deterministic.
 stages:
   collect:
@@ -14,17 +12,26 @@ stages:
       env: [arm2]
     cmd: mlddpg collect --env ${item.env} --out data/erd/${item.env}-s${collect.seed}.npz
     deps:
-      - mlddpg/erd.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/errors.py
-      - mlddpg/plant_params.py
-      - mlddpg/schema.py
-      - mlddpg/collect.py
+      - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/collect.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/threads.py
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/minari_io.py
       - mlddpg/envs
-      - mlddpg/noise.py
-      - mlddpg/plants.py
-      - mlddpg/minari_io.py
     params:
       - ${item.env}
       - collect.size
@@ -43,21 +50,23 @@ stages:
       --out data/models/${item.env}-${item.obs}-${item.size}.pt
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
-      - mlddpg/pretrain.py
-      - mlddpg/nets.py
-      - mlddpg/replay.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/erd.py
-      - mlddpg/errors.py
-      - mlddpg/plant_params.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/envs
-      - mlddpg/plants.py
-      - mlddpg/runtime.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
+      - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/pretrain.py
+      - mlddpg/cli/progress.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/pretrain.py
     params:
       - grid.seeds
       - network
@@ -86,34 +95,27 @@ stages:
       --out data/runs/${item.env}-${item.obs}-${item.size}-ddpg
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
-      - mlddpg/ddpg.py
-      - mlddpg/nets.py
-      - mlddpg/seeding.py
-      - mlddpg/erd.py
-      - mlddpg/replay.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/errors.py
-      - mlddpg/optim.py
-      - mlddpg/plant_params.py
-      - mlddpg/pretrain.py
-      - mlddpg/schema.py
-      - mlddpg/curve.py
-      - mlddpg/curve_eval.py
-      - mlddpg/engine.py
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/layer1.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runtime.py
-      - mlddpg/trainer.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/collect.py
-      - mlddpg/online.py
-      - mlddpg/online_build.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params: &train_params
       - ${item.env}
       - grid.seeds
@@ -153,34 +155,27 @@ stages:
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
-      - mlddpg/ddpg.py
-      - mlddpg/nets.py
-      - mlddpg/seeding.py
-      - mlddpg/erd.py
-      - mlddpg/replay.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/errors.py
-      - mlddpg/optim.py
-      - mlddpg/plant_params.py
-      - mlddpg/pretrain.py
-      - mlddpg/schema.py
-      - mlddpg/curve.py
-      - mlddpg/curve_eval.py
-      - mlddpg/engine.py
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/layer1.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runtime.py
-      - mlddpg/trainer.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/collect.py
-      - mlddpg/online.py
-      - mlddpg/online_build.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params: *train_params
     outs:
       - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/policy.pt
@@ -202,26 +197,26 @@ stages:
       --out data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}
     deps:
       - data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
-      - mlddpg/evaluate.py
-      - mlddpg/recording.py
+      - mlddpg/__init__.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/evaluate.py
+      - mlddpg/cli/help.py
+      - mlddpg/common
+      - mlddpg/config
       - mlddpg/envs
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/curve.py
-      - mlddpg/errors.py
-      - mlddpg/nets.py
-      - mlddpg/plant_params.py
-      - mlddpg/policy.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/figures.py
-      - mlddpg/runs.py
-      - mlddpg/plants.py
-      - mlddpg/runtime.py
-      - mlddpg/noise.py
-      - mlddpg/probe.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/recording.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - ${item.env}
       - eval
@@ -239,17 +234,26 @@ stages:
       mlddpg collect --env octopus --size ${octopus_grid.collect_size}
       --out data/erd/octopus-s${collect.seed}.npz
     deps:
-      - mlddpg/erd.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/errors.py
-      - mlddpg/plant_params.py
-      - mlddpg/schema.py
-      - mlddpg/collect.py
+      - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/collect.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/threads.py
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/minari_io.py
       - mlddpg/envs
-      - mlddpg/noise.py
-      - mlddpg/plants.py
-      - mlddpg/minari_io.py
     params:
       - octopus
       - octopus_grid.collect_size
@@ -268,21 +272,23 @@ stages:
       --out data/models/${item.env}-${item.obs}-${item.size}.pt
     deps:
       - data/erd/octopus-s${collect.seed}.npz
-      - mlddpg/pretrain.py
-      - mlddpg/nets.py
-      - mlddpg/replay.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/erd.py
-      - mlddpg/errors.py
-      - mlddpg/plant_params.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/envs
-      - mlddpg/plants.py
-      - mlddpg/runtime.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
+      - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/pretrain.py
+      - mlddpg/cli/progress.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/pretrain.py
     params:
       - octopus_grid.seeds
       - network
@@ -311,34 +317,27 @@ stages:
       --out data/runs/${item.env}-${item.obs}-${item.size}-ddpg
     deps:
       - data/erd/octopus-s${collect.seed}.npz
-      - mlddpg/ddpg.py
-      - mlddpg/nets.py
-      - mlddpg/seeding.py
-      - mlddpg/erd.py
-      - mlddpg/replay.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/errors.py
-      - mlddpg/optim.py
-      - mlddpg/plant_params.py
-      - mlddpg/pretrain.py
-      - mlddpg/schema.py
-      - mlddpg/curve.py
-      - mlddpg/curve_eval.py
-      - mlddpg/engine.py
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/layer1.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runtime.py
-      - mlddpg/trainer.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/collect.py
-      - mlddpg/online.py
-      - mlddpg/online_build.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params: &octopus_train_params
       - ${item.env}
       - octopus_grid.seeds
@@ -378,34 +377,27 @@ stages:
     deps:
       - data/erd/octopus-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
-      - mlddpg/ddpg.py
-      - mlddpg/nets.py
-      - mlddpg/seeding.py
-      - mlddpg/erd.py
-      - mlddpg/replay.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/errors.py
-      - mlddpg/optim.py
-      - mlddpg/plant_params.py
-      - mlddpg/pretrain.py
-      - mlddpg/schema.py
-      - mlddpg/curve.py
-      - mlddpg/curve_eval.py
-      - mlddpg/engine.py
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/layer1.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runtime.py
-      - mlddpg/trainer.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/collect.py
-      - mlddpg/online.py
-      - mlddpg/online_build.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params: *octopus_train_params
     outs:
       - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/policy.pt
@@ -427,26 +419,26 @@ stages:
       --out data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}
     deps:
       - data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
-      - mlddpg/evaluate.py
-      - mlddpg/recording.py
+      - mlddpg/__init__.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/evaluate.py
+      - mlddpg/cli/help.py
+      - mlddpg/common
+      - mlddpg/config
       - mlddpg/envs
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/curve.py
-      - mlddpg/errors.py
-      - mlddpg/nets.py
-      - mlddpg/plant_params.py
-      - mlddpg/policy.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/figures.py
-      - mlddpg/runs.py
-      - mlddpg/plants.py
-      - mlddpg/runtime.py
-      - mlddpg/noise.py
-      - mlddpg/probe.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/recording.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - ${item.env}
       - eval
@@ -468,17 +460,26 @@ stages:
         mlddpg collect --env ${item.env} --size ${item.size}
         --out data/erd/${item.name}-s${collect.seed}.npz
       deps:
-        - mlddpg/collect.py
-        - mlddpg/algos.py
-        - mlddpg/atomic.py
+        - mlddpg/__init__.py
+        - mlddpg/build/__init__.py
+        - mlddpg/build/inputs.py
+        - mlddpg/cli/__init__.py
+        - mlddpg/cli/app.py
+        - mlddpg/cli/collect.py
+        - mlddpg/cli/help.py
+        - mlddpg/cli/progress.py
+        - mlddpg/common/__init__.py
+        - mlddpg/common/atomic.py
+        - mlddpg/common/errors.py
+        - mlddpg/common/noise.py
+        - mlddpg/common/schema.py
+        - mlddpg/common/threads.py
+        - mlddpg/config
+        - mlddpg/data/__init__.py
+        - mlddpg/data/collect.py
+        - mlddpg/data/erd.py
+        - mlddpg/data/minari_io.py
         - mlddpg/envs
-        - mlddpg/erd.py
-        - mlddpg/errors.py
-        - mlddpg/minari_io.py
-        - mlddpg/noise.py
-        - mlddpg/plant_params.py
-        - mlddpg/plants.py
-        - mlddpg/schema.py
       params:
         - gym
         - benchmarks
@@ -496,21 +497,23 @@ stages:
       --out data/models/${item.bench.name}-${item.obs}-${item.bench.size}.pt
     deps:
       - data/erd/${item.bench.name}-s${collect.seed}.npz
-      - mlddpg/pretrain.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/envs
-      - mlddpg/erd.py
-      - mlddpg/errors.py
-      - mlddpg/nets.py
-      - mlddpg/noise.py
-      - mlddpg/plant_params.py
-      - mlddpg/plants.py
-      - mlddpg/replay.py
-      - mlddpg/runtime.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/objectives.py
+      - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/pretrain.py
+      - mlddpg/cli/progress.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/pretrain.py
     params:
       - benchmarks
       - network
@@ -539,34 +542,27 @@ stages:
       --out data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-ddpg
     deps:
       - data/erd/${item.bench.name}-s${collect.seed}.npz
-      - mlddpg/trainer.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/curve.py
-      - mlddpg/curve_eval.py
-      - mlddpg/ddpg.py
-      - mlddpg/engine.py
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/erd.py
-      - mlddpg/errors.py
-      - mlddpg/layer1.py
-      - mlddpg/nets.py
-      - mlddpg/noise.py
-      - mlddpg/optim.py
-      - mlddpg/plant_params.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/pretrain.py
-      - mlddpg/replay.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runtime.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/objectives.py
-      - mlddpg/collect.py
-      - mlddpg/online.py
-      - mlddpg/online_build.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - gym
       - benchmarks
@@ -605,34 +601,27 @@ stages:
     deps:
       - data/erd/${item.bench.name}-s${collect.seed}.npz
       - data/models/${item.bench.name}-${item.obs}-${item.bench.size}.pt
-      - mlddpg/trainer.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/curve.py
-      - mlddpg/curve_eval.py
-      - mlddpg/ddpg.py
-      - mlddpg/engine.py
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/erd.py
-      - mlddpg/errors.py
-      - mlddpg/layer1.py
-      - mlddpg/nets.py
-      - mlddpg/noise.py
-      - mlddpg/optim.py
-      - mlddpg/plant_params.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/pretrain.py
-      - mlddpg/replay.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runtime.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/objectives.py
-      - mlddpg/collect.py
-      - mlddpg/online.py
-      - mlddpg/online_build.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - gym
       - benchmarks
@@ -668,26 +657,26 @@ stages:
       --out data/eval/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}
     deps:
       - data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/policy.pt
-      - mlddpg/evaluate.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/curve.py
+      - mlddpg/__init__.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/evaluate.py
+      - mlddpg/cli/help.py
+      - mlddpg/common
+      - mlddpg/config
       - mlddpg/envs
-      - mlddpg/errors.py
-      - mlddpg/figures.py
-      - mlddpg/nets.py
-      - mlddpg/noise.py
-      - mlddpg/plant_params.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/recording.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runs.py
-      - mlddpg/runtime.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/probe.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/recording.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - gym
       - eval
@@ -712,21 +701,23 @@ stages:
       --out data/models/arm2-${item.obs}-${representation.size}-${item.objective}.pt
     deps:
       - data/erd/arm2-s${collect.seed}.npz
-      - mlddpg/pretrain.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/envs
-      - mlddpg/erd.py
-      - mlddpg/errors.py
-      - mlddpg/nets.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/plant_params.py
-      - mlddpg/plants.py
-      - mlddpg/replay.py
-      - mlddpg/runtime.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
+      - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/pretrain.py
+      - mlddpg/cli/progress.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/pretrain.py
     params:
       - representation.size
       - grid.seeds
@@ -757,34 +748,27 @@ stages:
     deps:
       - data/erd/arm2-s${collect.seed}.npz
       - data/models/arm2-${item.obs}-${representation.size}-${item.objective}.pt
-      - mlddpg/trainer.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/curve.py
-      - mlddpg/curve_eval.py
-      - mlddpg/ddpg.py
-      - mlddpg/engine.py
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/erd.py
-      - mlddpg/errors.py
-      - mlddpg/layer1.py
-      - mlddpg/nets.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/optim.py
-      - mlddpg/plant_params.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/pretrain.py
-      - mlddpg/replay.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runtime.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/collect.py
-      - mlddpg/online.py
-      - mlddpg/online_build.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params: &repr_train_params
       - arm2
       - representation.size
@@ -821,34 +805,27 @@ stages:
       --out data/representation/runs/arm2-${item.obs}-${representation.size}-mlddpg-random
     deps:
       - data/erd/arm2-s${collect.seed}.npz
-      - mlddpg/trainer.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/curve.py
-      - mlddpg/curve_eval.py
-      - mlddpg/ddpg.py
-      - mlddpg/engine.py
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/erd.py
-      - mlddpg/errors.py
-      - mlddpg/layer1.py
-      - mlddpg/nets.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/optim.py
-      - mlddpg/plant_params.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/pretrain.py
-      - mlddpg/replay.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runtime.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/collect.py
-      - mlddpg/online.py
-      - mlddpg/online_build.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params: *repr_train_params
     outs:
       - data/representation/runs/arm2-${item.obs}-${representation.size}-mlddpg-random/policy.pt
@@ -868,26 +845,26 @@ stages:
       --out data/representation/eval/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}
     deps:
       - data/representation/runs/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}/policy.pt
-      - mlddpg/evaluate.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/curve.py
+      - mlddpg/__init__.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/evaluate.py
+      - mlddpg/cli/help.py
+      - mlddpg/common
+      - mlddpg/config
       - mlddpg/envs
-      - mlddpg/errors.py
-      - mlddpg/figures.py
-      - mlddpg/nets.py
-      - mlddpg/noise.py
-      - mlddpg/plant_params.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/probe.py
-      - mlddpg/recording.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runs.py
-      - mlddpg/runtime.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/recording.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - arm2
       - eval
@@ -909,33 +886,28 @@ stages:
       - data/representation/eval
       - data/erd
       - data/models
-      - mlddpg/report.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/curve.py
+      - mlddpg/__init__.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/report.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/erd.py
-      - mlddpg/errors.py
-      - mlddpg/figures.py
-      - mlddpg/metrics.py
-      - mlddpg/nets.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/plant_params.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/pretrain.py
-      - mlddpg/probe.py
-      - mlddpg/replay.py
-      - mlddpg/representation.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runs.py
-      - mlddpg/runtime.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/stats.py
-      - mlddpg/online_compare.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
+      - mlddpg/report
+      - mlddpg/runs
     params:
       - arm2
       - octopus
@@ -962,34 +934,6 @@ stages:
       --out data/controls/runs/${item.env}-${item.obs}-${item.size}-mlddpg-random
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
-      - mlddpg/ddpg.py
-      - mlddpg/nets.py
-      - mlddpg/seeding.py
-      - mlddpg/erd.py
-      - mlddpg/pretrain.py
-      - mlddpg/replay.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/errors.py
-      - mlddpg/optim.py
-      - mlddpg/plant_params.py
-      - mlddpg/schema.py
-      - mlddpg/curve.py
-      - mlddpg/curve_eval.py
-      - mlddpg/engine.py
-      - mlddpg/envs
-      - mlddpg/layer1.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runtime.py
-      - mlddpg/trainer.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/collect.py
-      - mlddpg/online.py
-      - mlddpg/online_build.py
     params: *train_params
     outs:
       - data/controls/runs/${item.env}-${item.obs}-${item.size}-mlddpg-random/policy.pt
@@ -1010,34 +954,6 @@ stages:
       --out data/controls/runs/${item.env}-state-${item.size}-ddpg
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
-      - mlddpg/ddpg.py
-      - mlddpg/nets.py
-      - mlddpg/seeding.py
-      - mlddpg/erd.py
-      - mlddpg/replay.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/errors.py
-      - mlddpg/optim.py
-      - mlddpg/plant_params.py
-      - mlddpg/pretrain.py
-      - mlddpg/schema.py
-      - mlddpg/curve.py
-      - mlddpg/curve_eval.py
-      - mlddpg/engine.py
-      - mlddpg/envs
-      - mlddpg/layer1.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runtime.py
-      - mlddpg/trainer.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/collect.py
-      - mlddpg/online.py
-      - mlddpg/online_build.py
     params: *train_params
     outs:
       - data/controls/runs/${item.env}-state-${item.size}-ddpg/policy.pt
@@ -1062,34 +978,6 @@ stages:
       --out data/controls/runs/${item.env}-state-${item.size}-mlddpg
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
-      - mlddpg/ddpg.py
-      - mlddpg/nets.py
-      - mlddpg/seeding.py
-      - mlddpg/erd.py
-      - mlddpg/pretrain.py
-      - mlddpg/replay.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/errors.py
-      - mlddpg/optim.py
-      - mlddpg/plant_params.py
-      - mlddpg/schema.py
-      - mlddpg/curve.py
-      - mlddpg/curve_eval.py
-      - mlddpg/engine.py
-      - mlddpg/envs
-      - mlddpg/layer1.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runtime.py
-      - mlddpg/trainer.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/collect.py
-      - mlddpg/online.py
-      - mlddpg/online_build.py
     params:
       - ${item.env}
       - grid.seeds
@@ -1141,34 +1029,6 @@ stages:
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
-      - mlddpg/ddpg.py
-      - mlddpg/nets.py
-      - mlddpg/seeding.py
-      - mlddpg/erd.py
-      - mlddpg/replay.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/errors.py
-      - mlddpg/optim.py
-      - mlddpg/plant_params.py
-      - mlddpg/pretrain.py
-      - mlddpg/schema.py
-      - mlddpg/curve.py
-      - mlddpg/curve_eval.py
-      - mlddpg/engine.py
-      - mlddpg/envs
-      - mlddpg/layer1.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runtime.py
-      - mlddpg/trainer.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/collect.py
-      - mlddpg/online.py
-      - mlddpg/online_build.py
     params: *train_params
     outs:
       - data/controls/tau/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
@@ -1191,33 +1051,6 @@ stages:
       - data/controls/runs
       - data/controls/tau
       - data/erd
-      - mlddpg/report.py
-      - mlddpg/metrics.py
-      - mlddpg/envs
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/curve.py
-      - mlddpg/erd.py
-      - mlddpg/errors.py
-      - mlddpg/nets.py
-      - mlddpg/plant_params.py
-      - mlddpg/policy.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/figures.py
-      - mlddpg/probe.py
-      - mlddpg/runs.py
-      - mlddpg/stats.py
-      - mlddpg/plants.py
-      - mlddpg/runtime.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/pretrain.py
-      - mlddpg/replay.py
-      - mlddpg/representation.py
-      - mlddpg/online_compare.py
     params:
       - arm2
       - octopus
@@ -1243,34 +1076,27 @@ stages:
       --seeds ${item.run.seeds} --steps ${item.run.steps}
       --out data/online/runs/${item.run.name}-${item.obs}-${item.algo}
     deps:
-      - mlddpg/ddpg.py
-      - mlddpg/online.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/collect.py
-      - mlddpg/curve.py
-      - mlddpg/curve_eval.py
-      - mlddpg/engine.py
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/erd.py
-      - mlddpg/errors.py
-      - mlddpg/layer1.py
-      - mlddpg/nets.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/optim.py
-      - mlddpg/plant_params.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/pretrain.py
-      - mlddpg/replay.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runtime.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/trainer.py
-      - mlddpg/online_build.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - arm2
       - octopus
@@ -1309,34 +1135,27 @@ stages:
       --out data/online/replay/${item.run.name}-${item.obs}-${item.algo}
     deps:
       - data/online/runs/${item.run.name}-${item.obs}-${item.algo}
-      - mlddpg/ddpg.py
-      - mlddpg/online.py
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/collect.py
-      - mlddpg/curve.py
-      - mlddpg/curve_eval.py
-      - mlddpg/engine.py
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/erd.py
-      - mlddpg/errors.py
-      - mlddpg/layer1.py
-      - mlddpg/nets.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/optim.py
-      - mlddpg/plant_params.py
-      - mlddpg/plants.py
-      - mlddpg/policy.py
-      - mlddpg/pretrain.py
-      - mlddpg/replay.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/runtime.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/trainer.py
-      - mlddpg/online_build.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - arm2
       - octopus
@@ -1377,33 +1196,28 @@ stages:
       - data/online/replay
       - data/eval
       - data/erd
-      - mlddpg/report.py
-      - mlddpg/metrics.py
+      - mlddpg/__init__.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/report.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/algos.py
-      - mlddpg/atomic.py
-      - mlddpg/curve.py
-      - mlddpg/erd.py
-      - mlddpg/errors.py
-      - mlddpg/nets.py
-      - mlddpg/plant_params.py
-      - mlddpg/policy.py
-      - mlddpg/rollout.py
-      - mlddpg/run.py
-      - mlddpg/schema.py
-      - mlddpg/seeding.py
-      - mlddpg/figures.py
-      - mlddpg/probe.py
-      - mlddpg/runs.py
-      - mlddpg/stats.py
-      - mlddpg/plants.py
-      - mlddpg/runtime.py
-      - mlddpg/noise.py
-      - mlddpg/objectives.py
-      - mlddpg/pretrain.py
-      - mlddpg/replay.py
-      - mlddpg/representation.py
-      - mlddpg/online_compare.py
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
+      - mlddpg/report
+      - mlddpg/runs
     params:
       - arm2
       - octopus

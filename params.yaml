@@ -31,7 +31,7 @@ benchmarks:                    # extra benchmarks through the same stages (READM
     seeds: "0-1"               # [quick]
     steps: 1000                # [quick] learning steps
 
-gym:                           # every Gymnasium env (mlddpg/plant_params.py GymConfig)
+gym:                           # every Gymnasium env (mlddpg/config/plant_constants.py GymConfig)
   noise_per_dim: 2             # o_unrelated: 2 noise inputs per observation dimension (the arm's 12:6)
   frames: 4                    # o_redundant: the last 4 observations ...
   action_frames: 3             # ... and the last 3 actions, zero-padded at an episode's start

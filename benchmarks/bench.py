@@ -18,8 +18,8 @@ from dataclasses import replace
 import mujoco
 import numpy as np
 
-from mlddpg import collect
-from mlddpg.config import Params
+from mlddpg.config.params import Params
+from mlddpg.data import collect
 from mlddpg.envs.arm2 import build_model
 
 
@@ -62,8 +62,8 @@ def bench_collect(repeats: int = 5) -> None:
 
 def _ours_rate(tr, k: int, threads: int, steps: int, repeats: int, compiled: bool) -> float:
     """Seed-updates/s of ``ddpg.learning_step`` through the engine, after compiling."""
-    from mlddpg import ddpg, engine
-    from mlddpg.runtime import setup_threads
+    from mlddpg.common.threads import setup_threads
+    from mlddpg.learn import ddpg, engine
 
     setup_threads(threads)
     params = Params()
@@ -85,7 +85,7 @@ def _ours_rate(tr, k: int, threads: int, steps: int, repeats: int, compiled: boo
 
 
 def _arm_transitions():
-    from mlddpg.replay import Transitions
+    from mlddpg.data.replay import Transitions
 
     return Transitions.from_erd(collect.collect(Params(), "arm2", 30_000, seed=0), "redundant")  # 24, 2
 
@@ -106,7 +106,7 @@ def _child_rate(k: int, compiled: bool) -> float:
 
 
 def _learn_child(k: int, compiled: bool) -> None:
-    from mlddpg import engine
+    from mlddpg.learn import engine
 
     threads = engine.choose(Params().train, k).threads
     steps = max(40, 4000 // k)
@@ -160,7 +160,7 @@ def bench_learn(rounds: int = 3) -> None:
     print("== learning updates (obs 24, act 2, hidden 100, batch 64) ==")
     if sb3:
         print(f"SB3 DDPG train(), 1 thread          : {sb3:8,.0f} updates/s (rounds: {_rounds(ref)})")
-    from mlddpg import engine
+    from mlddpg.learn import engine
 
     for (k, compiled), rates in ((c, seen[c]) for c in LEARN_CASES):
         rate, threads = statistics.median(rates), engine.choose(Params().train, k).threads
@@ -178,8 +178,9 @@ def _online_child(k: int, algo: str) -> None:
     every seed's environment takes one step with its actor's action plus the OU noise and the
     transition joins its data (ML-DDPG: and one model update); the source and the learner are
     built as the CLI builds them, after the CLI's 1,000-step warm-up, for a 40,000-step run."""
-    from mlddpg import ddpg, engine, online_build
-    from mlddpg.runtime import setup_threads
+    from mlddpg.build import online_run as online_build
+    from mlddpg.common.threads import setup_threads
+    from mlddpg.learn import ddpg, engine
 
     p = Params()
     d = replace(p.train_defaults, algo=algo, obs="unrelated", seeds=f"0-{k - 1}")
@@ -223,7 +224,7 @@ def bench_online(rounds: int = 3) -> None:
     print("== online learning, arm o_unrelated (one env step + one update per seed) ==")
     if sb3:
         print(f"SB3 DDPG learn(), 1 thread       : {sb3:8,.0f} steps/s (rounds: {_rounds(ref)})")
-    from mlddpg import engine
+    from mlddpg.learn import engine
 
     for (k, algo), rates in ((c, seen[c]) for c in ONLINE_CASES):
         rate = statistics.median(rates)
@@ -287,11 +288,11 @@ def bench_evaluate(repeats: int = 7) -> None:
     vectorised (TwoLinkArmBatch) vs seed by seed (SeedBatch), and MuJoCo alone for the floor."""
     import torch
 
-    from mlddpg.envs import make_builders, make_task
+    from mlddpg.common.seeding import torch_generator
     from mlddpg.envs.batch import SeedBatch
-    from mlddpg.evaluate import Evaluator
-    from mlddpg.nets import Actor, Critic
-    from mlddpg.seeding import torch_generator
+    from mlddpg.envs.make import make_builders, make_task
+    from mlddpg.evaluate.final import Evaluator
+    from mlddpg.learn.nets import Actor, Critic
 
     torch.set_num_threads(1)
     params, k = Params(), 5

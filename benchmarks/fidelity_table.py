@@ -19,15 +19,15 @@ from pathlib import Path
 
 import numpy as np
 
-from mlddpg.atomic import write_text
-from mlddpg.collect import collect
-from mlddpg.config import ReportConfig, load_params
-from mlddpg.envs import with_plant
-from mlddpg.metrics import final_window
-from mlddpg.report import build_report
-from mlddpg.runs import load_runs
-from mlddpg.seeding import numpy_rng
-from mlddpg.stats import paired_bootstrap
+from mlddpg.common.atomic import write_text
+from mlddpg.common.seeding import numpy_rng
+from mlddpg.config.params import ReportConfig, load_params
+from mlddpg.data.collect import collect
+from mlddpg.envs.make import with_plant
+from mlddpg.report.document import build_report
+from mlddpg.report.metrics import final_window
+from mlddpg.report.stats import paired_bootstrap
+from mlddpg.runs.folders import load_runs
 
 OCTOPUS_BEFORE = {"ou": {"theta": 0.05, "std_fraction": 0.9608}}  # sigma 0.15: std 0.48
 

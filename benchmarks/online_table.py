@@ -13,7 +13,7 @@ from __future__ import annotations
 import json
 import sys
 
-from mlddpg.algos import label
+from mlddpg.config.algorithms import label
 
 NAMES = {"online": "online", "replay": "offline on the online data"}
 

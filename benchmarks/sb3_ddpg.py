@@ -59,7 +59,7 @@ def main(updates: int = 1000, repeats: int = 3) -> None:
 def online(steps: int = 2000, repeats: int = 3) -> None:
     from stable_baselines3.common.noise import NormalActionNoise
 
-    import mlddpg.envs  # noqa: F401  (registers mlddpg/TwoLinkArm-v0)
+    import mlddpg.envs.make  # noqa: F401  (registers mlddpg/TwoLinkArm-v0)
 
     torch.set_num_threads(1)
     torch.set_flush_denormal(True)

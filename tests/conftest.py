@@ -9,8 +9,8 @@ os.environ.setdefault("DVC_NO_ANALYTICS", "1")
 
 import pytest
 
-from mlddpg import collect, erd
-from mlddpg.config import Params
+from mlddpg.config.params import Params
+from mlddpg.data import collect, erd
 
 
 @pytest.fixture(scope="session")
@@ -31,7 +31,7 @@ def params_file(tmp_path_factory):
     """An explicit params file holding the built-in defaults (an empty mapping), for every CLI
     call: without ``--params`` the CLI reads ./params.yaml, which `make paper` rewrites."""
     path = tmp_path_factory.mktemp("params") / "defaults.yaml"
-    path.write_text("# empty: mlddpg.config.Params() defaults\n")
+    path.write_text("# empty: mlddpg.config.params.Params() defaults\n")
     return path
 
 

@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 from envcheck import INFINITE_BOUNDS, KNOWN, only_the_known_warning, strict_check_env
 
-import mlddpg.envs  # noqa: F401  (registers the envs)
-from mlddpg.config import Arm2Config
+import mlddpg.envs.make  # noqa: F401  (registers the envs)
+from mlddpg.common.errors import ConfigError
+from mlddpg.config.params import Arm2Config
 from mlddpg.envs.arm2 import TwoLinkArm, forward_kinematics
-from mlddpg.errors import ConfigError
 
 
 @pytest.mark.parametrize("obs_type,dim", [("unrelated", 18), ("redundant", 24)])
@@ -24,7 +24,7 @@ def test_table1_dims(obs_type, dim):
 
 
 # Gymnasium's check_env mostly warns; here every warning is an error. The one it raises today:
-# TaskEnv (mlddpg/envs/gymenv.py) declares Box(-inf, inf) observation bounds.
+# TaskEnv (mlddpg/envs/as_gym.py) declares Box(-inf, inf) observation bounds.
 def _arm(obs_type):
     # through gym.make, so that the env has a spec and check_env runs its close check
     env = gym.make("mlddpg/TwoLinkArm-v0", obs_type=obs_type).unwrapped

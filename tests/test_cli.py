@@ -7,8 +7,9 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from mlddpg import collect, erd
 from mlddpg.cli import app
+from mlddpg.config.params import Params
+from mlddpg.data import collect, erd
 
 runner = CliRunner()
 
@@ -20,7 +21,7 @@ def test_collect_writes_valid_erd(tmp_path, params_file):
     assert r.exit_code == 0, r.output
     data = erd.load(out)
     assert data.size == 1200 and data.meta["seed"] == 3 and data.meta["episodes"] == 2
-    again = collect.collect(__import__("mlddpg.config").config.Params(), "arm2", 1200, 3)
+    again = collect.collect(Params(), "arm2", 1200, 3)
     np.testing.assert_array_equal(data.arrays["obs_unrelated"], again.arrays["obs_unrelated"])
 
 

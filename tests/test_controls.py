@@ -4,11 +4,11 @@ import numpy as np
 import torch
 from typer.testing import CliRunner
 
-from mlddpg import ddpg, pretrain
 from mlddpg.cli import app
-from mlddpg.config import Params
-from mlddpg.envs import make_builders, make_task
-from mlddpg.replay import Transitions
+from mlddpg.config.params import Params
+from mlddpg.data.replay import Transitions
+from mlddpg.envs.make import make_builders, make_task
+from mlddpg.learn import ddpg, pretrain
 
 NET = Params().network
 

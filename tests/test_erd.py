@@ -4,10 +4,10 @@ import zipfile
 import numpy as np
 import pytest
 
-from mlddpg import collect, erd
-from mlddpg.config import Params
+from mlddpg.common.errors import DataError
+from mlddpg.config.params import Params
+from mlddpg.data import collect, erd
 from mlddpg.envs.arm2 import forward_kinematics
-from mlddpg.errors import DataError
 
 
 def test_shapes_and_dtypes(arm_erd):

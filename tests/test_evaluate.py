@@ -4,15 +4,15 @@ import numpy as np
 import pytest
 import torch
 
-from mlddpg.config import Params
-from mlddpg.curve import CURVE_COLUMNS
-from mlddpg.curve_eval import CurveEvaluator
-from mlddpg.envs import make_batch, make_builders, make_task
+from mlddpg.common.seeding import numpy_rng, torch_generator
+from mlddpg.config.params import Params
 from mlddpg.envs.arm2 import TwoLinkArmBatch
 from mlddpg.envs.batch import SeedBatch
-from mlddpg.nets import Actor, Critic
-from mlddpg.rollout import Evaluator, Rollout
-from mlddpg.seeding import numpy_rng, torch_generator
+from mlddpg.envs.make import make_batch, make_builders, make_task
+from mlddpg.evaluate.during_training import CurveEvaluator
+from mlddpg.evaluate.rollout import Evaluator, Rollout
+from mlddpg.learn.nets import Actor, Critic
+from mlddpg.runs.curve import CURVE_COLUMNS
 
 P = Params()
 
@@ -132,7 +132,7 @@ def test_curve_evaluator_shares_the_work_and_keeps_step_order():
 
 def test_a_failing_evaluation_in_the_worker_is_raised_in_the_trainer():
     """The worker's SimulationError comes back as itself (a diverged policy must fail loudly)."""
-    from mlddpg.errors import SimulationError
+    from mlddpg.common.errors import SimulationError
 
     actor, critic = _nets(1, 18)
     with torch.no_grad():

@@ -8,10 +8,10 @@ import pytest
 import torch
 from typer.testing import CliRunner
 
-from mlddpg import collect, erd
 from mlddpg.cli import app
-from mlddpg.config import Params
-from mlddpg.envs import make_builders, make_task
+from mlddpg.config.params import Params
+from mlddpg.data import collect, erd
+from mlddpg.envs.make import make_builders, make_task
 
 runner = CliRunner()
 

@@ -5,16 +5,17 @@ import pytest
 import torch
 from killing import Kill, kill_after
 
-from mlddpg import collect, ddpg, pretrain, trainer
-from mlddpg.config import NetworkConfig, Params
-from mlddpg.curve_eval import CurveEvaluator
-from mlddpg.errors import DataError, TrainingDiverged
-from mlddpg.nets import Actor, Critic, ModelNetwork, frozen_stats, select_seeds
-from mlddpg.replay import Transitions
-from mlddpg.run import RunSpec
-from mlddpg.schema import to_dict
-from mlddpg.seeding import parse_seeds, torch_generator
-from mlddpg.trainer import Run
+from mlddpg.common.errors import DataError, TrainingDiverged
+from mlddpg.common.schema import to_dict
+from mlddpg.common.seeding import parse_seeds, torch_generator
+from mlddpg.config.params import NetworkConfig, Params
+from mlddpg.data import collect
+from mlddpg.data.replay import Transitions
+from mlddpg.evaluate.during_training import CurveEvaluator
+from mlddpg.learn import ddpg, pretrain, trainer
+from mlddpg.learn.nets import Actor, Critic, ModelNetwork, frozen_stats, select_seeds
+from mlddpg.learn.trainer import Run
+from mlddpg.runs.spec import RunSpec
 
 P = Params()
 NET = P.network
@@ -248,7 +249,7 @@ def test_resume_refuses_a_damaged_checkpoint(tr, tmp_path):
 def test_resume_refuses_other_config(tr, tmp_path):
     cfg = _cfg(steps=20, eval_interval=10, checkpoint_interval=10)
     _train(_spec(cfg), tr, tmp_path)
-    from mlddpg.errors import DataError
+    from mlddpg.common.errors import DataError
 
     with pytest.raises(DataError, match="different run configuration"):
         _train(_spec(_cfg(steps=20, eval_interval=10, checkpoint_interval=10, tau=0.5)), tr,
@@ -278,7 +279,7 @@ def test_parse_seeds():
     assert parse_seeds("0-4") == (0, 1, 2, 3, 4)
     assert parse_seeds("1,3, 7") == (1, 3, 7)
     assert parse_seeds("0-2,9") == (0, 1, 2, 9)
-    from mlddpg.errors import UserError
+    from mlddpg.common.errors import UserError
 
     for bad in ("a", "3-1", "1,1", "-1", ""):
         with pytest.raises(UserError):
@@ -286,7 +287,7 @@ def test_parse_seeds():
 
 
 def test_network_config_mismatch_is_refused(model_blob):
-    from mlddpg.errors import DataError
+    from mlddpg.common.errors import DataError
 
     with pytest.raises(DataError, match="network"):
         pretrain.state_layer(model_blob, [0], NetworkConfig(hidden=50))
@@ -298,7 +299,7 @@ def test_network_config_mismatch_is_refused(model_blob):
 @pytest.mark.parametrize("algo", ["ddpg", "mlddpg"])
 def test_short_run_learns(algo, tmp_path):
     """A real learning test on a small budget: 10 episodes of data, 2,000 steps, tau = 1e-2."""
-    from mlddpg.rollout import Evaluator
+    from mlddpg.evaluate.rollout import Evaluator
 
     data = collect.collect(P, "arm2", 10000, seed=0)
     tr = Transitions.from_erd(data, "unrelated")

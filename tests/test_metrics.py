@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from mlddpg.metrics import curve_metrics
+from mlddpg.report.metrics import curve_metrics
 
 
 def test_clean_step():

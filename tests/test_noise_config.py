@@ -4,9 +4,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mlddpg.config import OUConfig, Params, build, load_params
-from mlddpg.errors import ConfigError
-from mlddpg.noise import OUNoise, for_range, stationary_variance
+from mlddpg.common.errors import ConfigError
+from mlddpg.common.noise import OUNoise, for_range, stationary_variance
+from mlddpg.config.params import OUConfig, Params, build, load_params
 
 
 def test_ou_reproducible():
@@ -88,7 +88,7 @@ def test_repo_params_file_keeps_the_plants():
     ("arm2: {n_noise: 1.5}", "params.arm2.n_noise must be an integer"),
     ("collect: {size: -5}", "collect.size must be > 0"),
     ('collect: {env: ""}', "unknown env ''"),
-    ("grid: {obs: [pixels]}", "grid.obs has 'pixels'"),
+    ("grid: {obs: [pixels]}", "unknown grid.obs 'pixels'"),
     ("arm2: {ou: {theta: 0, std_fraction: 0.2}}", "ou.theta must be in"),
     ("arm2: {ou: {theta: 0.5, sigma: 0.3}}", "unknown key params.arm2.ou.sigma"),
     ("arm2: {ou: {std_fraction: 0.5}}", "missing 1 required"),
@@ -118,11 +118,11 @@ def test_plants_recorded_before_the_range_rule_still_load():
     """ERDs, runs and policies written before the exploration was derived from the action
     range recorded ou: {theta, sigma, mu} (and gym: ou_theta, ou_std_fraction): they read as the
     same process in today's keys, so their plant is rebuilt and compared correctly."""
-    from mlddpg.config import Params
-    from mlddpg.envs import plant_differences, with_plant
-    from mlddpg.errors import DataError
-    from mlddpg.plant_params import Arm2Config, GymConfig, OctopusConfig, upgrade_recorded
-    from mlddpg.schema import to_dict
+    from mlddpg.common.errors import DataError
+    from mlddpg.common.schema import to_dict
+    from mlddpg.config.params import Params
+    from mlddpg.config.plant_constants import Arm2Config, GymConfig, OctopusConfig, upgrade_recorded
+    from mlddpg.envs.make import plant_differences, with_plant
 
     old_arm = to_dict(Arm2Config()) | {"gear": [15.0, 7.5],
                                        "ou": {"theta": 0.6, "sigma": 0.3, "mu": 0.0}}

@@ -7,10 +7,11 @@ import numpy as np
 import pytest
 import torch
 
-from mlddpg import ddpg, engine, pretrain, probe
-from mlddpg.algos import OBJECTIVE_NAMES, label, objective_suffix
-from mlddpg.config import Params
-from mlddpg.replay import Transitions
+from mlddpg.config.algorithms import OBJECTIVE_NAMES, label, objective_suffix
+from mlddpg.config.params import Params
+from mlddpg.data.replay import Transitions
+from mlddpg.evaluate import probe
+from mlddpg.learn import ddpg, engine, pretrain
 
 P = Params()
 
@@ -41,8 +42,8 @@ def test_each_objective_falls_and_its_layer_drops_into_mlddpg(arm_erd, name):
 
 
 def test_reconstruction_target_is_the_observation_itself():
-    from mlddpg.objectives import ALTERNATIVES, build_head_model
-    from mlddpg.replay import Batch
+    from mlddpg.data.replay import Batch
+    from mlddpg.learn.objectives import ALTERNATIVES, build_head_model
 
     gens = [torch.Generator().manual_seed(0)]
     m = build_head_model(ALTERNATIVES["reconstruction"], 1, 3, 1, P.network, gens)

@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 from envcheck import INFINITE_BOUNDS, KNOWN, only_the_known_warning, strict_check_env
 
-import mlddpg.envs  # noqa: F401  (registers the envs)
-from mlddpg import collect
-from mlddpg.config import OctopusConfig, Params
+import mlddpg.envs.make  # noqa: F401  (registers the envs)
+from mlddpg.common.errors import SimulationError
+from mlddpg.config.params import OctopusConfig, Params
+from mlddpg.data import collect
 from mlddpg.envs.octopus import MUSCLES, OctopusTask, _areas, compartments, inside
-from mlddpg.errors import SimulationError
 
 
 @pytest.fixture(scope="module")
@@ -127,7 +127,7 @@ def test_unstable_simulation_raises():
 
 
 # Gymnasium's check_env mostly warns; here every warning is an error. The one it raises today:
-# TaskEnv (mlddpg/envs/gymenv.py) declares Box(-inf, inf) observation bounds.
+# TaskEnv (mlddpg/envs/as_gym.py) declares Box(-inf, inf) observation bounds.
 def _octopus(obs_type):
     return gym.make("mlddpg/OctopusArm-v0", obs_type=obs_type).unwrapped
 

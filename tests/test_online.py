@@ -11,10 +11,13 @@ import torch
 from killing import Kill, kill_after
 from typer.testing import CliRunner
 
-from mlddpg import cli, erd, online_build, trainer
-from mlddpg.config import Params, load_params
-from mlddpg.curve_eval import CurveEvaluator
-from mlddpg.policy import load_policy
+from mlddpg import cli
+from mlddpg.build import online_run as online_build
+from mlddpg.config.params import Params, load_params
+from mlddpg.data import erd
+from mlddpg.evaluate.during_training import CurveEvaluator
+from mlddpg.learn import trainer
+from mlddpg.learn.policy_file import load_policy
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -140,7 +143,7 @@ def test_cli_online_writes_each_seed_s_data_as_an_erd(tmp_path, params_file):
 def test_batch_norm_starts_each_seed_from_its_own_data():
     """network.bn_init: data with per-seed data (K, N, n): seed k's running statistics are its
     own data's, so a seed does not depend on the seeds beside it."""
-    from mlddpg.nets import StateLayer
+    from mlddpg.learn.nets import StateLayer
 
     gens = [torch.Generator().manual_seed(s) for s in (0, 1)]
     layer = StateLayer(2, 3, 4, gens, True, 0.01)

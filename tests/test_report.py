@@ -9,14 +9,15 @@ import pytest
 import torch
 from typer.testing import CliRunner
 
-from mlddpg import probe, stats
 from mlddpg.cli import app
-from mlddpg.config import Params
-from mlddpg.curve import CURVE_COLUMNS, read_curve
-from mlddpg.envs import make_builders
-from mlddpg.errors import DataError
-from mlddpg.nets import StateLayer
-from mlddpg.rollout import zero_action_return
+from mlddpg.common.errors import DataError
+from mlddpg.config.params import Params
+from mlddpg.envs.make import make_builders
+from mlddpg.evaluate import probe
+from mlddpg.evaluate.rollout import zero_action_return
+from mlddpg.learn.nets import StateLayer
+from mlddpg.report import stats
+from mlddpg.runs.curve import CURVE_COLUMNS, read_curve
 
 runner = CliRunner()
 
@@ -231,7 +232,7 @@ def test_probe_fits_do_not_depend_on_the_machine_s_thread_settings():
     import subprocess
     import sys
 
-    code = ("from mlddpg.probe import few_sample_r2, r_squared; import numpy as np; "
+    code = ("from mlddpg.evaluate.probe import few_sample_r2, r_squared; import numpy as np; "
             "g = np.random.default_rng(0); x = g.standard_normal((600, 101)); "
             "y = x[:, :6] + g.standard_normal((600, 6)); "
             "print(repr(few_sample_r2(x, y).tolist()), repr(r_squared(x, y).tolist()))")

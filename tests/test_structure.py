@@ -1,5 +1,7 @@
-"""The layout's promises: the update imports no simulator or plotting, no import cycle among
-mlddpg's modules (function-local imports included), no function over 60 lines."""
+"""The layout's promises: subpackages by layer (the layers themselves are import-linter's
+contract in pyproject.toml, run by `make test`), docstring-only package files, the update
+imports no simulator or plotting, no import cycle among mlddpg's modules (function-local
+imports included), no module over 400 lines, no function over 60 lines."""
 
 import ast
 import subprocess
@@ -29,7 +31,7 @@ def _imports(path: Path, known: set[str]) -> set[str]:
 
 
 def test_the_update_loads_no_simulator_and_no_plotting():
-    code = ("import sys, mlddpg.ddpg, mlddpg.trainer, mlddpg.engine; "
+    code = ("import sys, mlddpg.learn.ddpg, mlddpg.learn.trainer, mlddpg.learn.engine; "
             f"print([m for m in {HEAVY!r} if m in sys.modules])")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]", out.stdout
@@ -57,4 +59,20 @@ def test_no_function_over_60_lines():
     long = [f"{p.relative_to(PKG.parent)}:{n.lineno} {n.name} ({n.end_lineno - n.lineno + 1} lines)"
             for p in PKG.rglob("*.py") for n in ast.walk(ast.parse(p.read_text()))
             if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef)) and n.end_lineno - n.lineno + 1 > 60]
+    assert not long, long
+
+
+def test_subpackages_only_and_docstring_only_package_files():
+    top = sorted(p.name for p in PKG.iterdir() if p.suffix == ".py")
+    assert top == ["__init__.py", "__main__.py"], top
+    for init in PKG.glob("*/__init__.py"):
+        body = ast.parse(init.read_text()).body
+        if init.parent.name == "cli":  # the console entry point mlddpg.cli:app
+            continue
+        assert len(body) == 1 and isinstance(body[0], ast.Expr), f"{init}: docstring only"
+
+
+def test_no_module_over_400_lines():
+    long = [f"{p.relative_to(PKG.parent)} ({n} lines)" for p in PKG.rglob("*.py")
+            if (n := len(p.read_text().splitlines())) > 400]
     assert not long, long

@@ -12,9 +12,9 @@ from pathlib import Path
 import pytest
 from tinyrepo import BIN, env_of, tiny_repo
 
-from mlddpg import sweep as sw
-from mlddpg.config import Params
-from mlddpg.errors import UserError
+from mlddpg.common.errors import UserError
+from mlddpg.config.params import Params
+from mlddpg.pipeline import sweep as sw
 
 P = Params()
 
@@ -82,7 +82,7 @@ def _kill_worker_after_a_checkpoint(proc: subprocess.Popen, work: Path, run: str
     while time.time() < end and proc.poll() is None:
         folders = [c.parent for c in work.glob(f"*/{run}/checkpoint.pt")]
         if folders and not (folders[0] / "policy.pt").exists():
-            found = subprocess.run(["pgrep", "-f", f"mlddpg.cli train .*--out {run}"],
+            found = subprocess.run(["pgrep", "-f", f"mlddpg train .*--out {run}"],
                                    capture_output=True, text=True).stdout.split()
             for pid in found:
                 try:
@@ -147,7 +147,7 @@ def test_the_view_counts_stages_and_lists_the_running_and_failed():
     pytest.importorskip("ray")
     from rich.console import Console
 
-    from mlddpg.sweep_ray import SweepResult, _view
+    from mlddpg.pipeline.ray_tasks import SweepResult, _view
 
     result = SweepResult({"collect@arm2": "done", "pretrain@a": "done", "ddpg@a": "running",
                           "mlddpg@a": "failed", "eval@a-mlddpg": "blocked", "report": "waiting",

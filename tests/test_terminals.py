@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 import torch
 
-from mlddpg import ddpg, pretrain
-from mlddpg.config import Params
-from mlddpg.nets import frozen_stats
-from mlddpg.replay import Transitions
-from mlddpg.seeding import torch_generator
+from mlddpg.common.seeding import torch_generator
+from mlddpg.config.params import Params
+from mlddpg.data.replay import Transitions
+from mlddpg.learn import ddpg, pretrain
+from mlddpg.learn.nets import frozen_stats
 
 P = Params()
 NET, CFG = P.network, P.train

@@ -7,11 +7,11 @@ import dataclasses
 import pytest
 import torch
 
-from mlddpg import ddpg, engine, pretrain
-from mlddpg.config import Params
-from mlddpg.nets import frozen_stats
-from mlddpg.optim import Adam
-from mlddpg.replay import Batch, Transitions
+from mlddpg.config.params import Params
+from mlddpg.data.replay import Batch, Transitions
+from mlddpg.learn import ddpg, engine, pretrain
+from mlddpg.learn.nets import frozen_stats
+from mlddpg.learn.optim import Adam
 
 P = Params()
 NET = P.network

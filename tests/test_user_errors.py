@@ -101,7 +101,7 @@ def test_report_takes_only_the_evaluations_of_its_runs(arm_erd_file, tmp_path):
 
 def _interrupt(cmd: list[str], ready, timeout: float = 120) -> tuple[int, str]:
     """Run ``cmd``, send Ctrl-C (SIGINT) once ``ready()`` holds, return (exit code, stderr)."""
-    proc = subprocess.Popen([sys.executable, "-m", "mlddpg.cli", *cmd], stderr=subprocess.PIPE, text=True,
+    proc = subprocess.Popen([sys.executable, "-m", "mlddpg", *cmd], stderr=subprocess.PIPE, text=True,
                             env=os.environ | {"COLUMNS": "200"})
     t0 = time.time()
     while not ready() and time.time() - t0 < timeout and proc.poll() is None:
@@ -196,24 +196,28 @@ def test_help_shows_each_default_and_its_source(tmp_path, monkeypatch):
     there is no ./params.yaml) and the choices of --obs, --algo and --env."""
     import importlib
 
-    from mlddpg import cli, clihelp
+    from mlddpg import cli
+    from mlddpg.cli import help as clihelp
+
+    def reload_cli():  # help texts are built when the command modules run: a fresh app
+        clihelp._defaults.cache_clear()
+        for name in ("app", "collect", "pretrain", "train", "evaluate", "report", "sweep"):
+            importlib.reload(importlib.import_module(f"mlddpg.cli.{name}"))
+        importlib.reload(cli)
 
     monkeypatch.chdir(tmp_path)
     monkeypatch.setattr("sys.argv", ["mlddpg", "train", "--help"])
-    clihelp._defaults.cache_clear()
-    importlib.reload(cli)
+    reload_cli()
     try:
         out = CliRunner().invoke(cli.app, ["train", "--help"], env={"COLUMNS": "300"}).output
         assert "(default 40000, built-in paper value; no ./params.yaml)" in out
         assert "ddpg | mlddpg | mlddpg-random" in out and "unrelated | redundant | state" in out
         (tmp_path / "mine.yaml").write_text("collect: {size: 1234}\n")
         monkeypatch.setattr("sys.argv", ["mlddpg", "collect", "--params", "mine.yaml", "--help"])
-        clihelp._defaults.cache_clear()
-        importlib.reload(cli)
+        reload_cli()
         out = CliRunner().invoke(cli.app, ["collect", "--params", "mine.yaml", "--help"],
                                  env={"COLUMNS": "300"}).output
         assert "(default 1234, from mine.yaml)" in out and "arm2 | octopus" in out
     finally:
-        clihelp._defaults.cache_clear()
         monkeypatch.undo()
-        importlib.reload(cli)
+        reload_cli()

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import yaml
 
-from mlddpg.config import Params
+from mlddpg.config.params import Params
 
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent

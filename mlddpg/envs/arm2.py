@@ -12,8 +12,10 @@ from importlib import resources
 import mujoco
 import numpy as np
 
+from mlddpg.common.errors import ConfigError, SimulationError
+from mlddpg.config.plant_constants import Arm2Config
+from mlddpg.envs.as_gym import TaskEnv, check_obs_type
 from mlddpg.envs.batch import SeedBatch
-from mlddpg.envs.gymenv import TaskEnv, check_obs_type
 from mlddpg.envs.observations import (
     Parts,
     RedundantObservation,
@@ -21,8 +23,6 @@ from mlddpg.envs.observations import (
     UnrelatedObservation,
 )
 from mlddpg.envs.task import ConfiguredExploration
-from mlddpg.errors import ConfigError, SimulationError
-from mlddpg.plant_params import Arm2Config
 
 ASSET = "arm2.xml"
 JOINTS = ("shoulder", "elbow")

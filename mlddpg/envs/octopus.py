@@ -18,7 +18,9 @@ import mujoco
 import numba
 import numpy as np
 
-from mlddpg.envs.gymenv import TaskEnv, check_obs_type
+from mlddpg.common.errors import ConfigError, SimulationError
+from mlddpg.config.plant_constants import OctopusConfig
+from mlddpg.envs.as_gym import TaskEnv, check_obs_type
 from mlddpg.envs.observations import (
     Parts,
     RedundantObservation,
@@ -26,8 +28,6 @@ from mlddpg.envs.observations import (
     UnrelatedObservation,
 )
 from mlddpg.envs.task import ConfiguredExploration
-from mlddpg.errors import ConfigError, SimulationError
-from mlddpg.plant_params import OctopusConfig
 
 ASSET = "octopus.xml"
 

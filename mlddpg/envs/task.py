@@ -11,8 +11,8 @@ from typing import Protocol
 
 import numpy as np
 
+from mlddpg.common.noise import OUNoise, for_range
 from mlddpg.envs.observations import Parts
-from mlddpg.noise import OUNoise, for_range
 
 
 class Task(Protocol):

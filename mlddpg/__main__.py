@@ -1,0 +1,5 @@
+"""``python -m mlddpg``: the ``mlddpg`` command line."""
+
+from mlddpg.cli import app
+
+app()

@@ -1,0 +1,86 @@
+"""What `mlddpg train` hands the trainer for offline learning on a fixed ERD prefix: the run
+(its identity, hyperparameters and plant), its transitions, its layer 1, and the learning
+curve's evaluator. Every choice here decides what a run learns, so the train stages depend on
+this module (``mlddpg.pipeline.deps``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from mlddpg.build.inputs import pretrain_hint
+from mlddpg.common.errors import DataError, UserError
+from mlddpg.common.schema import to_dict
+from mlddpg.common.seeding import parse_seeds
+from mlddpg.config.algorithms import algorithm, objective_suffix
+from mlddpg.config.params import Params, TrainConfig, TrainDefaults
+from mlddpg.config.plants import file_safe, plant
+from mlddpg.data.erd import ERD
+from mlddpg.data.replay import Transitions
+from mlddpg.envs.make import plant_config, plant_differences, with_plant
+from mlddpg.evaluate.during_training import CurveEvaluator, NoEvaluation
+from mlddpg.learn import state_layer as layer1
+from mlddpg.learn.trainer import Run
+from mlddpg.runs.spec import RunSpec
+
+
+@dataclass
+class Built:
+    """A run ready for ``trainer.train``; ``params`` carry the plant its data came from."""
+
+    run: Run
+    params: Params
+    source: object             # replay.Transitions or online.OnlineSource
+    state_layer: dict | None
+    fields: dict               # the run folder template's fields (train.out)
+    evaluation: bool = True    # False: the data name no env to evaluate on
+
+
+def run_fields(env: str, obs: str, size, algo: str, objective: str | None) -> dict:
+    """The fields of the run folder template (``train.out``)."""
+    return dict(env=file_safe(env), obs=obs, size=size, algo=algo,
+                objective=objective_suffix(objective))
+
+
+def plant_of(p: Params, erd_: ERD, data: Path, allow: bool) -> Params:
+    """The run's plant is the one its ERD recorded; ``params`` must agree unless ``allow``."""
+    env = erd_.meta["env"]
+    diff = plant_differences(p, env, erd_.meta["env_params"])
+    if diff and not allow:
+        raise UserError(f"{data} was collected on another plant than the params file's: "
+                        + "; ".join(diff) + " (--plant-mismatch-ok trains on the data's plant)")
+    return with_plant(p, env, erd_.meta["env_params"])
+
+
+def offline_run(p: Params, d: TrainDefaults, c: TrainConfig, erd_: ERD, data: Path,
+                model: Path | None, allow_plant: bool, objective: str) -> Built:
+    """`mlddpg train` on ``erd_`` (the prefix of ``d.size`` transitions of file ``data``): the
+    plant the ERD recorded, the layer 1 that ``d.algo`` starts from (``learn.state_layer``)."""
+    seed_list, algo = parse_seeds(d.seeds), algorithm(d.algo)
+    env = erd_.meta["env"]
+    run_params = plant_of(p, erd_, data, allow_plant)
+    pretrained = algo.layer1 == "pretrained"
+    fields = run_fields(env, d.obs, d.size, d.algo, objective if pretrained else None)
+    model_path = Path(model or str(d.model).format(**fields)) if pretrained else None
+    if model_path is not None and not model_path.is_file():
+        raise DataError(f"{model_path}: model file not found; "
+                        + pretrain_hint(model_path, data, d.obs, d.size, d.seeds))
+    req = layer1.Layer1Request(erd_, d.obs, seed_list, p.network, model_path, objective)
+    state_layer = layer1.state_layer(algo.layer1, req)
+    spec = RunSpec(env, d.algo, d.obs, seed_list, str(data), d.size,
+                   None if model_path is None else str(model_path),
+                   objective if pretrained else None)
+    run = Run(spec, c, p.network, to_dict(plant_config(run_params, plant(env).name)))
+    return Built(run, run_params, Transitions.from_erd(erd_, d.obs), state_layer, fields,
+                 evaluation=erd_.meta.get("evaluation", True))
+
+
+def curve_evaluator(b: Built):
+    """The learning curve's evaluator: greedy rollouts on the run's plant (``NoEvaluation``
+    where the data name no env)."""
+    if not b.evaluation:
+        return NoEvaluation()
+    run, c = b.run, b.run.train
+    return CurveEvaluator(run.spec.env, b.params, run.spec.obs_type, run.spec.seeds,
+                          b.source.action_mean, b.source.action_std, c.gamma, c.saturation_bound,
+                          workers=c.eval_workers, threads=1)

@@ -1,0 +1,36 @@
+"""Running a built training run in its folder: the folder's state (continue, start over, or
+refuse), the curve's evaluator, then THE training loop (``learn.trainer.train``)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+from mlddpg.build.offline_run import Built, curve_evaluator
+from mlddpg.common.atomic import ensure_parent
+from mlddpg.common.errors import UserError
+from mlddpg.learn import trainer
+
+RUN_FILES = ("policy.pt", "run.json", "curve.csv", "checkpoint.pt")
+
+
+def prepare_run_folder(out: Path, resume: bool, force: bool) -> None:
+    """A folder holding a checkpoint is continued (--resume) or started over (--force, which
+    removes every file of the earlier run first), never overwritten by accident."""
+    if (out / "checkpoint.pt").exists() and not (resume or force):
+        raise UserError(f"{out} holds a checkpoint of an earlier run: --resume continues it, "
+                        "--force starts over")
+    if force and not resume:
+        for name in RUN_FILES:
+            (out / name).unlink(missing_ok=True)
+        for stale in out.glob("data-s*.npz"):  # an online run's data
+            stale.unlink()
+    ensure_parent(out / "curve.csv")
+
+
+def train_in(b: Built, out: Path, resume: bool, force: bool,
+             progress: Callable[[int, float | None], None] | None = None) -> None:
+    """Train ``b`` in folder ``out`` (curve.csv, checkpoint.pt, policy.pt, run.json)."""
+    prepare_run_folder(out, resume, force)
+    trainer.train(b.run, b.source, curve_evaluator(b), out, b.state_layer, resume=resume,
+                  progress=progress)

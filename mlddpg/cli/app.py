@@ -1,0 +1,111 @@
+"""The typer app every command registers with, and what all commands share: the params file,
+option overrides, one-line errors with their exit codes.
+
+typer and rich are used only in ``mlddpg.cli``. Every option defaults from params.yaml
+(``--params`` picks another file); bad input is one line on stderr and exit code 2.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import os
+from pathlib import Path
+
+import typer
+from rich.console import Console
+
+from mlddpg.cli.help import default
+from mlddpg.common.errors import SimulationError, TrainingDiverged, UserError
+
+app = typer.Typer(no_args_is_help=True, add_completion=False,
+                  help="ML-DDPG (Munk, Kober, Babuska, CDC 2016) and DDPG on a fixed ERD.")
+err = Console(stderr=True)
+
+
+@app.callback()
+def _root() -> None:
+    """ML-DDPG (Munk, Kober, Babuska, CDC 2016) and DDPG on a fixed ERD."""
+
+
+ParamsOpt = typer.Option(Path("params.yaml"), "--params",
+                         help="params file: the source of every default shown here")
+
+
+def user_errors(fn):
+    """Our errors as one line on stderr: a UserError exits 2, a failure of ours 1, Ctrl-C 130.
+    ``MLDDPG_DEBUG=1`` re-raises instead, with the traceback."""
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except typer.Exit:
+            raise
+        except (UserError, SimulationError, TrainingDiverged, KeyboardInterrupt) as exc:
+            if os.environ.get("MLDDPG_DEBUG") == "1":
+                raise
+            if isinstance(exc, KeyboardInterrupt):
+                err.print("[bold red]interrupted[/]: no file was left half-written (a training run "
+                          "keeps its last checkpoint: --resume continues it)", highlight=False)
+                raise typer.Exit(130) from None
+            head = "error" if isinstance(exc, UserError) else type(exc).__name__
+            err.print(f"[bold red]{head}:[/] {exc}", highlight=False, soft_wrap=True)
+            raise typer.Exit(2 if isinstance(exc, UserError) else 1) from None
+        except Exception as exc:  # a bug of ours: one line, the traceback on request
+            if os.environ.get("MLDDPG_DEBUG") == "1":
+                raise
+            first = str(exc).splitlines()[0] if str(exc) else ""
+            err.print(f"[bold red]internal error:[/] {type(exc).__name__}: {first} "
+                      "(MLDDPG_DEBUG=1 shows the traceback)", highlight=False, soft_wrap=True)
+            raise typer.Exit(1) from None
+
+    return wrapper
+
+
+def load_params(path: Path):
+    """The params file of ``--params`` (./params.yaml if there is one, else the built-in values)."""
+    from mlddpg.config.params import load_params as load
+
+    explicit = path != Path("params.yaml")
+    return load(path if (explicit or path.exists()) else None)
+
+
+def override(cfg, **cli):
+    """The stage config with every option given on the command line replacing its default;
+    the stage's own validation runs again on the result."""
+    return dataclasses.replace(cfg, **{k: v for k, v in cli.items() if v is not None})
+
+
+def template(text: str, **fields) -> Path:
+    return Path(str(text).format(**fields))
+
+
+def obs_opt(section: str):
+    return typer.Option(None, help=default("observation type: unrelated | redundant | state "
+                                           "(a control)", f"{section}.obs"))
+
+
+def seeds_opt(section: str):
+    return typer.Option(None, help=default("seeds, e.g. 0-4 or 0,3,7 (a batch dimension)",
+                                           f"{section}.seeds"))
+
+
+def checked_obs(obs: str | None) -> str | None:
+    from mlddpg.config.observation_types import check
+
+    return None if obs is None else check(obs, "--obs")
+
+
+def checked_objective(name: str | None) -> str | None:
+    from mlddpg.config.algorithms import OBJECTIVE_NAMES
+
+    if name is not None and name not in OBJECTIVE_NAMES:
+        raise UserError(f"unknown --objective {name!r}; choose one of {', '.join(OBJECTIVE_NAMES)}")
+    return name
+
+
+def setup_threads(threads: int) -> None:
+    from mlddpg.common.threads import setup_threads as setup
+
+    setup(threads)

@@ -1,0 +1,34 @@
+"""`mlddpg report`: Table II beside the paper, the paired comparison, Fig. 3 and the probe."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from mlddpg.cli.app import ParamsOpt, app, err, load_params, override, setup_threads, user_errors
+from mlddpg.cli.help import default
+
+
+@app.command()
+@user_errors
+def report(
+    runs: str | None = typer.Option(None, help=default("folder of run folders (several: "
+                                                       "comma-separated)", "report.runs")),
+    out: Path | None = typer.Option(None, help=default("report folder", "report.out")),
+    evals: Path | None = typer.Option(None, help=default("folder of `mlddpg eval` outputs; only "
+                                                         "those of the reported runs are used",
+                                                         "report.evals")),
+    probe: bool | None = typer.Option(None, "--probe/--no-probe",
+                                      help=default("representation probe", "report.probe")),
+    params: Path = ParamsOpt,
+) -> None:
+    """Table II beside the paper, paired comparison, Fig. 3, the probe: report.md + PNG + JSON."""
+    from mlddpg.report.document import build_report
+
+    p = load_params(params)
+    c = override(p.report, runs=runs, out=None if out is None else str(out),
+                 evals=None if evals is None else str(evals), probe=probe)
+    setup_threads(1)
+    build_report(c.runs, c.out, p, c, probe=c.probe)
+    err.print(f"wrote {c.out}/report.md, metrics.json and figures")

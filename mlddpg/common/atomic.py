@@ -1,0 +1,89 @@
+"""Atomic file writes: write a temporary file beside the target, fsync, then rename.
+
+A crash at any point leaves either the old file or none, never a half-written one that looks
+complete.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+from typing import IO
+
+from mlddpg.common.errors import UserError
+
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
+
+def ensure_parent(path: str | Path) -> Path:
+    """Create the parent folder of ``path`` or fail with one clear line."""
+    p = Path(path)
+    try:
+        p.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UserError(f"cannot create folder {p.parent}: {exc.strerror or exc}") from None
+    if p.is_dir():
+        raise UserError(f"output path {p} is a folder")
+    return p
+
+
+@contextlib.contextmanager
+def atomic_open(path: str | Path, mode: str = "wb") -> Iterator[IO]:
+    """Open a temporary file for writing; on success it replaces ``path`` atomically."""
+    p = ensure_parent(path)
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
+    except OSError as exc:
+        raise UserError(f"cannot write {p}: {exc.strerror or exc}") from None
+    try:
+        with os.fdopen(fd, mode) as f:
+            yield f
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the usual permissions
+        os.replace(tmp, p)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def save_torch(obj, path: str | Path) -> None:
+    """torch.save, atomically (serialised in memory first, then written and renamed)."""
+    import io
+
+    import torch
+
+    buf = io.BytesIO()
+    torch.save(obj, buf)
+    with atomic_open(path) as f:
+        f.write(buf.getvalue())
+
+
+def read_torch(path: Path, what: str, fmt: str, version: int, advice: str) -> dict:
+    """A file ``save_torch`` wrote with ``format`` ``fmt`` and ``version`` (files without one
+    are version 1); anything else is one DataError line naming ``what`` and the version."""
+    import torch
+
+    from mlddpg.common.errors import DataError
+
+    try:
+        blob = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as exc:  # truncated or foreign file: torch raises many kinds
+        raise DataError(f"{path}: unreadable {what}: {str(exc).splitlines()[0][:200]}") from None
+    if not isinstance(blob, dict) or blob.get("format") != fmt:
+        raise DataError(f"{path}: not an mlddpg {what}")
+    got = blob.get("version", 1)
+    if got != version:
+        raise DataError(f"{path}: {what.split()[0]} format version {got}; this mlddpg reads version "
+                        f"{version} ({advice})")
+    return blob
+
+
+def write_text(path: str | Path, text: str) -> None:
+    with atomic_open(path, "w") as f:
+        f.write(text)

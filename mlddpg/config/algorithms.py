@@ -1,0 +1,60 @@
+"""The algorithm registry: each entry says which layer 1 its actor and critic start from.
+
+``learned``: layer 1 is trained with the rest (DDPG). ``pretrained``: layer 1 is the model
+network's, copied and frozen (ML-DDPG, the paper's ML-DDPG section; docs/method.md).
+``random``: a freshly
+initialised layer 1, frozen (a control). ``mlddpg.learn.state_layer`` maps each kind to the code that
+provides it; the trainer only ever sees the resulting ``state_layer``. Adding an algorithm
+that is this loop with another layer 1 is one entry here (and a kind there if it is new).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+from mlddpg.common.errors import ConfigError
+
+Layer1 = Literal["learned", "pretrained", "random"]
+
+
+@dataclass(frozen=True)
+class Algorithm:
+    name: str
+    label: str        # as the report and figures name it
+    layer1: Layer1
+
+
+ALGORITHMS: dict[str, Algorithm] = {a.name: a for a in (
+    Algorithm("ddpg", "DDPG", "learned"),
+    Algorithm("mlddpg", "ML-DDPG", "pretrained"),
+    Algorithm("mlddpg-random", "ML-DDPG, random layer 1", "random"),
+)}
+PAIRED = ("ddpg", "mlddpg")  # the report's paired comparison: second minus first
+# pre-training objectives of layer 1 (mlddpg/learn/objectives.py; the first is the paper's L_m). An
+# objective is a parameter of pre-training, not an algorithm: `--algo mlddpg` trains on
+# whatever layer the model file holds.
+OBJECTIVE_NAMES = ("predictive", "reconstruction", "inverse", "reward", "next-observation")
+
+
+def algorithm(name: str) -> Algorithm:
+    if name not in ALGORITHMS:
+        raise ConfigError(f"unknown algo {name!r}; choose one of {', '.join(ALGORITHMS)}")
+    return ALGORITHMS[name]
+
+
+def label(name: str) -> str:
+    """The report's name of an algorithm, "mlddpg:OBJECTIVE" for another layer-1 objective."""
+    algo, _, objective = name.partition(":")
+    base = ALGORITHMS[algo].label if algo in ALGORITHMS else algo
+    return f"{base} ({objective})" if objective else base
+
+
+def run_algo(algo: str, objective: str | None) -> str:
+    """How the report keys a run: the algorithm, "ALGO:OBJECTIVE" for another objective."""
+    return algo if objective in (None, OBJECTIVE_NAMES[0]) else f"{algo}:{objective}"
+
+
+def objective_suffix(objective: str | None) -> str:
+    """How path templates spell an objective: nothing for the paper's, "-NAME" otherwise."""
+    return "" if objective in (None, OBJECTIVE_NAMES[0]) else f"-{objective}"

@@ -1,0 +1,379 @@
+"""params.yaml -> validated, frozen dataclasses, one per stage.
+
+Every [ours] value of docs/benchmarks.md and every setting of the paper's Sec. IV lives in
+params.yaml. The stage configs hold hyperparameters only; the default selections and paths
+of a stage (``train.algo``, ``train.data``, ...) are parsed into ``TrainDefaults`` and
+``PretrainDefaults``, from which the CLI builds a run's one identity (``run.RunSpec``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Literal
+
+import yaml
+
+from mlddpg.common.errors import ConfigError
+from mlddpg.common.schema import build, positive, to_dict  # noqa: F401 (re-exported)
+from mlddpg.config.algorithms import ALGORITHMS, OBJECTIVE_NAMES
+from mlddpg.config.observation_types import OBS_TYPES, check, check_all
+from mlddpg.config.plant_constants import Arm2Config, GymConfig, OctopusConfig, OUConfig  # noqa: F401 (re-exported)
+from mlddpg.config.plants import plant
+
+DEFAULT_PARAMS = Path("params.yaml")
+
+
+@dataclass(frozen=True)
+class CollectConfig:
+    """`mlddpg collect`: which plant, how many transitions, which seed, where."""
+
+    env: str = "arm2"            # a registered plant (mlddpg/config/plants.py)
+    size: int = 90000
+    seed: int = 0
+    out: str = "data/erd/{env}-s{seed}.npz"
+
+    def __post_init__(self) -> None:
+        if self.size <= 0:
+            raise ConfigError(f"collect.size must be > 0, got {self.size}")
+        plant(self.env)  # a registered plant or a Gymnasium id (checked when it is built)
+
+
+@dataclass(frozen=True)
+class NetworkConfig:
+    """The paper's network description and Sec. IV: hidden width 100 everywhere; ReLU and
+    batch-norm placement [ours]."""
+
+    hidden: int = 100
+    batch_norm: bool = True      # on the observation input, part of layer 1
+    bn_momentum: float = 0.01    # running statistics: stat <- (1 - m) stat + m batch_stat
+    bn_init: Literal["unit", "data"] = "unit"  # running statistics start at (0, 1) or at the
+                                 # ERD's input mean and variance (before the targets are copied)
+
+    def __post_init__(self) -> None:
+        positive("network", hidden=self.hidden)
+        if self.bn_init not in ("unit", "data"):
+            raise ConfigError(f"network.bn_init must be unit or data, got {self.bn_init!r}")
+        if not 0 < self.bn_momentum <= 1:
+            raise ConfigError(f"network.bn_momentum must be in (0, 1], got {self.bn_momentum}")
+
+
+@dataclass(frozen=True)
+class PretrainDefaults:
+    """`mlddpg pretrain`'s default selections and paths (params.yaml ``pretrain``)."""
+
+    data: str = "data/erd/arm2-s0.npz"
+    obs: str = "unrelated"
+    size: int = 30000
+    seeds: str = "0-4"
+    out: str = "data/models/{env}-{obs}-{size}{objective}.pt"  # {objective}: "" for predictive
+
+    def __post_init__(self) -> None:
+        check(self.obs, "pretrain.obs")
+        positive("pretrain", size=self.size)
+
+
+@dataclass(frozen=True)
+class TrainDefaults:
+    """`mlddpg train`'s default selections and paths (params.yaml ``train``)."""
+
+    algo: str = "mlddpg"
+    data: str = "data/erd/arm2-s0.npz"
+    obs: str = "unrelated"
+    size: int = 30000
+    seeds: str = "0-4"
+    model: str = "data/models/{env}-{obs}-{size}{objective}.pt"
+    out: str = "data/runs/{env}-{obs}-{size}-{algo}{objective}"
+
+    def __post_init__(self) -> None:
+        check(self.obs, "train.obs")
+        positive("train", size=self.size)
+        if self.algo not in ALGORITHMS:
+            raise ConfigError(f"train.algo must be one of {', '.join(ALGORITHMS)}, got {self.algo!r}")
+
+
+@dataclass(frozen=True)
+class PretrainConfig:
+    """`mlddpg pretrain`: the model loss L_m (the paper's ML-DDPG section; docs/method.md)
+    fitted with Adam."""
+
+    steps: int = 5000            # [ours] M, pre-training steps
+    batch_size: int = 64         # [ours]
+    lr: float = 1e-3             # [paper] alpha_m
+    reward_weight: float = 10.0  # [paper] lambda_m
+    target_gradient: bool = False  # [ours] gradient through the target s_{t+1}
+    objective: str = "predictive"  # the paper's L_m; or a contrast (mlddpg/learn/objectives.py)
+    log_interval: int = 100
+    threads: int = 1
+
+    def __post_init__(self) -> None:
+        positive("pretrain", steps=self.steps, batch_size=self.batch_size, lr=self.lr,
+                 log_interval=self.log_interval, threads=self.threads)
+        if self.objective not in OBJECTIVE_NAMES:
+            raise ConfigError(f"pretrain.objective must be one of {', '.join(OBJECTIVE_NAMES)}, "
+                              f"got {self.objective!r}")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """`mlddpg train`: DDPG / ML-DDPG on a fixed ERD (the paper's method and Sec. IV; docs/method.md)."""
+
+    steps: int = 40000           # [paper] learning steps (30,000 on the octopus)
+    batch_size: int = 64         # [ours] as in DDPG
+    actor_lr: float = 1e-4       # [paper] alpha_a
+    critic_lr: float = 1e-3      # [paper] alpha_c
+    gamma: float = 0.99          # [paper]
+    tau: float = 1e-3            # [paper] soft target updates
+    critic_l2: float = 0.002     # [paper] lambda_c, penalty (lambda_c / 2) sum ||W||^2
+    saturation_weight: float = 50.0  # [paper] lambda_a
+    saturation_bound: float = 5.0    # [paper] in standard deviations of the exploration data
+    eval_interval: int = 100     # [paper] T
+    checkpoint_interval: int = 5000
+    threads: int = 0             # 0: the rule in mlddpg/learn/engine.py (by the number of seeds)
+    engine: Literal["auto", "eager", "compiled"] = "auto"  # one update either way (engine.py)
+    eval_workers: int = 0        # 1: a second process on the other core shares the curve's
+                                 # evaluations with the trainer (same numbers, evaluate.py)
+
+    def __post_init__(self) -> None:
+        positive("train", steps=self.steps, batch_size=self.batch_size, actor_lr=self.actor_lr,
+                 critic_lr=self.critic_lr, eval_interval=self.eval_interval,
+                 saturation_bound=self.saturation_bound, checkpoint_interval=self.checkpoint_interval)
+        if self.threads < 0:
+            raise ConfigError(f"train.threads must be >= 0 (0: automatic), got {self.threads}")
+        if not 0 <= self.tau <= 1 or not 0 <= self.gamma < 1:
+            raise ConfigError("train.tau must be in [0, 1] and train.gamma in [0, 1)")
+        if self.eval_workers not in (0, 1):
+            raise ConfigError(f"train.eval_workers must be 0 or 1, got {self.eval_workers}")
+        if self.critic_l2 < 0 or self.saturation_weight < 0:
+            raise ConfigError("train.critic_l2 and train.saturation_weight must be >= 0")
+
+
+@dataclass(frozen=True)
+class OnlineConfig:
+    """`mlddpg train --online`: learning while collecting (learn/online_learning.py, docs/method.md)."""
+
+    warmup: int = 1000           # [ours] OU exploration steps per seed before learning starts
+    noise_fraction: float = 0.0  # [ours] exploration std / half the action range; 0: the
+                                 # plant's collection value (ou.std_fraction, 1/5)
+    model_steps: int = 1         # [ours] model-loss updates per learning step (ML-DDPG)
+    model_sync: int = 1000       # [ours] learning steps between copies of the model's layer 1
+
+    def __post_init__(self) -> None:
+        positive("online", warmup=self.warmup, model_sync=self.model_sync)
+        if self.noise_fraction < 0 or self.model_steps < 0:
+            raise ConfigError("online.noise_fraction and online.model_steps must be >= 0")
+
+
+@dataclass(frozen=True)
+class EvalConfig:
+    """`mlddpg eval`: the final policy on the evaluation reference, recorded for Rerun."""
+
+    record: bool = True          # write the .rrd (recordings are not byte-deterministic)
+    threads: int = 1
+
+    def __post_init__(self) -> None:
+        positive("eval", threads=self.threads)
+
+
+@dataclass(frozen=True)
+class ReportConfig:
+    """`mlddpg report`: Table II and friends over every run in ``runs``."""
+
+    runs: str = "data/runs"
+    evals: str = "data/eval"     # `mlddpg eval` outputs, one folder per run (optional)
+    out: str = "data/report"
+    final_steps: int = 1000      # [paper] c, the window of the final performance
+    settle_eps: float = 0.05     # [paper] settling band
+    bootstrap_samples: int = 10000
+    seed: int = 0                # of the bootstrap streams
+    probe: bool = True
+    probe_samples: int = 4000    # ERD transitions for the representation probe (half fit, half test)
+
+    def __post_init__(self) -> None:
+        positive("report", final_steps=self.final_steps, settle_eps=self.settle_eps,
+                  bootstrap_samples=self.bootstrap_samples, probe_samples=self.probe_samples)
+
+
+@dataclass(frozen=True)
+class GridConfig:
+    """The 2-link arm's grid that dvc.yaml's ``matrix:`` stages run over (seeds batched inside)."""
+
+    obs: tuple[str, ...] = OBS_TYPES
+    size: tuple[int, ...] = (15000, 30000, 90000)
+    algo: tuple[str, ...] = ("ddpg", "mlddpg")
+    seeds: str = "0-4"
+
+    def __post_init__(self) -> None:
+        _check_grid("grid", self)
+
+
+def _check_grid(where: str, grid) -> None:
+    check_all(grid.obs, f"{where}.obs")
+    bad = [v for v in grid.algo if v not in ALGORITHMS]
+    if bad:
+        raise ConfigError(f"{where}.algo has {bad[0]!r}; choose from {', '.join(ALGORITHMS)}")
+    if any(v <= 0 for v in grid.size):
+        raise ConfigError(f"{where}.size must be > 0, got {list(grid.size)}")
+
+
+@dataclass(frozen=True)
+class OctopusGridConfig:
+    """The octopus arm's own grid (the paper's Sec. IV: one ERD size, 30,000 learning steps)."""
+
+    obs: tuple[str, ...] = OBS_TYPES
+    size: tuple[int, ...] = (90000,)
+    algo: tuple[str, ...] = ("ddpg", "mlddpg")
+    seeds: str = "0-2"
+    steps: int = 30000
+    collect_size: int = 90000
+
+    def __post_init__(self) -> None:
+        _check_grid("octopus_grid", self)
+        positive("octopus_grid", steps=self.steps, collect_size=self.collect_size)
+
+
+@dataclass(frozen=True)
+class ControlsConfig:
+    """The reproduction's controls on the arm (dvc.yaml ``control-*``); no sizes, no stages."""
+
+    size: tuple[int, ...] = ()
+    tau: float = 0.01
+
+    def __post_init__(self) -> None:
+        if any(v <= 0 for v in self.size) or not 0 < self.tau <= 1:
+            raise ConfigError("controls.size must be > 0 and controls.tau in (0, 1]")
+
+
+@dataclass(frozen=True)
+class RepresentationConfig:
+    """The representation study (dvc.yaml ``repr-*``): the other layer-1 objectives, on one
+    ERD prefix of the arm, beside the grid's DDPG and ML-DDPG and the random frozen layer."""
+
+    objectives: tuple[str, ...] = OBJECTIVE_NAMES[1:]
+    obs: tuple[str, ...] = OBS_TYPES
+    size: int = 30000
+
+    def __post_init__(self) -> None:
+        bad = [o for o in self.objectives if o not in OBJECTIVE_NAMES]
+        if bad:
+            raise ConfigError(f"representation.objectives has {bad[0]!r}; choose from "
+                              f"{', '.join(OBJECTIVE_NAMES)}")
+        check_all(self.obs, "representation.obs")
+        positive("representation", size=self.size)
+
+
+def file_safe_name(where: str, name: str) -> None:
+    """A name that becomes part of output paths: one word, no separators, not hidden."""
+    if not name or any(c in name for c in "/\\ ") or name.startswith("."):
+        raise ConfigError(f"{where}: name {name!r} must be a file-safe word")
+
+
+@dataclass(frozen=True)
+class BenchmarkConfig:
+    """One extra benchmark of dvc.yaml's ``bench-*`` stages: a Gymnasium id or minari:ID."""
+
+    name: str                    # file-safe: its outputs are data/erd/<name>-s<seed>.npz, ...
+    env: str
+    size: int = 30000
+    seeds: str = "0-4"
+    steps: int = 20000
+
+    def __post_init__(self) -> None:
+        file_safe_name("benchmarks", self.name)
+        positive(f"benchmarks.{self.name}", size=self.size, steps=self.steps)
+
+
+@dataclass(frozen=True)
+class OnlineRunConfig:
+    """One plant of dvc.yaml's ``online-*`` stages: `mlddpg train --online` there, then offline
+    learning on each seed's collected data (`--replay`)."""
+
+    name: str                    # file-safe: its outputs are data/online/runs/<name>-<obs>-<algo>
+    env: str                     # a registered plant or a Gymnasium id
+    seeds: str = "0-4"
+    steps: int = 40000           # learning steps (= environment steps per seed after the warm-up)
+
+    def __post_init__(self) -> None:
+        file_safe_name("online_grid.runs", self.name)
+        positive(f"online_grid.runs.{self.name}", steps=self.steps)
+
+
+@dataclass(frozen=True)
+class OnlineGridConfig:
+    """Learning while collecting in the pipeline (dvc.yaml ``online-*``): every run x obs x algo."""
+
+    obs: tuple[str, ...] = OBS_TYPES
+    algo: tuple[str, ...] = ("ddpg", "mlddpg")
+    runs: tuple[OnlineRunConfig, ...] = (OnlineRunConfig("arm2", "arm2"),)
+
+    def __post_init__(self) -> None:
+        check_all(self.obs, "online_grid.obs", OBS_TYPES)
+        if any(a not in ("ddpg", "mlddpg") for a in self.algo):
+            raise ConfigError("online_grid.algo must be among ddpg, mlddpg")
+        if not self.runs:
+            raise ConfigError("online_grid.runs must name at least one plant (the report reads "
+                              "their folders)")
+        names = [r.name for r in self.runs]
+        if len(set(names)) != len(names):
+            raise ConfigError(f"online_grid.runs: the names {names} must differ (output folders)")
+
+
+@dataclass(frozen=True)
+class Params:
+    """The whole params.yaml."""
+
+    arm2: Arm2Config = field(default_factory=Arm2Config)
+    octopus: OctopusConfig = field(default_factory=OctopusConfig)
+    gym: GymConfig = field(default_factory=GymConfig)
+    collect: CollectConfig = field(default_factory=CollectConfig)
+    network: NetworkConfig = field(default_factory=NetworkConfig)
+    pretrain: PretrainConfig = field(default_factory=PretrainConfig)
+    train: TrainConfig = field(default_factory=TrainConfig)
+    eval: EvalConfig = field(default_factory=EvalConfig)
+    online: OnlineConfig = field(default_factory=OnlineConfig)
+    report: ReportConfig = field(default_factory=ReportConfig)
+    grid: GridConfig = field(default_factory=GridConfig)
+    octopus_grid: OctopusGridConfig = field(default_factory=OctopusGridConfig)
+    controls: ControlsConfig = field(default_factory=ControlsConfig)
+    benchmarks: tuple[BenchmarkConfig, ...] = ()
+    representation: RepresentationConfig = field(default_factory=RepresentationConfig)
+    online_grid: OnlineGridConfig = field(default_factory=OnlineGridConfig)
+    pretrain_defaults: PretrainDefaults = field(default_factory=PretrainDefaults)
+    train_defaults: TrainDefaults = field(default_factory=TrainDefaults)
+
+
+# params.yaml keeps a stage's selections beside its hyperparameters; they parse apart
+_SPLIT = {"pretrain": ("pretrain_defaults", PretrainDefaults),
+          "train": ("train_defaults", TrainDefaults)}
+
+
+def _split_sections(raw: dict) -> dict:
+    out = {k: v for k, v in raw.items() if k not in {t for t, _ in _SPLIT.values()}}
+    for section, (target, cls) in _SPLIT.items():
+        sec = raw.get(section)
+        if isinstance(sec, dict):
+            names = {f.name for f in fields(cls)}
+            out[section] = {k: v for k, v in sec.items() if k not in names}
+            out[target] = {k: v for k, v in sec.items() if k in names}
+    return out
+
+
+def load_params(path: str | Path | None = None) -> Params:
+    """Read and validate a params file (default ``params.yaml`` in the working directory).
+
+    A missing default file gives the built-in defaults; a missing explicit file is an error.
+    """
+    p = Path(path) if path is not None else DEFAULT_PARAMS
+    if not p.exists():
+        if path is None:
+            return Params()
+        raise ConfigError(f"params file {p} does not exist")
+    try:
+        raw = yaml.safe_load(p.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"params file {p} is not valid YAML: {str(exc).splitlines()[0]}") from None
+    if not isinstance(raw, dict):
+        raise ConfigError(f"params file {p} must hold a mapping at the top level")
+    return build(Params, _split_sections(raw))
+
+

@@ -1,0 +1,89 @@
+"""Mini-batches from a fixed ERD for learning, one independent index stream per seed.
+
+Actions are scaled to zero mean and unit standard deviation of the exploration data (the
+paper's Sec. III-D), using the statistics of the ERD prefix that is learned from.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+import torch
+
+from mlddpg.data.erd import ERD
+
+
+def as_f32(x) -> torch.Tensor:
+    """A float32 tensor of an array (a contiguous copy where it has to be)."""
+    return torch.from_numpy(np.ascontiguousarray(x, dtype=np.float32))
+
+
+def uniform_indices(n: int, gens: Sequence[torch.Generator], batch_size: int) -> torch.Tensor:
+    """(K, B) uniform indices into n transitions, row k drawn from seed k's own generator."""
+    return torch.stack([torch.randint(n, (batch_size,), generator=g) for g in gens])
+
+
+class Batch(NamedTuple):
+    """One mini-batch per seed: every field has leading (K, B)."""
+
+    obs: torch.Tensor
+    action: torch.Tensor
+    reward: torch.Tensor
+    next_obs: torch.Tensor
+    terminal: torch.Tensor   # 1.0 where the episode terminated (not where it was cut)
+
+
+@dataclass(frozen=True)
+class Transitions:
+    obs: torch.Tensor        # (N, n) float32
+    action: torch.Tensor     # (N, p) float32, scaled
+    reward: torch.Tensor     # (N,)
+    next_obs: torch.Tensor   # (N, n)
+    terminal: torch.Tensor   # (N,) 1.0 where the episode terminated (not truncated)
+    action_mean: np.ndarray
+    action_std: np.ndarray
+
+    @classmethod
+    def from_erd(cls, erd: ERD, obs_type: str,
+                 scaling: tuple[np.ndarray, np.ndarray] | None = None) -> Transitions:
+        """``scaling``: (mean, std) of another prefix to scale the actions with (default the
+        ERD's own)."""
+        o, o2 = erd.obs(obs_type)
+        mean, std = scaling if scaling is not None else (erd.action_mean, erd.action_std)
+        a = (erd.arrays["action"] - mean) / std
+        return cls(as_f32(o), as_f32(a), as_f32(erd.arrays["reward"]), as_f32(o2),
+                   as_f32(erd.arrays["terminated"]), mean, std)
+
+    def __len__(self) -> int:
+        return len(self.reward)
+
+    def indices(self, gens: Sequence[torch.Generator], batch_size: int) -> torch.Tensor:
+        """(K, B) uniform indices, row k drawn from seed k's own generator."""
+        return uniform_indices(len(self), gens, batch_size)
+
+    def action_dim(self) -> int:
+        return self.action.shape[1]
+
+    def sample(self, gens: Sequence[torch.Generator], batch_size: int) -> Batch:
+        """A uniform mini-batch per seed (the trainer's ``Source``)."""
+        return self.batch(self.indices(gens, batch_size))
+
+    def advance(self, learner, step: int) -> None:
+        """A fixed ERD does not grow."""
+
+    def save(self, out) -> None:
+        """The ERD stays where it is."""
+
+    def state(self) -> dict:
+        return {}
+
+    def load_state(self, state: dict) -> None:
+        pass
+
+    def batch(self, idx: torch.Tensor) -> Batch:
+        """The transitions at ``idx`` (K, B)."""
+        return Batch(self.obs[idx], self.action[idx], self.reward[idx], self.next_obs[idx],
+                     self.terminal[idx])

@@ -1,0 +1,46 @@
+"""The Gymnasium face of a task: one class for every plant.
+
+A task (plant + target + reward, e.g. ``TwoLinkArmTask``) and an observation builder make a
+``gym.Env``; the plants' registered envs subclass it only to say how they are built and what
+extra ``info`` they report.
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+
+from mlddpg.config.observation_types import check
+
+
+def check_obs_type(obs_type: str) -> str:
+    check(obs_type, "obs_type")
+    return obs_type
+
+
+class TaskEnv(gym.Env):
+    """Observations from ``builder``, actions clipped to the task's bounds; ``info["state"]``
+    is the internal state and ``info["distance"]`` the task's distance to its target."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, task, builder):
+        self.task, self.builder = task, builder
+        self.observation_space = gym.spaces.Box(-np.inf, np.inf, (builder.dim,), np.float32)
+        self.action_space = gym.spaces.Box(task.action_low, task.action_high, (task.action_dim,),
+                                           np.float32)
+
+    def _info(self) -> dict:
+        return {"state": self.task.state(), "distance": self.task.distance()}
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        self.task.reset(self.np_random)
+        obs = self.builder.reset(self.task.parts(), self.np_random)
+        return obs.astype(np.float32), self._info()
+
+    def step(self, action):
+        u = np.clip(np.asarray(action, dtype=np.float64), self.task.action_low, self.task.action_high)
+        reward, terminated, truncated = self.task.step(u)
+        obs = self.builder.step(self.task.parts(), u)
+        return obs.astype(np.float32), reward, terminated, truncated, self._info()

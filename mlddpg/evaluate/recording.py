@@ -1,0 +1,110 @@
+"""Rerun recordings of evaluation episodes (the only module that imports rerun).
+
+One recording holds every seed of a run under ``seed_<k>/``; timelines ``step`` (control
+step) and ``time`` (seconds). Per seed:
+
+- ``arm``: 2-D drawing of the plant (``arm/links``) and its reference point (``arm/reference``);
+- the plant's time series (for the 2-link arm ``joints/angle``, ``joints/velocity``, ``tip/x``
+  and ``tip/y`` beside the reference);
+- ``action``: the actor's outputs in the scaled space beside the saturation bound +-b;
+- ``control``: what reached the plant (unscaled, clipped); ``reward``;
+- ``learned_state``: the first-layer output s_t, one series per unit.
+
+The default blueprint opens on seed 0's arm view beside its time series.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from mlddpg.common.atomic import ensure_parent
+from mlddpg.common.errors import UserError
+from mlddpg.evaluate.probe import pca_2d
+
+
+def _index(steps: np.ndarray, dt: float) -> list:
+    return [rr.TimeColumn("step", sequence=steps), rr.TimeColumn("time", duration=steps * dt)]
+
+
+def _series(rec: rr.RecordingStream, path: str, names: Sequence[str], values: np.ndarray,
+            steps: np.ndarray, dt: float) -> None:
+    values = np.asarray(values, dtype=np.float64).reshape(len(steps), -1)
+    rec.log(path, rr.SeriesLines(names=list(names)), static=True)
+    rec.send_columns(path, indexes=_index(steps, dt),
+                     columns=rr.Scalars.columns(scalars=values.reshape(-1)).partition(
+                         [values.shape[1]] * len(steps)))
+
+
+def _blueprint(seed_path: str, series: Sequence[str], drawing: bool) -> rrb.Blueprint:
+    """The plant's drawing and the learned state's PCA projection beside the time series (no
+    drawing for a plant without one): scrub through time to see both move together."""
+    plots = rrb.Vertical(*[rrb.TimeSeriesView(origin=f"{seed_path}/{name}", name=name)
+                           for name in series])
+    pca = rrb.Spatial2DView(origin=f"{seed_path}/learned_state_pca", name="learned state (PCA)")
+    views = [rrb.Vertical(rrb.Spatial2DView(origin=f"{seed_path}/arm", name="arm"), pca)] \
+        if drawing else [pca]
+    return rrb.Blueprint(rrb.Horizontal(*views, plots, column_shares=[2, 3]), collapse_panels=True)
+
+
+def write(path: str | Path, episodes: Sequence[tuple[str, object]], task, seeds: Sequence[int],
+          bound: float, recording_id: str = "mlddpg-eval") -> Path:
+    """Write one ``.rrd`` with every seed's episode; atomic (temp file, then rename).
+
+    ``episodes``: (entity prefix, ``evaluate.Rollout``) pairs, the first with prefix "" (the
+    octopus adds its generalisation test as "generalisation/"); ``task`` supplies ``series``,
+    ``drawing`` and ``control_dt`` for the plant.
+    """
+    path = Path(path)
+    ensure_parent(path)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    rec = rr.RecordingStream("mlddpg", recording_id=recording_id)
+    rec.set_log_time_enabled(False)
+    first = episodes[0][1].state[0, :2]
+    views = [*task.series(first), "action", "reward"]
+    drawn = task.drawing(first) is not None
+    try:
+        try:
+            rec.save(tmp, default_blueprint=_blueprint(f"seed_{seeds[0]}", views, drawn))
+        except Exception as exc:  # rerun reports unwritable paths with its own exception types
+            raise UserError(f"cannot write the recording {path}: {exc}") from None
+        dt = task.control_dt
+        for k, seed, (prefix, roll) in ((k, s, e) for e in episodes for k, s in enumerate(seeds)):
+            n = int(roll.valid[k].sum())
+            root = f"{prefix}seed_{seed}"
+            s_steps, a_steps = np.arange(n + 1), np.arange(n)
+            plant = task.series(roll.state[k, : n + 1])
+            for name, (names, values) in plant.items():
+                _series(rec, f"{root}/{name}", names, values, s_steps, dt)
+            p = roll.action.shape[2]
+            act = np.concatenate((roll.action[k, :n], np.full((n, 2), [bound, -bound])), 1)
+            _series(rec, f"{root}/action", [f"a_{i + 1}" for i in range(p)] + ["+bound", "-bound"],
+                    act, a_steps, dt)
+            _series(rec, f"{root}/control", [f"u_{i + 1}" for i in range(p)], roll.control[k, :n],
+                    a_steps, dt)
+            _series(rec, f"{root}/reward", ["r"], roll.reward[k, :n], a_steps + 1, dt)
+            if roll.features is not None:
+                f = roll.features[k, :n]
+                _series(rec, f"{root}/learned_state", [f"s_{i + 1}" for i in range(f.shape[1])], f,
+                        a_steps, dt)
+                xy = pca_2d(f.astype(np.float64))
+                rec.send_columns(f"{root}/learned_state_pca", indexes=_index(a_steps, dt),
+                                 columns=rr.Points2D.columns(positions=xy).partition([1] * n))
+            if not drawn:
+                continue
+            links, ref = task.drawing(roll.state[k, : n + 1])
+            rec.send_columns(f"{root}/arm/links", indexes=_index(s_steps, dt),
+                             columns=rr.LineStrips2D.columns(strips=[[seg] for seg in links]))
+            rec.send_columns(f"{root}/arm/reference", indexes=_index(s_steps, dt),
+                             columns=rr.Points2D.columns(positions=ref).partition([1] * (n + 1)))
+        rec.disconnect()
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+    return path

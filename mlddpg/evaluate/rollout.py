@@ -1,0 +1,216 @@
+"""Greedy rollouts on the evaluation reference, batched over seeds (the paper's Sec. IV).
+
+Every evaluation of a run replays the same episode: the evaluation reference is fixed and the
+observation noise of o_unrelated is drawn from a stream that restarts at each evaluation, so a
+learning curve measures changes of the policy only.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from mlddpg.common.seeding import numpy_rng
+from mlddpg.config.params import Params
+from mlddpg.envs.make import eval_episodes, make_batch, make_task
+from mlddpg.learn.nets import Actor, Critic
+from mlddpg.runs.curve import CURVE_COLUMNS
+
+
+@dataclass
+class Rollout:
+    """E episodes per seed (row k * E + e: seed k's episode e); arrays are (K E, T, ...) and
+    ``valid`` masks steps after the end."""
+
+    obs: np.ndarray
+    action: np.ndarray      # scaled, as the actor produced it
+    control: np.ndarray     # applied to the plant (unscaled and clipped)
+    reward: np.ndarray
+    state: np.ndarray       # s_t before each action, plus the final one: (K E, T + 1, s)
+    distance: np.ndarray    # tip/target distance after each action (NaN: the plant has none)
+    valid: np.ndarray
+    q: np.ndarray           # critic's Q(o_t, a_t) along the rollout
+    features: np.ndarray | None = None  # learned state s = layer 1 (o_t): (K E, T, hidden)
+    terminated: np.ndarray | None = None  # (K E,) the episode ended on the task's own terms
+    warmup: int = 0                        # the first steps were random actions, not the policy
+    q_end: np.ndarray | None = None        # (K E,) Q(o_n, pi(o_n)) after a time-limit cut, else 0
+    episodes: int = 1                      # E
+    clipped: np.ndarray | None = None      # (K E, T, p) the command was beyond the actuator's
+                                           # limits (the plant got the clipped value)
+
+    def lengths(self) -> np.ndarray:
+        return self.valid.sum(axis=1)
+
+    def first_episodes(self) -> Rollout:
+        """Each seed's first episode only (what a recording or Fig. 4 shows)."""
+        e = self.episodes
+        pick = {f.name: (v[::e] if isinstance(v, np.ndarray) else v)
+                for f in dataclasses.fields(self) for v in [getattr(self, f.name)]}
+        return Rollout(**(pick | {"episodes": 1}))
+
+    def episode_summary(self, gamma: float, bound: float) -> np.ndarray:
+        """(K E, 7) rows of CURVE_COLUMNS over the policy's steps (after any warm-up).
+
+        The realised discounted return-to-go of an episode cut by the time limit is bootstrapped
+        with the critic's Q(o_n, pi(o_n)), as the critic's own target is: without it every late
+        state would look overestimated by the missing tail.
+        """
+        out = np.zeros((len(self.reward), len(CURVE_COLUMNS)))
+        w = self.warmup
+        for k, (r, v) in enumerate(zip(self.reward, self.valid)):
+            n = int(v.sum())
+            if n <= w:  # the episode ended during the warm-up: the policy never acted
+                out[k] = np.nan
+                continue
+            g = 0.0 if self.q_end is None else float(self.q_end[k])
+            togo = np.zeros(n)
+            for t in range(n - 1, -1, -1):  # discounted return-to-go from every visited state
+                g = r[t] + gamma * g
+                togo[t] = g
+            clip = np.nan if self.clipped is None else float(self.clipped[k, w:n].mean())
+            ended = np.nan if self.terminated is None else float(self.terminated[k])
+            out[k] = (r[w:n].sum(), float((np.abs(self.action[k, w:n]) > bound).mean()),
+                      self.distance[k, n - 1], self.q[k, w:n].mean(), togo[w:].mean(), clip,
+                      ended)
+        return out
+
+    def summary(self, gamma: float, bound: float) -> np.ndarray:
+        """(K, 7): each seed's mean over its E episodes of ``episode_summary``."""
+        rows = self.episode_summary(gamma, bound)
+        return rows.reshape(-1, self.episodes, rows.shape[1]).mean(axis=1)
+
+
+@dataclass
+class _Buffers:
+    obs: np.ndarray
+    act: np.ndarray
+    ctrl: np.ndarray
+    rew: np.ndarray
+    dist: np.ndarray
+    state: np.ndarray
+    valid: np.ndarray
+    current: np.ndarray
+    ended: np.ndarray
+    clipped: np.ndarray
+
+    @classmethod
+    def empty(cls, n: int, t_max: int, obs_dim: int, p: int, s: int) -> _Buffers:
+        return cls(np.zeros((n, t_max, obs_dim), np.float32), np.zeros((n, t_max, p), np.float32),
+                   np.zeros((n, t_max, p)), np.zeros((n, t_max)), np.zeros((n, t_max)),
+                   np.zeros((n, t_max + 1, s)), np.zeros((n, t_max), bool),
+                   np.zeros((n, obs_dim), np.float32), np.zeros(n, bool),
+                   np.zeros((n, t_max, p), bool))
+
+
+class Evaluator:
+    """Rolls out K policies at once on K x E copies of the task (``reference='eval'``; E =
+    the plant's ``eval_episodes``, 1 for the arm and the octopus).
+
+    With ``warmup`` > 0 (the octopus generalisation test of the paper's octopus results) the
+    first ``warmup`` actions are uniform random activations from the stream "eval-warmup", then
+    the policy acts for the task's usual episode length.
+    """
+
+    def __init__(self, env: str, params: Params, obs_type: str, seeds: Sequence[int],
+                 action_mean: np.ndarray, action_std: np.ndarray, reference: str = "eval",
+                 warmup: int = 0):
+        self.seeds, self.warmup = list(seeds), warmup
+        self.batch = make_batch(env, params, obs_type, len(self.seeds), reference)
+        self.episodes = len(self.batch.tasks) // len(self.seeds)
+        for task in self.tasks:
+            task.episode_steps += warmup
+        self.mean = np.asarray(action_mean, dtype=np.float64)
+        self.std = np.asarray(action_std, dtype=np.float64)
+
+    @property
+    def tasks(self) -> list:
+        return self.batch.tasks
+
+    @property
+    def obs_dim(self) -> int:
+        return self.batch.builders[0].dim
+
+    def _streams(self, name: str) -> list[np.random.Generator]:
+        """One generator per episode: the seed's ``name`` stream (``name/e`` for E > 1)."""
+        if self.episodes == 1:
+            return [numpy_rng(s, name) for s in self.seeds]
+        return [numpy_rng(s, f"{name}/{e}") for s in self.seeds for e in range(self.episodes)]
+
+    def _act(self, t: int, policy, current: torch.Tensor, warm) -> tuple[np.ndarray, np.ndarray,
+                                                                           np.ndarray]:
+        """(scaled action a, applied control u, u was clipped) for every episode at step t."""
+        task = self.tasks[0]
+        lo, hi, p = task.action_low, task.action_high, task.action_dim
+        if t < self.warmup:
+            u = np.stack([g.uniform(lo, hi, p) for g in warm])
+            return ((u - self.mean) / self.std).astype(np.float32), u, np.zeros(u.shape, bool)
+        a = policy(current).numpy().reshape(-1, p)
+        raw = self.mean + self.std * a
+        return a, np.clip(raw, lo, hi), (raw < lo) | (raw > hi)
+
+    def _run(self, policy) -> _Buffers:
+        n, task = len(self.tasks), self.tasks[0]
+        t_max = task.episode_steps
+        b = _Buffers.empty(n, t_max, self.obs_dim, task.action_dim, task.state_dim)
+        warm = self._streams("eval-warmup")
+        b.current[:], b.state[:, 0] = self.batch.reset(self._streams("eval-noise"))
+        current_t = torch.from_numpy(b.current).view(len(self.seeds), self.episodes, -1)  # a view
+        alive = np.arange(n)
+        for t in range(t_max):
+            b.obs[:, t] = b.current
+            a, u, clipped = self._act(t, policy, current_t, warm)
+            b.act[:, t], b.ctrl[:, t], b.clipped[:, t] = a, u, clipped
+            o, r, d, s, terminated, truncated = self.batch.step(u, alive)
+            rows = alive if len(alive) < n else slice(None)  # basic indexing while all run
+            b.current[rows], b.rew[rows, t], b.dist[rows, t], b.state[rows, t + 1] = o, r, d, s
+            b.valid[rows, t] = True
+            over = terminated | truncated
+            b.ended[alive[over]] = terminated[over]
+            alive = alive[~over]
+            if not len(alive):
+                break
+        return b
+
+    def _per_seed(self, x: np.ndarray) -> torch.Tensor:
+        """(K E, T, ...) -> (K, E T, ...) for a network with a leading seed axis."""
+        return torch.from_numpy(x).reshape(len(self.seeds), -1, *x.shape[2:])
+
+    @torch.no_grad()
+    def rollout(self, actor: Actor, critic: Critic | None = None, features: bool = False) -> Rollout:
+        was_training = actor.training
+        actor.eval()
+        policy = actor.greedy()
+        b = self._run(policy)
+        n, t_max = b.rew.shape
+        q, q_end = np.zeros((n, t_max)), np.zeros(n)
+        if critic is not None:
+            critic_training = critic.training
+            critic.eval()
+            q = critic(self._per_seed(b.obs), self._per_seed(b.act)).reshape(n, t_max).numpy()
+            last = torch.from_numpy(b.current).view(len(self.seeds), self.episodes, -1)  # o_n
+            q_end = critic(last, policy(last)).reshape(n).numpy().astype(np.float64) * ~b.ended
+            q = q.astype(np.float64)
+            critic.train(critic_training)
+        feats = actor.state(self._per_seed(b.obs)).reshape(n, t_max, -1).numpy() if features else None
+        actor.train(was_training)
+        return Rollout(b.obs, b.act, b.ctrl, b.rew, b.state, b.dist, b.valid, q, feats, b.ended,
+                       self.warmup, q_end, self.episodes, b.clipped)
+
+
+def zero_action_return(env: str, params: Params) -> float:
+    """Undiscounted return of the task's rest action (u = 0 on the arm and the octopus, the
+    centre of the action range elsewhere) on the evaluation episodes: the do-nothing baseline,
+    averaged over the evaluation's episodes."""
+    total, n = 0.0, eval_episodes(env, params)
+    for e in range(n):
+        task = make_task(env, params, "eval", e)
+        task.reset(numpy_rng(0, "eval-noise"))
+        done = False
+        while not done:
+            r, terminated, truncated = task.step(np.asarray(task.rest_action, dtype=np.float64))
+            total, done = total + r, terminated or truncated
+    return total / n

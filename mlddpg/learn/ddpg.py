@@ -1,0 +1,140 @@
+"""DDPG and ML-DDPG's update: each loss written once (the paper's DDPG background and
+Sec. III-D).
+
+ML-DDPG is this update after copying the pre-trained model's layer 1 (weights, bias and batch
+norm) into layer 1 of actor and critic and freezing it (the paper's ML-DDPG section). One learning
+step = one critic update and one actor update on one uniform mini-batch, then soft target updates.
+Every engine (eager or compiled, ``mlddpg.learn.engine``) differentiates exactly these functions.
+docs/method.md gives each formula with its provenance.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import torch
+
+from mlddpg.common.seeding import torch_generator
+from mlddpg.config.params import NetworkConfig, TrainConfig
+from mlddpg.data.replay import Batch
+from mlddpg.learn.nets import Actor, Critic, frozen_stats
+from mlddpg.learn.optim import Adam
+
+
+def saturation_penalty(a: torch.Tensor, bound: float) -> torch.Tensor:
+    """sum_j (max(a_j - bound, 0) + max(-a_j - bound, 0))^2 per sample (Sec. III-D)."""
+    return (torch.relu(a - bound) + torch.relu(-a - bound)).square().sum(-1)
+
+
+def critic_loss(critic: Critic, critic_target: Critic, actor_target: Actor, batch: Batch,
+                gamma: float, l2: float) -> torch.Tensor:
+    """Per seed (K,): mean_B (r + gamma (1 - terminal) Q'(o', pi'(o')) - Q(o, a))^2
+    + (lambda_c / 2) sum ||W||^2 (the paper's DDPG background, docs/method.md#critic; the
+    bootstrap is cut only where the episode terminated, never at a time-limit cut)."""
+    with torch.no_grad():
+        y = batch.reward + gamma * (1.0 - batch.terminal) * critic_target(
+            batch.next_obs, actor_target(batch.next_obs))
+    td = (y - critic(batch.obs, batch.action)).square().mean(-1)
+    return td + 0.5 * l2 * sum(w.square().sum((1, 2)) for w in critic.weights())
+
+
+def actor_loss(actor: Actor, critic: Critic, o: torch.Tensor, weight: float,
+               bound: float) -> torch.Tensor:
+    """Per seed (K,): mean_B [-Q(o, pi(o)) + lambda_a * saturation_penalty(pi(o))] (the paper's
+    DDPG background and Sec. III-D); the critic's batch norm uses the batch statistics and
+    leaves its running ones."""
+    pi = actor(o)
+    with frozen_stats(critic):
+        q = critic(o, pi)
+    return (-q + weight * saturation_penalty(pi, bound)).mean(-1)
+
+
+@torch.no_grad()
+def soft_update(target: torch.nn.Module, online: torch.nn.Module, tau: float) -> None:
+    """w- <- (1 - tau) w- + tau w for every parameter and batch-norm statistic
+    (docs/method.md#soft-target-updates)."""
+    t = list(target.parameters()) + list(target.buffers())
+    o = list(online.parameters()) + list(online.buffers())
+    torch._foreach_lerp_(t, o, tau)
+
+
+@dataclass
+class Learner:
+    """Actor, critic, their targets and Adam states for K seeds, plus the batch streams."""
+
+    seeds: tuple[int, ...]
+    actor: Actor
+    critic: Critic
+    actor_target: Actor
+    critic_target: Critic
+    actor_opt: Adam
+    critic_opt: Adam
+    gens: list[torch.Generator] = field(default_factory=list)
+
+    def modules(self) -> dict[str, torch.nn.Module]:
+        return {"actor": self.actor, "critic": self.critic, "actor_target": self.actor_target,
+                "critic_target": self.critic_target}
+
+    def state(self) -> dict:
+        out = {k: m.state_dict() for k, m in self.modules().items()}
+        return out | {"actor_opt": self.actor_opt.state(), "critic_opt": self.critic_opt.state(),
+                      "gens": [g.get_state() for g in self.gens]}
+
+    def load_state(self, state: dict) -> None:
+        for k, m in self.modules().items():
+            m.load_state_dict(state[k])
+        self.actor_opt.load_state(state["actor_opt"])
+        self.critic_opt.load_state(state["critic_opt"])
+        for g, s in zip(self.gens, state["gens"], strict=True):
+            g.set_state(s)
+
+
+def _trainable(module: torch.nn.Module) -> list[torch.Tensor]:
+    return [p for p in module.parameters() if p.requires_grad]
+
+
+def make_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkConfig,
+                 cfg: TrainConfig, state_layer: dict | None = None,
+                 obs: torch.Tensor | None = None) -> Learner:
+    """Initialise per seed; with ``state_layer`` (ML-DDPG) copy it into both and freeze it.
+
+    DDPG and ML-DDPG of the same seed share the initialisation of every other layer. With
+    ``network.bn_init: data`` the observations ``obs`` (N, n) start the batch-norm statistics
+    of a layer 1 that is learned here, before the targets are copied.
+    """
+    gens = [torch_generator(s, "agent-init") for s in seeds]
+    args = (len(seeds), obs_dim, act_dim, net.hidden, gens, net.batch_norm, net.bn_momentum)
+    actor, critic = Actor(*args), Critic(*args)
+    if net.bn_init == "data" and state_layer is None:
+        if obs is None:
+            raise ValueError("network.bn_init: data needs the observations")
+        actor.state.start_stats(obs)
+        critic.state.start_stats(obs)
+    if state_layer is not None:
+        for m in (actor, critic):
+            m.state.load_state_dict(state_layer)
+            m.state.freeze()
+    actor_target, critic_target = copy.deepcopy(actor).eval(), copy.deepcopy(critic).eval()
+    for p in list(actor_target.parameters()) + list(critic_target.parameters()):
+        p.requires_grad_(False)
+    actor.train()
+    critic.train()
+    return Learner(tuple(seeds), actor, critic, actor_target, critic_target,
+                   Adam(_trainable(actor), cfg.actor_lr), Adam(_trainable(critic), cfg.critic_lr),
+                   [torch_generator(s, "train-batches") for s in seeds])
+
+
+def learning_step(lr: Learner, batch: Batch, cfg: TrainConfig) -> tuple[torch.Tensor, torch.Tensor]:
+    """One critic update, one actor update (with the updated critic), soft target updates.
+
+    Returns the per-seed losses (K,) before the updates.
+    """
+    closs = critic_loss(lr.critic, lr.critic_target, lr.actor_target, batch, cfg.gamma, cfg.critic_l2)
+    lr.critic_opt.step(torch.autograd.grad(closs.sum(), lr.critic_opt.params))
+    aloss = actor_loss(lr.actor, lr.critic, batch.obs, cfg.saturation_weight, cfg.saturation_bound)
+    lr.actor_opt.step(torch.autograd.grad(aloss.sum(), lr.actor_opt.params))
+    soft_update(lr.actor_target, lr.actor, cfg.tau)
+    soft_update(lr.critic_target, lr.critic, cfg.tau)
+    return closs.detach(), aloss.detach()

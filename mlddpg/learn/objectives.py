@@ -1,0 +1,94 @@
+"""Representation objectives for pre-training layer 1, beside the paper's predictive prior.
+
+Each is one named loss on the same layer 1 (``nets.StateLayer``: width, batch norm), so its
+frozen layer drops into the same ML-DDPG loop. The paper's own objective, L_m
+(``pretrain.model_loss``: next learned state plus lambda_m times reward), is ``predictive``;
+the others are the contrasts the paper argues against or never tested:
+
+- ``reconstruction``: an autoencoder, o -> s -> 100 -> o-hat (the paper's reference [7]);
+- ``inverse``: inverse dynamics, [s, s'] -> 100 -> a-hat;
+- ``reward``: [s, a] -> 100 -> r-hat only (the lambda-only ablation of L_m);
+- ``next-observation``: [s, a] -> 100 -> o'-hat (predict the observation, not the learned s').
+
+Every loss returns per-seed (K,) values (loss, first term, second term) as ``model_loss`` does.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import torch
+from torch import nn
+
+from mlddpg.data.replay import Batch
+from mlddpg.learn.nets import Linear, StateLayer, frozen_stats
+
+
+class HeadModel(nn.Module):
+    """Layer 1 (o -> s) and one head: relu(W1 x + b1) -> W2 (.) + b2, x built by the objective."""
+
+    def __init__(self, k, obs_dim, head_in, head_out, hidden, gens, batch_norm, momentum):
+        super().__init__()
+        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum)
+        self.hidden = Linear(head_in, hidden, gens)
+        self.out = Linear(hidden, head_out, gens)
+
+    def head(self, x: torch.Tensor) -> torch.Tensor:
+        return self.out(torch.relu(self.hidden(x)))
+
+
+def _next_state(model: nn.Module, o2: torch.Tensor) -> torch.Tensor:
+    """s' = layer 1 (o'), batch statistics without moving the running ones (as L_m's target)."""
+    with frozen_stats(model):
+        return model.state(o2)
+
+
+def reconstruction_loss(model: HeadModel, b: Batch, cfg) -> tuple[torch.Tensor, ...]:
+    """mean_B || o - o-hat ||^2, o-hat = head(s), s = layer 1 (o): an autoencoder."""
+    err = (b.obs - model.head(model.state(b.obs))).square().sum(-1).mean(-1)
+    return err, err, torch.zeros_like(err)
+
+
+def inverse_loss(model: HeadModel, b: Batch, cfg) -> tuple[torch.Tensor, ...]:
+    """mean_B || a - a-hat ||^2, a-hat = head([s, s']): inverse dynamics (a scaled as in
+    training, zero mean and unit std of the exploration data)."""
+    s, s2 = model.state(b.obs), _next_state(model, b.next_obs)
+    err = (b.action - model.head(torch.cat((s, s2), -1))).square().sum(-1).mean(-1)
+    return err, err, torch.zeros_like(err)
+
+
+def reward_loss(model: HeadModel, b: Batch, cfg) -> tuple[torch.Tensor, ...]:
+    """mean_B (r - r-hat)^2, r-hat = head([s, a]): L_m without its state term."""
+    r_hat = model.head(torch.cat((model.state(b.obs), b.action), -1)).squeeze(-1)
+    err = (b.reward - r_hat).square().mean(-1)
+    return err, torch.zeros_like(err), err
+
+
+def next_observation_loss(model: HeadModel, b: Batch, cfg) -> tuple[torch.Tensor, ...]:
+    """mean_B || o' - o'-hat ||^2, o'-hat = head([s, a]): predict the next observation."""
+    pred = model.head(torch.cat((model.state(b.obs), b.action), -1))
+    err = (b.next_obs - pred).square().sum(-1).mean(-1)
+    return err, err, torch.zeros_like(err)
+
+
+@dataclass(frozen=True)
+class Objective:
+    name: str
+    loss: Callable[..., tuple[torch.Tensor, ...]]
+    head: Callable[[int, int, int], tuple[int, int]] | None  # (hidden, obs, act) -> (in, out)
+
+
+ALTERNATIVES: dict[str, Objective] = {o.name: o for o in (
+    Objective("reconstruction", reconstruction_loss, lambda h, n, p: (h, n)),
+    Objective("inverse", inverse_loss, lambda h, n, p: (2 * h, p)),
+    Objective("reward", reward_loss, lambda h, n, p: (h + p, 1)),
+    Objective("next-observation", next_observation_loss, lambda h, n, p: (h + p, n)),
+)}
+
+
+def build_head_model(obj: Objective, k: int, obs_dim: int, act_dim: int, net,
+                     gens: Sequence[torch.Generator]) -> HeadModel:
+    head_in, head_out = obj.head(net.hidden, obs_dim, act_dim)
+    return HeadModel(k, obs_dim, head_in, head_out, net.hidden, gens, net.batch_norm,
+                     net.bn_momentum)

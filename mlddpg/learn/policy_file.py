@@ -1,0 +1,72 @@
+"""policy.pt, a finished run's final actor and critic (all its seeds): writer and reader.
+
+Version 2 records the run's identity once (``run``), its hyperparameters (``train``,
+``network``), the plant it learned on (``plant``, from its ERD) and the action scaling.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+import mlddpg
+from mlddpg.common.atomic import read_torch, save_torch
+from mlddpg.common.errors import DataError
+from mlddpg.common.schema import build
+from mlddpg.config.params import NetworkConfig
+from mlddpg.learn.nets import Actor, Critic
+from mlddpg.runs.spec import RunSpec
+
+POLICY_FORMAT, POLICY_VERSION = "mlddpg-policy", 2
+
+
+@dataclass
+class PolicyFile:
+    spec: RunSpec
+    train: dict             # the run's TrainConfig as a mapping
+    plant: dict             # the plant's constants (the ERD's)
+    actor: Actor
+    critic: Critic
+    action_mean: np.ndarray
+    action_std: np.ndarray
+
+    @property
+    def seeds(self) -> list[int]:
+        return list(self.spec.seeds)
+
+
+def save_policy(path: Path, spec: RunSpec, record: dict, actor: Actor, critic: Critic,
+                action_mean: np.ndarray, action_std: np.ndarray) -> None:
+    """``record``: the run's ``train``, ``network``, ``plant`` and ``engine`` mappings."""
+    obs_dim, act_dim = actor.state.linear.weight.shape[1], actor.out.weight.shape[2]
+    save_torch({"format": POLICY_FORMAT, "version": POLICY_VERSION,
+                "mlddpg_version": mlddpg.__version__, "run": spec.as_dict(), **record,
+                "actor": actor.state_dict(), "critic": critic.state_dict(),
+                "action_mean": np.asarray(action_mean).tolist(),
+                "action_std": np.asarray(action_std).tolist(),
+                "obs_dim": int(obs_dim), "action_dim": int(act_dim)}, path)
+
+
+def _blob(path: Path) -> dict:
+    if not path.is_file():
+        raise DataError(f"{path}: no final policy (finish `mlddpg train` for this run first)")
+    return read_torch(path, "policy file", POLICY_FORMAT, POLICY_VERSION,
+                      "retrain the run, or evaluate it with mlddpg 0.1")
+
+
+def load_policy(run_dir: str | Path) -> PolicyFile:
+    """Read ``RUN_DIR/policy.pt``; one DataError line for a missing, foreign or old file."""
+    blob = _blob(Path(run_dir) / "policy.pt")
+    spec = RunSpec.from_dict(blob["run"])
+    net = build(NetworkConfig, blob["network"], "policy.network")
+    k = len(spec.seeds)
+    gens = [torch.Generator().manual_seed(0) for _ in range(k)]  # overwritten by the weights
+    args = (k, blob["obs_dim"], blob["action_dim"], net.hidden, gens, net.batch_norm, net.bn_momentum)
+    actor, critic = Actor(*args), Critic(*args)
+    actor.load_state_dict(blob["actor"])
+    critic.load_state_dict(blob["critic"])
+    return PolicyFile(spec, blob["train"], blob["plant"], actor.eval(), critic.eval(),
+                      np.asarray(blob["action_mean"]), np.asarray(blob["action_std"]))

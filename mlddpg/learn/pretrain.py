@@ -1,0 +1,206 @@
+"""ML-DDPG step (1): fit the model network with L_m (the paper's ML-DDPG section; docs/method.md#ml-ddpg).
+
+L_m = || s_{t+1} - s_hat_{t+1} ||^2 + lambda_m (r_{t+1} - r_hat_{t+1})^2, averaged over the
+mini-batch, with s_{t+1} = layer 1 of the current model applied to o_{t+1}. Whether the target
+carries gradient is our choice (``target_gradient``, default stop-gradient).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+import mlddpg
+from mlddpg.common.atomic import save_torch, write_text
+from mlddpg.common.errors import ConfigError, DataError, TrainingDiverged
+from mlddpg.common.schema import to_dict
+from mlddpg.common.seeding import parse_seeds, torch_generator
+from mlddpg.config.params import NetworkConfig, PretrainConfig, PretrainDefaults
+from mlddpg.data.erd import ERD
+from mlddpg.data.replay import Batch, Transitions
+from mlddpg.learn.nets import ModelNetwork, StateLayer, frozen_stats
+from mlddpg.learn.objectives import ALTERNATIVES, Objective, build_head_model
+
+MODEL_FORMAT = "mlddpg-model"
+
+
+def model_loss(model: ModelNetwork, o, a, r, o2, reward_weight: float, target_gradient: bool):
+    """Per-seed L_m (K,), and its state and reward terms (each (K,))."""
+    s_hat, r_hat = model(o, a)
+    with frozen_stats(model), torch.set_grad_enabled(target_gradient and torch.is_grad_enabled()):
+        target = model.state(o2)
+    state_term = (target - s_hat).square().sum(-1).mean(-1)
+    reward_term = (r - r_hat).square().mean(-1)
+    return state_term + reward_weight * reward_term, state_term, reward_term
+
+
+def _predictive_loss(model: ModelNetwork, b: Batch, cfg: PretrainConfig):
+    return model_loss(model, b.obs, b.action, b.reward, b.next_obs, cfg.reward_weight,
+                      cfg.target_gradient)
+
+
+OBJECTIVES: dict[str, Objective] = {"predictive": Objective("predictive", _predictive_loss, None),
+                                    **ALTERNATIVES}
+
+
+def objective(name: str) -> Objective:
+    if name not in OBJECTIVES:
+        raise ConfigError(f"unknown objective {name!r}; choose one of {', '.join(OBJECTIVES)}")
+    return OBJECTIVES[name]
+
+
+def build_model(k: int, obs_dim: int, act_dim: int, net: NetworkConfig,
+                seeds: Sequence[int], name: str = "predictive") -> torch.nn.Module:
+    """The pre-training network of objective ``name``: its layer 1 is what ML-DDPG copies."""
+    gens = [torch_generator(s, "model-init") for s in seeds]
+    obj = objective(name)
+    if obj.head is None:
+        return ModelNetwork(k, obs_dim, act_dim, net.hidden, gens, net.batch_norm, net.bn_momentum)
+    return build_head_model(obj, k, obs_dim, act_dim, net, gens)
+
+
+def _check_finite(loss: torch.Tensor, seeds: Sequence[int], step: int) -> None:
+    bad = ~torch.isfinite(loss.detach())
+    if bad.any():
+        k = int(torch.nonzero(bad)[0, 0])
+        raise TrainingDiverged(f"pre-training loss is {loss[k].item()} for seed {seeds[k]} at "
+                               f"pre-training step {step}; no model was written")
+
+
+@dataclass
+class PretrainResult:
+    model: torch.nn.Module
+    seeds: tuple[int, ...]
+    curve: np.ndarray  # rows: step, seed, loss, state_term, reward_term
+    held_out: dict | None = None  # the objective's loss on ERD episodes after the prefix
+
+
+@torch.no_grad()
+def held_out_loss(model: torch.nn.Module, whole: ERD, obs_type: str, size: int,
+                  cfg: PretrainConfig, samples: int = 5000) -> dict:
+    """The objective's loss per seed on the transitions of the ERD episodes after the training
+    prefix (the prefix's tail when the ERD holds nothing beyond it), actions scaled with the
+    prefix's statistics as in training."""
+    held, rows_ = whole.held_out(size, samples)
+    prefix = whole.prefix(size)
+    rows = ERD({k: v[rows_] for k, v in whole.arrays.items()}, whole.meta)
+    tr = Transitions.from_erd(rows, obs_type, scaling=(prefix.action_mean, prefix.action_std))
+    k = model.state.linear.weight.shape[0]
+    was = model.training
+    model.eval()
+    loss = objective(cfg.objective).loss(model, tr.batch(torch.arange(len(tr)).expand(k, -1)), cfg)[0]
+    model.train(was)
+    return {"held_out": bool(held), "samples": int(rows_.stop - rows_.start), "loss": loss.tolist()}
+
+
+def model_update(model: torch.nn.Module, opt: torch.optim.Optimizer, batch, cfg: PretrainConfig,
+                 seeds: Sequence[int], step: int) -> torch.Tensor:
+    """One Adam step of ``cfg.objective`` on ``batch``; (K, 3) losses (total, state, reward)."""
+    loss, st, rt = objective(cfg.objective).loss(model, batch, cfg)
+    _check_finite(loss, seeds, step)
+    opt.zero_grad(set_to_none=True)
+    loss.sum().backward()
+    opt.step()
+    return torch.stack((loss, st, rt), 1).detach()
+
+
+def fit(data: ERD, obs_type: str, seeds: Sequence[int], cfg: PretrainConfig, net: NetworkConfig,
+        progress: Callable[[int], None] | None = None) -> PretrainResult:
+    """M Adam steps (alpha_m) of ``cfg.objective`` on uniform mini-batches; each seed its own
+    init and batches."""
+    tr = Transitions.from_erd(data, obs_type)
+    model = build_model(len(seeds), tr.obs.shape[1], tr.action.shape[1], net, seeds, cfg.objective)
+    if net.bn_init == "data":
+        model.state.start_stats(tr.obs)
+    model.train()
+    opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
+    gens = [torch_generator(s, "model-batches") for s in seeds]
+    rows = []
+    for step in range(1, cfg.steps + 1):
+        vals = model_update(model, opt, tr.batch(tr.indices(gens, cfg.batch_size)), cfg, seeds, step)
+        if step % cfg.log_interval == 0 or step == 1:
+            rows += [(step, s, *v) for s, v in zip(seeds, vals.numpy())]
+        if progress is not None:
+            progress(1)
+    return PretrainResult(model, tuple(seeds), np.array(rows, dtype=np.float64))
+
+
+def save(result: PretrainResult, path: str | Path, *, obs_type: str, data: ERD, net: NetworkConfig,
+         cfg: PretrainConfig, data_path: str) -> Path:
+    """The model (all seeds) as .pt and its loss curve as <stem>.loss.csv, both atomic."""
+    path = Path(path)
+    blob = {
+        "format": MODEL_FORMAT, "mlddpg_version": mlddpg.__version__,
+        "state_dict": result.model.state_dict(), "seeds": list(result.seeds),
+        "obs_type": obs_type, "obs_dim": int(data.obs(obs_type)[0].shape[1]),
+        "action_dim": data.meta["action_dim"], "env": data.meta["env"],
+        "network": to_dict(net), "pretrain": to_dict(cfg), "objective": cfg.objective,
+        "held_out": result.held_out,
+        "erd": {"path": data_path, "size": data.size, "seed": data.meta["seed"]},
+    }
+    save_torch(blob, path)
+    lines = ["step,seed,loss,state_loss,reward_loss"]
+    lines += [f"{int(s)},{int(k)},{v:.8g},{w:.8g},{x:.8g}" for s, k, v, w, x in result.curve]
+    write_text(loss_curve_path(path), "\n".join(lines) + "\n")
+    return path
+
+
+def fit_and_save(whole: ERD, d: PretrainDefaults, cfg: PretrainConfig, net: NetworkConfig,
+                 path: str | Path, data_path: str,
+                 progress: Callable[[int], None] | None = None) -> PretrainResult:
+    """`mlddpg pretrain`: fit on the prefix of ``d.size`` transitions of ``whole`` with seeds
+    ``d.seeds``, measure the held-out loss (``ERD.held_out``), save model and loss curve."""
+    data = whole.prefix(d.size)
+    result = fit(data, d.obs, parse_seeds(d.seeds), cfg, net, progress=progress)
+    result.held_out = held_out_loss(result.model, whole, d.obs, d.size, cfg)
+    save(result, path, obs_type=d.obs, data=data, net=net, cfg=cfg, data_path=data_path)
+    return result
+
+
+def loss_curve_path(model_path: str | Path) -> Path:
+    p = Path(model_path)
+    return p.with_name(p.stem + ".loss.csv")
+
+
+def load(path: str | Path) -> dict:
+    """Load a saved model file; one DataError line for anything wrong with it."""
+    p = Path(path)
+    if not p.is_file():
+        raise DataError(f"{p}: model file not found (run `mlddpg pretrain` first)")
+    try:
+        blob = torch.load(p, map_location="cpu", weights_only=True)
+    except Exception as exc:  # torch raises many kinds for truncated/foreign files
+        raise DataError(f"{p}: unreadable model file: {str(exc).splitlines()[0][:200]}") from None
+    if not isinstance(blob, dict) or blob.get("format") != MODEL_FORMAT:
+        raise DataError(f"{p}: not an mlddpg model file")
+    return blob
+
+
+def state_layer(blob: dict, seeds: Sequence[int], net: NetworkConfig,
+                source: str = "model") -> dict[str, torch.Tensor]:
+    """Layer-1 state dict (weights, bias and batch norm) of the given seeds from a model file."""
+    have = list(blob["seeds"])
+    missing = [s for s in seeds if s not in have]
+    if missing:
+        raise DataError(f"{source}: has no pre-trained model for seed {missing[0]} (has {have})")
+    if to_dict(net) != blob["network"]:
+        raise DataError(f"{source}: was trained with network {blob['network']}, not {to_dict(net)}")
+    idx = torch.tensor([have.index(s) for s in seeds])
+    return {k[len("state."):]: v.index_select(0, idx).clone()
+            for k, v in blob["state_dict"].items() if k.startswith("state.")}
+
+
+def random_state_layer(data: ERD, obs_type: str, seeds: Sequence[int],
+                       net: NetworkConfig) -> dict[str, torch.Tensor]:
+    """The control "ML-DDPG with a random frozen layer 1": a freshly initialised layer (stream
+    "random-state-layer", not the model's) whose batch-norm statistics are the ERD prefix's
+    own input mean and variance, so it differs from ML-DDPG's layer only in not being trained."""
+    obs = torch.as_tensor(np.asarray(data.obs(obs_type)[0], dtype=np.float32))
+    gens = [torch_generator(s, "random-state-layer") for s in seeds]
+    layer = StateLayer(len(seeds), obs.shape[1], net.hidden, gens, net.batch_norm, net.bn_momentum)
+    layer.start_stats(obs)
+    return layer.state_dict()

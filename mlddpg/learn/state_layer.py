@@ -1,0 +1,63 @@
+"""Where an algorithm's layer 1 comes from (``algos.Algorithm.layer1``), one provider per kind.
+
+``learned``: none (DDPG trains layer 1). ``pretrained``: the model network's layer 1 from a
+model file pre-trained on the same ERD prefix, seeds and network (ML-DDPG). ``random``: a
+fresh frozen layer normalised by the prefix's own inputs (a control).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import torch
+
+from mlddpg.common.errors import UserError
+from mlddpg.config.algorithms import Layer1
+from mlddpg.config.params import NetworkConfig
+from mlddpg.data.erd import ERD
+from mlddpg.learn import pretrain
+
+
+@dataclass(frozen=True)
+class Layer1Request:
+    data: ERD                 # the ERD prefix the run learns from
+    obs: str
+    seeds: tuple[int, ...]
+    network: NetworkConfig
+    model: Path | None        # the model file, for ``pretrained``
+    objective: str = "predictive"  # what the model must have been pre-trained with
+
+
+def _learned(req: Layer1Request) -> None:
+    return None
+
+
+def _pretrained(req: Layer1Request) -> dict[str, torch.Tensor]:
+    if req.model is None:
+        raise UserError("this algorithm needs a pre-trained model (--model)")
+    blob = pretrain.load(req.model)
+    if blob["obs_type"] != req.obs or blob["obs_dim"] != req.data.obs(req.obs)[0].shape[1]:
+        raise UserError(f"{req.model}: model was pre-trained on {blob['obs_type']}, not {req.obs}")
+    have = blob.get("objective", "predictive")  # model files before objectives: the paper's L_m
+    if have != req.objective:
+        raise UserError(f"{req.model}: model was pre-trained with objective {have}, not "
+                        f"{req.objective} (--objective)")
+    trained, size, seed = blob.get("erd", {}), req.data.size, req.data.meta["seed"]
+    if (trained.get("size"), trained.get("seed")) != (size, seed):
+        raise UserError(f"{req.model}: model was pre-trained on {trained.get('size')} transitions of "
+                        f"the seed-{trained.get('seed')} ERD, not {size} of seed {seed}")
+    return pretrain.state_layer(blob, req.seeds, req.network, str(req.model))
+
+
+def _random(req: Layer1Request) -> dict[str, torch.Tensor]:
+    return pretrain.random_state_layer(req.data, req.obs, req.seeds, req.network)
+
+
+PROVIDERS: dict[Layer1, Callable[[Layer1Request], dict | None]] = {
+    "learned": _learned, "pretrained": _pretrained, "random": _random}
+
+
+def state_layer(kind: Layer1, req: Layer1Request) -> dict[str, torch.Tensor] | None:
+    return PROVIDERS[kind](req)

@@ -1,0 +1,173 @@
+"""The training loop of DDPG and ML-DDPG (one loop; the paper's Sec. IV).
+
+The caller hands in everything the loop needs: the data source (a fixed ERD,
+``replay.Transitions``, or data that grows while the run learns, ``online.OnlineSource``), the
+layer 1 to freeze (the ``state_layer`` seam: None for DDPG, a pre-trained or random layer for
+ML-DDPG and its control) and the learning curve's evaluator (any object with ``submit``,
+``results`` and ``close``; the CLI builds ``evaluate.CurveEvaluator`` on the ERD's plant). The
+loop imports no simulator. It writes into the run folder: curve.csv (every eval_interval
+steps), checkpoint.pt (every checkpoint_interval steps, with the source's state), policy.pt and
+run.json at the end.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Protocol
+
+import torch
+
+import mlddpg
+from mlddpg.common.atomic import read_torch, save_torch
+from mlddpg.common.errors import DataError, TrainingDiverged
+from mlddpg.common.schema import to_dict
+from mlddpg.common.threads import setup_threads
+from mlddpg.config.params import NetworkConfig, TrainConfig
+from mlddpg.learn import engine as engines
+from mlddpg.learn.ddpg import Learner, make_learner
+from mlddpg.learn.policy_file import save_policy
+from mlddpg.runs.curve import write_curve
+from mlddpg.runs.spec import RunSpec, write_run_json
+
+CHECKPOINT_FORMAT, CHECKPOINT_VERSION = "mlddpg-checkpoint", 2
+
+
+class Source(Protocol):
+    """Where the mini-batches come from. ``advance`` runs before every learning step (a fixed
+    ERD does nothing; an online source steps its environments); its state joins checkpoints."""
+
+    obs: torch.Tensor            # the initial observations, (N, n) or per seed (K, N, n)
+                                 # (batch-norm statistics, shapes)
+    action_mean: object
+    action_std: object
+
+    def action_dim(self) -> int: ...
+    def advance(self, learner: Learner, step: int) -> None: ...
+    def sample(self, gens, batch_size: int): ...
+    def state(self) -> dict: ...
+    def load_state(self, state: dict) -> None: ...
+    def save(self, out: Path) -> None: ...   # what the run folder keeps of the data, if anything
+
+
+class CurveEvaluation(Protocol):
+    """What the loop needs of the learning curve's evaluations."""
+
+    def submit(self, step: int, actor, critic) -> None: ...
+    def results(self, wait: bool = False) -> list: ...
+    def close(self) -> None: ...
+
+
+@dataclass(frozen=True)
+class Run:
+    """One training run: identity, hyperparameters and the plant its data came from."""
+
+    spec: RunSpec
+    train: TrainConfig
+    network: NetworkConfig
+    plant: dict
+    online: dict | None = None   # learning while collecting: its settings (online.py)
+
+    def _online(self) -> dict:
+        return {} if self.online is None else {"online": self.online}
+
+    def identity(self) -> dict:
+        """What a checkpoint must match to be resumed (where evaluations run changes nothing)."""
+        train = {k: v for k, v in to_dict(self.train).items() if k != "eval_workers"}
+        return {"run": self.spec.as_dict(), "train": train, "network": to_dict(self.network),
+                "plant": self.plant} | self._online()
+
+    def record(self, engine: engines.Engine) -> dict:
+        return {"train": to_dict(self.train), "network": to_dict(self.network),
+                "plant": self.plant, "engine": engine.as_dict()} | self._online()
+
+
+def _check_finite(seeds, step: int, **losses: torch.Tensor) -> None:
+    for name, v in losses.items():
+        bad = ~torch.isfinite(v)
+        if bad.any():
+            seed = seeds[int(torch.nonzero(bad)[0, 0])]
+            raise TrainingDiverged(f"{name} loss is {v[bad][0].item()} for seed {seed} at learning "
+                                   f"step {step}; the last good checkpoint is kept")
+
+
+def _load_checkpoint(path: Path, run: Run) -> dict:
+    ck = read_torch(path, "checkpoint", CHECKPOINT_FORMAT, CHECKPOINT_VERSION, "start the run again")
+    if ck.get("identity") != run.identity():
+        raise DataError(f"{path}: checkpoint belongs to a different run configuration")
+    return ck
+
+
+@dataclass
+class _State:
+    learner: Learner
+    engine: engines.Engine
+    step: int
+    rows: list
+
+
+def _start(run: Run, tr: Source, ckpt: Path, state_layer, resume: bool) -> _State:
+    lr = make_learner(tr.obs.shape[-1], tr.action_dim(), run.spec.seeds, run.network, run.train,
+                      state_layer, tr.obs)
+    if resume and ckpt.exists():
+        ck = _load_checkpoint(ckpt, run)
+        lr.load_state(ck["learner"])
+        tr.load_state(ck.get("source", {}))
+        return _State(lr, engines.Engine.from_dict(ck["engine"]), int(ck["step"]),
+                      [list(r) for r in ck["curve"]])
+    return _State(lr, engines.choose(run.train, len(run.spec.seeds)), 0, [])
+
+
+def _loop(run: Run, st: _State, tr: Source, evaluator: CurveEvaluation, out: Path,
+          progress: Callable[[int, float | None], None] | None) -> None:
+    cfg, seeds = run.train, run.spec.seeds
+    step_fn = engines.step_function(st.engine)
+    while st.step < cfg.steps:
+        tr.advance(st.learner, st.step)
+        batch = tr.sample(st.learner.gens, cfg.batch_size)
+        closs, aloss = step_fn(st.learner, batch, cfg)
+        st.step += 1
+        _check_finite(seeds, st.step, critic=closs, actor=aloss)
+        if st.step % cfg.eval_interval == 0:
+            evaluator.submit(st.step, st.learner.actor, st.learner.critic)
+        checkpoint = st.step % cfg.checkpoint_interval == 0 or st.step == cfg.steps
+        latest = None
+        for at, summary in evaluator.results(wait=checkpoint):
+            st.rows += [[at, s, *v] for s, v in zip(seeds, summary.tolist())]
+            latest = float(summary[:, 0].mean())
+        if checkpoint:
+            save_torch({"format": CHECKPOINT_FORMAT, "version": CHECKPOINT_VERSION,
+                        "identity": run.identity(), "engine": st.engine.as_dict(), "step": st.step,
+                        "learner": st.learner.state(), "curve": st.rows, "source": tr.state()},
+                       out / "checkpoint.pt")
+            write_curve(st.rows, out / "curve.csv")
+        if progress is not None:
+            progress(1, latest)
+
+
+def train(run: Run, tr: Source, evaluator: CurveEvaluation, out: str | Path,
+          state_layer: dict | None = None, resume: bool = False,
+          progress: Callable[[int, float | None], None] | None = None) -> Path:
+    """Train K seeds for ``run.train.steps`` learning steps into the run folder ``out``."""
+    out, t0 = Path(out), time.perf_counter()
+    st = _start(run, tr, out / "checkpoint.pt", state_layer, resume)
+    if progress is not None and st.step:
+        last = [r[2] for r in st.rows if r[0] == st.rows[-1][0]] if st.rows else None
+        progress(st.step, sum(last) / len(last) if last else None)
+    setup_threads(st.engine.threads)
+    try:
+        _loop(run, st, tr, evaluator, out, progress)
+    finally:
+        evaluator.close()
+    record = run.record(st.engine)
+    tr.save(out)   # before run.json, which says the run folder is complete
+    save_policy(out / "policy.pt", run.spec, record, st.learner.actor, st.learner.critic,
+                tr.action_mean, tr.action_std)
+    write_run_json(out / "run.json", run.spec.as_dict() | record | {
+        "status": "complete", "steps": st.step, "mlddpg_version": mlddpg.__version__,
+        "wall_seconds_last_session": time.perf_counter() - t0,
+        "evaluations_last_session": {"in_trainer": getattr(evaluator, "here", None),
+                                     "in_worker": getattr(evaluator, "sent", None)}})
+    return out

@@ -1,0 +1,179 @@
+"""Each DVC stage's code dependencies, derived from the package's import graph (grimp).
+
+A stage's command is one or more `mlddpg COMMAND ...` calls (``&&``-chained, as the sweep reads
+them: ``sweep.calls_of``). Each command is registered by one module of ``mlddpg.cli`` (one
+module per command group), and the code a call can run is that module plus everything it
+imports, directly or indirectly, at module level or inside a function (grimp sees both), and
+the ``__init__.py`` of every package on the way (Python runs them on import). The other
+command modules are imported by ``mlddpg/cli/__init__.py`` only to register their commands;
+none of their functions runs, so they are no dependency. That is what keeps the caching
+fine-grained: `mlddpg train` imports nothing of ``mlddpg.report``, so editing the report
+reruns no training.
+
+``mlddpg.envs`` counts whole wherever a stage touches it: the plant registry imports plant
+modules by name (``importlib``) and Gymnasium by entry-point string, and the MJCF files in
+``envs/assets`` are read at run time; neither shows in an import graph. A subpackage whose
+every module a stage needs is listed as its folder.
+
+The stages are read through DVC's own API (as ``mlddpg sweep`` does), so templating, matrices
+and ``foreach`` are DVC's. Nothing is exempt: every module a stage runs is a dependency.
+
+    python -m mlddpg.pipeline.deps --check      # every stage missing a dependency; exit 1
+    python -m mlddpg.pipeline.deps --write      # set every stage's code deps in dvc.yaml
+"""
+
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+from functools import cache
+from pathlib import Path
+
+PACKAGE = "mlddpg"
+WHOLE = ("mlddpg.envs",)  # reached by name at run time (plant modules, entry points, assets)
+STAGE = re.compile(r"^  ([\w-]+):\s*$")
+DEPS = re.compile(r"^(\s+)deps:\s*$")
+
+
+@cache
+def _graph():
+    import grimp
+
+    return grimp.build_graph(PACKAGE, cache_dir=None)
+
+
+def _root() -> Path:
+    return Path(__import__(PACKAGE).__file__).resolve().parent.parent
+
+
+def command_modules() -> dict[str, str]:
+    """Each `mlddpg` command's name -> the module of ``mlddpg.cli`` that registers it."""
+    from mlddpg.cli import app
+
+    return {(c.name or c.callback.__name__.replace("_", "-")): c.callback.__module__
+            for c in app.registered_commands}
+
+
+def module_file(module: str) -> str:
+    """The path of a module's source, relative to the project root."""
+    path = Path(*module.split("."))
+    package = _root() / path / "__init__.py"
+    return str(path / "__init__.py") if package.is_file() else str(path) + ".py"
+
+
+def closure(module: str) -> set[str]:
+    """The modules that running ``module``'s functions can import, with their packages."""
+    mods = {module} | _graph().find_upstream_modules(module)
+    mods = {m for m in mods if m == PACKAGE or m.startswith(PACKAGE + ".")}
+    for m in list(mods):
+        parts = m.split(".")
+        mods |= {".".join(parts[:i]) for i in range(1, len(parts))}
+    for whole in WHOLE:
+        if any(m == whole or m.startswith(whole + ".") for m in mods):
+            mods |= {m for m in _graph().modules if m.startswith(whole + ".")} | {whole}
+    return mods
+
+
+def required(cmd: str | list[str]) -> set[str]:
+    """The files of every module a stage command can run (``mlddpg.envs`` with its assets)."""
+    from mlddpg.pipeline.sweep import calls_of
+
+    commands, mods = command_modules(), set()
+    for call in calls_of(cmd):
+        name = next((a for a in call[1:] if not a.startswith("-")), None)
+        if name not in commands:
+            raise SystemExit(f"stage command {cmd!r}: no `mlddpg {name}` command")
+        mods |= closure(commands[name])
+    return {module_file(m) for m in mods}
+
+
+def _packages() -> dict[str, set[str]]:
+    """Each subpackage's folder -> the files of all its modules (sub-subpackages included)."""
+    files = {module_file(m) for m in _graph().modules}
+    return {str(Path(f).parent): {g for g in files if g.startswith(str(Path(f).parent) + "/")}
+            for f in files if f.endswith("__init__.py") and f != f"{PACKAGE}/__init__.py"}
+
+
+def listing(files: set[str]) -> list[str]:
+    """``files`` as dvc.yaml entries: a subpackage as its folder where all of it is needed
+    (always for ``WHOLE``), the other files one by one; sorted."""
+    out, covered = [], set()
+    whole = {module_file(w).rpartition("/")[0] for w in WHOLE}
+    for folder, members in sorted(_packages().items(), key=lambda kv: kv[0].count("/")):
+        if any(folder.startswith(c + "/") for c in covered):
+            continue
+        if members <= files or (folder in whole and members & files):
+            out.append(folder)
+            covered.add(folder)
+    out += [f for f in files if not any(f.startswith(c + "/") for c in covered)]
+    return sorted(out)
+
+
+def _covers(entry: str, file: str) -> bool:
+    return file == entry or file.startswith(entry.rstrip("/") + "/")
+
+
+def stages(root: Path) -> dict[str, tuple[list[str], set[str]]]:
+    """Every stage variant of ``root``'s dvc.yaml -> (its code deps, the files it needs)."""
+    from mlddpg.pipeline.sweep import open_repo
+
+    with open_repo(root) as repo:
+        found = [(st.name, st.cmd, [d.def_path for d in st.deps]) for st in repo.index.stages
+                 if st.cmd]
+    return {name: ([d for d in deps if _covers(PACKAGE, d)], required(cmd))
+            for name, cmd, deps in found}
+
+
+def missing(root: Path) -> list[tuple[str, list[str]]]:
+    """(stage variant, files it needs that no code dependency covers), for each stale one."""
+    out = []
+    for name, (deps, need) in stages(root).items():
+        miss = sorted(f for f in need if not any(_covers(d, f) for d in deps))
+        if miss:
+            out.append((name, miss))
+    return out
+
+
+def write(root: Path) -> None:
+    """Set each stage's code deps in dvc.yaml to what its variants need; data deps, comments
+    and everything else stay as they are."""
+    need: dict[str, set[str]] = {}
+    for name, (_, files) in stages(root).items():
+        need.setdefault(name.split("@")[0], set()).update(files)
+    path, out, stage, indent = root / "dvc.yaml", [], None, None
+    for line in path.read_text().splitlines() + [""]:
+        if indent is not None and not line.startswith(indent + "- "):
+            out += [f"{indent}- {e}" for e in listing(need.get(stage, set()))]
+            indent = None
+        if m := STAGE.match(line):
+            stage = m.group(1)
+        elif m := DEPS.match(line):
+            indent = m.group(1) + "  "
+        elif indent is not None and _covers(PACKAGE, line.strip()[2:].split("#")[0].strip()):
+            continue
+        out.append(line)
+    text = "\n".join(out[:-1]) + "\n"
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text)
+    tmp.replace(path)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m mlddpg.pipeline.deps", description=__doc__.split("\n")[0])
+    ap.add_argument("--root", type=Path, default=Path("."), help="the project root (holds dvc.yaml)")
+    what = ap.add_mutually_exclusive_group(required=True)
+    what.add_argument("--check", action="store_true", help="list stages missing a dependency")
+    what.add_argument("--write", action="store_true", help="set every stage's code deps")
+    args = ap.parse_args(argv)
+    if args.write:
+        write(args.root)
+        return 0
+    stale = missing(args.root)
+    for name, files in stale:
+        print(f"{name}: missing {' '.join(files)}")
+    return 1 if stale else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

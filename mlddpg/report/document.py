@@ -1,0 +1,289 @@
+"""The report: Table II, the extra normalisations, the paired comparison, Fig. 3 and the probe.
+
+The metrics are the paper's Appendix (``mlddpg.report.metrics``); every Table II cell is printed
+beside the paper's; the probe answers the representation question of the paper's conclusion.
+Everything here reads finished runs (``runs``) and writes ``report.md``, PNG figures
+(``figures``) and ``metrics.json``.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+
+from mlddpg.common.atomic import write_text
+from mlddpg.common.errors import DataError
+from mlddpg.config.algorithms import label
+from mlddpg.config.params import Params, ReportConfig
+from mlddpg.config.plants import file_safe
+from mlddpg.data import erd as erd_mod
+from mlddpg.envs.make import eval_episodes, make_builders, make_task, with_plant
+from mlddpg.evaluate.probe import probe_run
+from mlddpg.evaluate.rollout import zero_action_return
+from mlddpg.learn.policy_file import load_policy
+from mlddpg.report import objectives_section, online_section
+from mlddpg.report.figures import fig3, online_curves, size_label
+from mlddpg.report.stats import interval_cell, paired, run_numbers
+from mlddpg.report.stats import number_cell as _fmt
+from mlddpg.runs.folders import RunData, load_evals, load_runs
+
+# The paper's Table II (2-link arm): (tau_rise [1000 steps], tau_s [1000 steps], R_f)
+PAPER_TABLE2 = {
+    ("arm2", "unrelated", 15000): {"ddpg": (3.0, 3.2, -0.22), "mlddpg": (2.0, 3.5, -0.18)},
+    ("arm2", "unrelated", 30000): {"ddpg": (3.0, 8.6, -0.24), "mlddpg": (2.8, 3.8, -0.16)},
+    ("arm2", "unrelated", 90000): {"ddpg": (3.4, 3.7, -0.19), "mlddpg": (1.9, 2.6, -0.13)},
+    ("arm2", "redundant", 15000): {"ddpg": (2.5, 11.6, -0.26), "mlddpg": (3.7, 17.2, -0.28)},
+    ("arm2", "redundant", 30000): {"ddpg": (4.8, 5.1, -0.21), "mlddpg": (1.9, 2.5, -0.18)},
+    ("arm2", "redundant", 90000): {"ddpg": (5.9, 6.2, -0.19), "mlddpg": (11.3, 12.2, -0.15)},
+}
+
+
+
+def _table2(table: dict, cfg: ReportConfig) -> list[str]:
+    lines = ["# mlddpg report", "",
+             f"Metrics of the paper's Appendix (c = {cfg.final_steps} steps, eps = {cfg.settle_eps}); "
+             "times in thousands of learning steps; `ours / paper`. tau_s robust (ours): the "
+             "settling band widened to twice the standard deviation of the final window's "
+             "normalised returns, where that is wider than eps |R_f|.", "",
+             "## Table II", "",
+             "| env | obs | ERD | algo | seeds | tau_rise | tau_s | R_f | tau_s robust |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for key, algos in table.items():
+        for algo, n in algos["algos"].items():
+            paper = PAPER_TABLE2.get(key, {}).get(algo)
+            cells = [_fmt(n["rise_time"] / 1000, 1), _fmt(n["settling_time"] / 1000, 1),
+                     _fmt(n["final_return"], 2)]
+            if paper:
+                cells = [f"{c} / {v:g}" for c, v in zip(cells, paper)]
+            lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | {n['n_seeds']} | "
+                         + " | ".join(cells) + f" | {_fmt(n['settling_time_robust'] / 1000, 1)} |")
+    return lines
+
+
+def _beyond(table: dict, cfg: ReportConfig) -> list[str]:
+    lines = ["", "## Beyond the paper's normalisation", "",
+              "The paper divides each curve by its own worst value, which rewards a run that collapses "
+              "early. Here also: the raw final return (mean +- std over seeds), the final tip distance, "
+              "the return divided by |zero-action return| on the same reference (-1 = no better than "
+              "doing nothing, 0 = perfect), the share of action components beyond the saturation "
+              "bound (beyond +-5 std of the data, the paper's penalty) and beyond the actuator's own "
+              "limits (clipped by the plant), the share of evaluation episodes the task ended "
+              "itself (the octopus: touching the food; over the window / at the last evaluation) and "
+              "the critic's overestimation (mean Q minus realised discounted return), all over the "
+              f"last {cfg.final_steps} steps.", "",
+              "| env | obs | ERD | algo | raw R | tip distance [m] | R / abs(R_zero) | beyond +-5 "
+              "| beyond limits | ended by the task | overestimation |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for key, algos in table.items():
+        for algo, n in algos["algos"].items():
+            lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | "
+                         f"{n['raw_final_return']:.1f} +- {n['raw_final_return_std']:.1f} | "
+                         f"{_fmt(n['final_distance'], 3)} | {n['zero_normalised_return']:.3f} | "
+                         f"{n['saturation_share']:.3f} | {_fmt(n['limit_share'], 3)} | "
+                         f"{_fmt(n['terminated_share'])} / {_fmt(n['final_terminated_share'])} | "
+                         f"{n['overestimation']:.1f} |")
+    return lines
+
+
+def _paired_section(table: dict, zero: dict, cfg: ReportConfig) -> list[str]:
+    lines = ["", "Zero-action return on the evaluation reference: "
+              + ", ".join(f"{env} {v:.1f}" for env, (v, _) in zero.items()) + ". Episodes per "
+              "seed in each evaluation (the curve's value is their mean return): "
+              + ", ".join(f"{env} {e}" for env, (_, e) in zero.items()) + ".", "",
+              "## Paired comparison: ML-DDPG minus DDPG, seed by seed on the same ERD", "",
+              f"Mean difference and {cfg.bootstrap_samples}-sample bootstrap 95% interval over seeds "
+              "(positive return = ML-DDPG better; negative distance = ML-DDPG closer).", "",
+              "| env | obs | ERD | pairs | raw final return | normalised R_f | final tip distance |",
+              "| --- | --- | --- | --- | --- | --- | --- |"]
+    for key, algos in table.items():
+        p = algos.get("paired")
+        if p is None:
+            continue
+        c = interval_cell
+        lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {p['n_pairs']} | "
+                     f"{c(p['raw_final_return'])} | {c(p['final_return'])} | {c(p['final_distance'])} |")
+    return lines
+
+
+def _evals_section(evals: dict) -> list[str]:
+    lines: list[str] = []
+    if not evals:
+        return lines
+    lines += ["", "## Final policies (`mlddpg eval`)", "",
+              "One greedy episode per seed on the evaluation reference after the last learning step "
+              "(Fig. 4 and the Rerun recording of each are beside its eval.json).", "",
+              "| env | obs | ERD | algo | seeds | return (mean, min, max) | tip distance at the end |",
+              "| --- | --- | --- | --- | --- | --- | --- |"]
+    for (key, algo), e in sorted(evals.items(), key=lambda kv: (kv[0][0][0], kv[0][0][1] != "unrelated",
+                                                                kv[0][0][2], kv[0][1])):
+        r = [s["return"] for s in e["seeds"]]
+        dist = [s["final_distance"] for s in e["seeds"] if s["final_distance"] is not None]
+        dist = float(np.mean(dist)) if dist else float("nan")
+        lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | {len(r)} | "
+                     f"{np.mean(r):.1f} ({min(r):.1f}, {max(r):.1f}) | {_fmt(dist, 3)} |")
+    return lines
+
+
+def _probe_section(probes: dict) -> list[str]:
+    lines = ["", "## Representation probe", "",
+              "R^2 of a linear fit from the learned first-layer state to the true internal state "
+              "(mean over state dimensions and seeds) on ERD transitions outside the training "
+              "prefix; for o_unrelated also the share of layer-1 weight magnitude on the noise "
+              "inputs (on batch-normalised inputs; a layer that ignores its inputs' meaning gives "
+              "the noise inputs' share of the inputs).", "",
+              "| env | obs | ERD | algo | actor R^2 | critic R^2 | noise weight share | held out |",
+              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for (key, algo), pr in probes.items():
+        lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | "
+                     f"{pr['actor_r2']:.3f} | {pr['critic_r2']:.3f} | "
+                     f"{_fmt(pr.get('noise_weight_share'), 3)} | "
+                     f"{'yes' if pr['held_out'] else 'no (prefix tail)'} |")
+    return lines
+
+
+def _markdown(table: dict, zero: dict, probes: dict, evals: dict, figures: list[str],
+              cfg: ReportConfig, limits: dict, bound: float, losses: dict, online: list[str]) -> str:
+    lines = (_table2(table, cfg) + _beyond(table, cfg) + _paired_section(table, zero, cfg)
+             + _limits_section(limits, bound) + _evals_section(evals) + _probe_section(probes)
+             + objectives_section.section(table, probes, losses, cfg))
+    lines += ["", "## Figures", ""] + [f"![{f}]({f})" for f in figures] + online + [""]
+    return "\n".join(lines)
+
+
+def _run_params(params: Params, env: str, plant: dict | None) -> Params:
+    """``params`` on the plant a run learned on (runs before run.json recorded it: as given)."""
+    return params if plant is None else with_plant(params, env, plant)
+
+
+def _zero_returns(runs: list[RunData], params: Params) -> dict[str, tuple[float, int]]:
+    """(zero-action return, evaluation episodes per seed) per env, on the plant the runs
+    learned on (run.json's ``plant``; runs written before it recorded one use the params
+    file's)."""
+    plants: dict[str, dict | None] = {}
+    for r in runs:
+        env, rec = r.key[0], r.spec.get("plant")
+        if env in plants and plants[env] != rec:
+            raise DataError(f"{r.path}: its plant differs from another {env} run's; report them apart")
+        plants[env] = rec
+    out = {}
+    for env, rec in sorted(plants.items()):
+        p = _run_params(params, env, rec)
+        out[env] = (zero_action_return(env, p), eval_episodes(env, p))
+    return out
+
+
+def _limits(runs: list[RunData], params: Params, bound: float) -> dict[str, list[list[float]]]:
+    """Per env, each action dimension's [mean - bound std, mean + bound std] of its data (in
+    the actuator's units, from the first run's policy, an offline one where there is one)
+    beside the action space [low, high]."""
+    out = {}
+    for r in sorted(runs, key=lambda r: (r.mode != "offline", _order(r))):
+        env = r.key[0]
+        if env in out or not (r.path / "policy.pt").is_file():
+            continue
+        pol, rec = load_policy(r.path), r.spec.get("plant")
+        task = make_task(env, _run_params(params, env, rec), "eval")
+        lo = np.broadcast_to(task.action_low, pol.action_mean.shape)
+        hi = np.broadcast_to(task.action_high, pol.action_mean.shape)
+        out[env] = [[float(m - bound * s), float(m + bound * s), float(a), float(b)]
+                    for m, s, a, b in zip(pol.action_mean, pol.action_std, lo, hi)]
+    return out
+
+
+def _limits_section(limits: dict, bound: float) -> list[str]:
+    lines = ["", f"## The saturation bound (+-{bound:g} std of the data) against the action space", "",
+             "| env | action | mean - bound std | mean + bound std | action space |",
+             "| --- | --- | --- | --- | --- |"]
+    for env, dims in limits.items():
+        for i, (lo, hi, a, b) in enumerate(dims[:6]):
+            lines.append(f"| {env} | {i + 1} | {lo:.3g} | {hi:.3g} | [{a:.3g}, {b:.3g}] |")
+        if len(dims) > 6:
+            lines.append(f"| {env} | 7-{len(dims)} | ... | ... | ... |")
+    return lines
+
+
+def _order(r: RunData) -> tuple:
+    return r.key[0], r.key[1] != "unrelated", r.key[2], r.algo
+
+
+def _table(runs: list[RunData], zero: dict, cfg: ReportConfig) -> dict:
+    table: dict = {}
+    for r in sorted(runs, key=_order):
+        entry = table.setdefault(r.key, {"algos": {}})
+        if r.algo in entry["algos"]:
+            raise DataError(f"{r.path}: a second {r.algo} run for {r.key}")
+        entry["algos"][r.algo] = run_numbers(r, zero[r.key[0]][0], cfg)
+    for key, entry in table.items():
+        entry["paired"] = paired(entry["algos"], cfg, key)
+    return table
+
+
+def _probes(runs: list[RunData], params: Params, cfg: ReportConfig) -> dict:
+    probes, cache = {}, {}
+    for r in sorted(runs, key=_order):
+        data_path = r.spec["data"]
+        if data_path not in cache:
+            cache[data_path] = erd_mod.load(data_path)
+        rec = r.spec.get("plant")  # the plant the run learned on (its noise inputs' count)
+        b = make_builders(r.key[0], _run_params(params, r.key[0], rec))[r.key[1]]
+        noise = range(b.core_dim, b.core_dim + b.n_noise) if r.key[1] == "unrelated" else ()
+        probes[(r.key, r.algo)] = probe_run(load_policy(r.path), cache[data_path], r.key[1],
+                                            r.key[2], cfg.probe_samples, noise)
+    return probes
+
+
+def _metrics(table: dict, zero: dict, probes: dict) -> dict:
+    metrics: dict = {"zero_action_return": {env: v for env, (v, _) in zero.items()},
+                     "eval_episodes": {env: e for env, (_, e) in zero.items()}}
+    for key, entry in table.items():
+        node = metrics.setdefault(key[0], {}).setdefault(key[1], {}).setdefault(str(key[2]), {})
+        for algo, n in entry["algos"].items():
+            node[algo] = {k: v for k, v in n.items() if k not in ("per_seed", "seeds")}
+            if (key, algo) in probes:
+                node[algo]["probe"] = probes[(key, algo)]
+        if entry["paired"] is not None:
+            node["paired"] = entry["paired"]
+    return metrics
+
+
+def _online(runs: list[RunData], zero: dict, cfg: ReportConfig, out: Path) -> tuple[list[str], dict]:
+    """The online section's lines (with its figures written) and its metrics."""
+    tab = online_section.table(runs, zero, cfg)
+    envs = sorted({r.key[0] for r in runs})
+    figures = [f"figures/online-{file_safe(env)}.png" for env in envs]
+    for env, name in zip(envs, figures):
+        online_curves(runs, env, out / name)
+    return online_section.section(tab, cfg, figures), online_section.metrics(tab)
+
+
+def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: ReportConfig,
+                 probe: bool = True) -> dict:
+    """Read every run under ``runs_dir``; write report.md, figures/fig3-<env>.png and
+    metrics.json in ``out``. The `mlddpg eval` results in ``cfg.evals`` join the report only
+    for the runs it reports on. Online and replay runs (``RunData.mode``) have a section of
+    their own (``online_compare``)."""
+    everything, out = load_runs(runs_dir), Path(out)
+    runs = [r for r in everything if r.mode == "offline"]
+    zero = _zero_returns(everything, params)
+    table = _table(runs, zero, cfg)
+    probes = _probes(runs, params, cfg) if probe else {}
+    envs = sorted({r.key[0] for r in runs})
+    figures = [f"figures/fig3-{file_safe(env)}.png" for env in envs]
+    for env, name in zip(envs, figures):
+        fig3(runs, env, out / name)
+    bound = float(everything[0].spec.get("train", {}).get("saturation_bound",
+                                                          params.train.saturation_bound))
+    limits = _limits(everything, params, bound)
+    online_lines, online_metrics = _online([r for r in everything if r.mode != "offline"], zero,
+                                           cfg, out)
+    metrics = _metrics(table, zero, probes) | {"saturation_limits": limits}
+    if online_metrics:
+        metrics["online"] = online_metrics
+    write_text(out / "metrics.json", json.dumps(metrics, indent=2) + "\n")
+    evals = load_evals(cfg.evals, [r.path for r in runs])
+    losses = objectives_section.held_out_losses(runs)
+    write_text(out / "report.md", _markdown(table, zero, probes, evals, figures, cfg, limits, bound,
+                                            losses, online_lines))
+    return metrics

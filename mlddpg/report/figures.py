@@ -1,0 +1,75 @@
+"""The report's figures as PNG: Fig. 3 (learning curves per setting, as the paper's figure of
+the same numbers) and the online runs' curves beside offline learning on their data.
+
+matplotlib is imported only here and in ``mlddpg.evaluate.figures``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from mlddpg.config.algorithms import label  # noqa: E402
+from mlddpg.evaluate.figures import save_png  # noqa: E402
+from mlddpg.runs.folders import RunData  # noqa: E402
+
+
+def size_label(n: int) -> str:
+    return f"{n / 1000:g}K"
+
+
+def _band(ax, r: RunData, name: str, alpha: float = 0.25, **style) -> None:
+    """One run's learning curve: the mean over seeds and a +- std band."""
+    ret, x = r.curve["return"], r.steps / 1000
+    mean, std = ret.mean(0), ret.std(0)
+    line, = ax.plot(x, mean, label=name, **style)
+    ax.fill_between(x, mean - std, mean + std, color=line.get_color(), alpha=alpha, lw=0)
+
+
+def fig3(runs: list[RunData], env: str, path: Path) -> Path:
+    """Fig. 3: learning curves per setting, mean +- std over seeds, both algorithms."""
+    runs = [r for r in runs if r.key[0] == env]
+    obs_types = sorted({r.key[1] for r in runs}, reverse=True)
+    sizes = sorted({r.key[2] for r in runs})
+    fig, axes = plt.subplots(len(obs_types), len(sizes), figsize=(4.2 * len(sizes), 3.2 * len(obs_types)),
+                             squeeze=False, sharey="row")
+    for i, obs in enumerate(obs_types):
+        for j, size in enumerate(sizes):
+            ax = axes[i, j]
+            for r in runs:
+                if r.key[1:] == (obs, size):
+                    _band(ax, r, f"{label(r.algo)} ({len(r.seeds)} seeds)")
+            ax.set_title(f"{env}, o_{obs}, ERD {size_label(size)}", fontsize=9)
+            ax.set_xlabel("learning steps [1000]")
+            if j == 0:
+                ax.set_ylabel("evaluation return")
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+    fig.tight_layout()
+    return save_png(fig, path)
+
+
+def online_curves(runs: list[RunData], env: str, path: Path) -> Path:
+    """Learning curves of online runs and of offline learning on their final data (`--replay`),
+    one panel per observation type, mean +- std over seeds."""
+    runs = [r for r in runs if r.key[0] == env]
+    obs_types = sorted({r.key[1] for r in runs}, reverse=True)
+    fig, axes = plt.subplots(1, len(obs_types), figsize=(5.2 * len(obs_types), 3.4), squeeze=False,
+                             sharey="row")
+    colours = {a: f"C{i}" for i, a in enumerate(sorted({r.algo for r in runs}))}
+    for ax, obs in zip(axes[0], obs_types):
+        for r in sorted((r for r in runs if r.key[1] == obs), key=lambda r: (r.mode, r.algo)):
+            what = "online" if r.mode == "online" else "offline on the online data"
+            _band(ax, r, f"{label(r.algo)} {what} ({len(r.seeds)} seeds, {r.spec.get('steps', 0) // 1000}K "
+                  "steps)", 0.15, ls="-" if r.mode == "online" else "--", color=colours[r.algo])
+        ax.set_title(f"{env}, o_{obs}, online", fontsize=9)
+        ax.set_xlabel("learning steps [1000]")
+        ax.set_ylabel("evaluation return")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    return save_png(fig, path)

@@ -1,0 +1,68 @@
+"""curve.csv, the learning curve a training run writes: its columns, writer and reader.
+
+One row per (evaluation step, seed); the columns after step and seed are what
+``evaluate.Rollout.summary`` measures on each greedy evaluation episode.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from mlddpg.common.atomic import write_text
+from mlddpg.common.errors import DataError
+
+CURVE_COLUMNS = ("return", "saturation_share", "final_distance", "mean_q", "discounted_return",
+                 "limit_share", "terminated_share")
+# saturation_share: share of the action components beyond the saturation bound (+-5 std of the
+# data); limit_share: beyond the actuator's own limits (where the plant clips the command);
+# terminated_share: share of the evaluation episodes that ended on the task's own terms (the
+# octopus: touching the food). Curves written before the last two existed read with NaN there.
+_OLDEST = 5
+
+
+def write_curve(rows: list, path: Path) -> None:
+    """rows: [step, seed, *CURVE_COLUMNS]; written atomically."""
+    lines = ["step,seed," + ",".join(CURVE_COLUMNS)]
+    lines += [f"{int(r[0])},{int(r[1])}," + ",".join(f"{v:.8g}" for v in r[2:]) for r in rows]
+    write_text(path, "\n".join(lines) + "\n")
+
+
+def _rows(path: Path) -> np.ndarray:
+    if not path.is_file():
+        raise DataError(f"{path.parent}: run folder has no curve.csv (was it trained?)")
+    lines = path.read_text().strip().splitlines()
+    header = lines[0].split(",") if lines else []
+    n_cols = len(header) - 2
+    if n_cols < _OLDEST or header != ["step", "seed", *CURVE_COLUMNS[:n_cols]]:
+        raise DataError(f"{path}: unexpected columns {header}")
+    if len(lines) < 2:
+        raise DataError(f"{path}: learning curve is empty")
+    try:
+        rows = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
+    except ValueError:
+        raise DataError(f"{path}: learning curve has a non-numeric or missing cell") from None
+    if rows.ndim != 2 or rows.shape[1] != len(header):
+        raise DataError(f"{path}: learning curve rows must have {len(header)} cells")
+    missing = len(CURVE_COLUMNS) - n_cols
+    if missing:
+        rows = np.concatenate((rows, np.full((len(rows), missing), np.nan)), axis=1)
+    return rows
+
+
+def read_curve(path: Path) -> tuple[np.ndarray, list[int], dict[str, np.ndarray]]:
+    """curve.csv -> (steps, seeds, column -> (n_seeds, n_evals)); DataError if ragged."""
+    rows = _rows(path)
+    seeds = sorted({int(s) for s in rows[:, 1]})
+    per_seed = [rows[rows[:, 1] == s] for s in seeds]
+    if len({len(r) for r in per_seed}) != 1:
+        raise DataError(f"{path}: curves of different lengths across seeds "
+                        f"({', '.join(f'seed {s}: {len(r)}' for s, r in zip(seeds, per_seed))})")
+    steps = per_seed[0][:, 0]
+    if any(not np.array_equal(r[:, 0], steps) for r in per_seed):
+        raise DataError(f"{path}: seeds were evaluated at different steps")
+    if not np.allclose(np.diff(steps), steps[0]):
+        raise DataError(f"{path}: evaluations are not evenly spaced")
+    cols = {c: np.stack([r[:, 2 + i] for r in per_seed]) for i, c in enumerate(CURVE_COLUMNS)}
+    return steps, seeds, cols

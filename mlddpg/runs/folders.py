@@ -1,0 +1,89 @@
+"""The run folders a report reads: run.json, curve.csv and the `mlddpg eval` results."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from mlddpg.common.errors import DataError, UserError
+from mlddpg.config.algorithms import run_algo
+from mlddpg.runs.curve import read_curve
+from mlddpg.runs.spec import read_run_json
+
+
+@dataclass
+class RunData:
+    """One finished run: its spec and its learning curve as (n_seeds, n_evals) arrays."""
+
+    path: Path
+    spec: dict
+    steps: np.ndarray
+    curve: dict[str, np.ndarray]
+
+    @property
+    def key(self) -> tuple[str, str, int]:
+        return self.spec["env"], self.spec["obs_type"], int(self.spec["size"])
+
+    @property
+    def algo(self) -> str:
+        """The algorithm, "mlddpg:OBJECTIVE" for a layer 1 pre-trained with another objective
+        than the paper's (runs are paired by (env, obs, size) and this)."""
+        return run_algo(self.spec["algo"], self.spec.get("objective"))
+
+    @property
+    def mode(self) -> str:
+        """How the run met its data: "offline" (a fixed ERD, the paper's protocol), "online"
+        (`mlddpg train --online`, collecting while learning) or "replay" (`--replay`: offline
+        on the data an online run collected; ``replay_of`` names that run)."""
+        o = self.spec.get("online")
+        return "offline" if o is None else "replay" if "replay_of" in o else "online"
+
+    @property
+    def seeds(self) -> list[int]:
+        return list(self.spec["seeds"])
+
+    @property
+    def eval_interval(self) -> int:
+        return int(self.steps[0])
+
+
+def load_runs(runs_dir: str | Path) -> list[RunData]:
+    """Every run folder under ``runs_dir`` (each immediate sub-folder is one run); several
+    folders may be given separated by commas."""
+    roots = [Path(r) for r in str(runs_dir).split(",") if r]
+    for root in roots:
+        if not root.is_dir():
+            raise UserError(f"runs folder {root} does not exist")
+    runs = []
+    folders = [p for root in roots for p in sorted(root.iterdir())
+               if p.is_dir() and not p.name.startswith(".")]
+    for d in folders:
+        info = d / "run.json"
+        if not info.is_file():
+            raise DataError(f"{d}: run folder has no run.json (the run did not finish)")
+        spec = read_run_json(info)
+        steps, seeds, cols = read_curve(d / "curve.csv")
+        if seeds != sorted(spec["seeds"]):
+            raise DataError(f"{d}: curve.csv has seeds {seeds}, run.json {spec['seeds']}")
+        order = [seeds.index(s) for s in spec["seeds"]]
+        runs.append(RunData(d, spec, steps, {c: v[order] for c, v in cols.items()}))
+    if not runs:
+        raise UserError(f"runs folder {runs_dir} holds no runs")
+    return runs
+
+
+
+
+def load_evals(evals_dir: str | Path, runs: list[Path]) -> dict[tuple, dict]:
+    """`mlddpg eval` results (``*/eval.json``) of the given run folders, keyed like the table:
+    ((env, obs, size), algo). An evaluation of any other run is not theirs and is left out."""
+    root, out = Path(evals_dir), {}
+    mine = {Path(r).resolve() for r in runs}
+    for path in sorted(root.glob("*/eval.json")) if root.is_dir() else []:
+        e = read_run_json(path, ("run", "env", "obs_type", "size", "algo", "seeds"))
+        if Path(e["run"]).resolve() not in mine:
+            continue
+        out[((e["env"], e["obs_type"], int(e["size"])), run_algo(e["algo"], e.get("objective")))] = e
+    return out
