@@ -20,12 +20,7 @@ stages:
       - mlddpg/cli/collect.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
-      - mlddpg/common/__init__.py
-      - mlddpg/common/atomic.py
-      - mlddpg/common/errors.py
-      - mlddpg/common/noise.py
-      - mlddpg/common/schema.py
-      - mlddpg/common/threads.py
+      - mlddpg/common
       - mlddpg/config
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
@@ -242,12 +237,7 @@ stages:
       - mlddpg/cli/collect.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
-      - mlddpg/common/__init__.py
-      - mlddpg/common/atomic.py
-      - mlddpg/common/errors.py
-      - mlddpg/common/noise.py
-      - mlddpg/common/schema.py
-      - mlddpg/common/threads.py
+      - mlddpg/common
       - mlddpg/config
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
@@ -468,12 +458,7 @@ stages:
         - mlddpg/cli/collect.py
         - mlddpg/cli/help.py
         - mlddpg/cli/progress.py
-        - mlddpg/common/__init__.py
-        - mlddpg/common/atomic.py
-        - mlddpg/common/errors.py
-        - mlddpg/common/noise.py
-        - mlddpg/common/schema.py
-        - mlddpg/common/threads.py
+        - mlddpg/common
         - mlddpg/config
         - mlddpg/data/__init__.py
         - mlddpg/data/collect.py

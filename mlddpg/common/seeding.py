@@ -24,6 +24,17 @@ def numpy_rng(seed: int, stream: str) -> np.random.Generator:
     return np.random.default_rng(seed_sequence(seed, stream))
 
 
+def collection_streams(seed: int, obs_types: tuple[str, ...]) -> tuple[
+        np.random.Generator, dict[str, np.random.Generator], np.random.Generator]:
+    """The streams of making an ERD with ``seed`` (collecting it, or importing a Minari
+    dataset): the task's draws (references, resets), each observation type's noise, the OU
+    exploration. Children of ``SeedSequence(seed)`` in that order, which every ERD written so
+    far used (a named-stream scheme would change their draws)."""
+    task, noise, ou = np.random.SeedSequence(seed).spawn(3)
+    noises = {k: np.random.default_rng(s) for k, s in zip(obs_types, noise.spawn(len(obs_types)))}
+    return np.random.default_rng(task), noises, np.random.default_rng(ou)
+
+
 def torch_generator(seed: int, stream: str) -> torch.Generator:
     g = torch.Generator()
     g.manual_seed(int(seed_sequence(seed, stream).generate_state(1, np.uint64)[0]) >> 1)

@@ -14,6 +14,7 @@ import numpy as np
 
 from mlddpg.common.errors import UserError
 from mlddpg.common.schema import to_dict
+from mlddpg.common.seeding import collection_streams
 from mlddpg.config.observation_types import OBS_TYPES
 from mlddpg.config.params import Params
 from mlddpg.data.erd import ERD, array_fields, finish, new_meta
@@ -24,8 +25,8 @@ def collect(params: Params, env: str, size: int, seed: int,
             progress: Callable[[int], None] | None = None) -> ERD:
     """Run the OU random policy for whole episodes until ``size`` transitions are stored.
 
-    Random streams (reference draws, observation noise, OU) are children of
-    ``np.random.SeedSequence(seed)``; the episodes are generated in order, so the first n
+    Random streams (reference draws, observation noise, OU) are
+    ``common.seeding.collection_streams``; the episodes are generated in order, so the first n
     transitions of a collection do not depend on ``size``.
     """
     if size <= 0:
@@ -33,10 +34,8 @@ def collect(params: Params, env: str, size: int, seed: int,
     cfg = plant_config(params, env)
     task = make_task(env, params, "train")
     builders = {k: b for k, b in make_builders(env, params).items() if k in OBS_TYPES}
-    task_ss, noise_ss, ou_ss = np.random.SeedSequence(seed).spawn(3)
-    task_rng = np.random.default_rng(task_ss)
-    noise_rngs = {k: np.random.default_rng(s) for k, s in zip(OBS_TYPES, noise_ss.spawn(2))}
-    ou = task.exploration(np.random.default_rng(ou_ss))
+    task_rng, noise_rngs, ou_rng = collection_streams(seed, OBS_TYPES)
+    ou = task.exploration(ou_rng)
     meta = new_meta(env, to_dict(cfg), seed, {k: b.dim for k, b in builders.items()},
                     task.state_dim, task.action_dim, task.episode_steps, size=size)
     a = {k: np.zeros((size, *shape), dtype) for k, (dtype, shape) in array_fields(meta).items()}

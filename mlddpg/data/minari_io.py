@@ -17,6 +17,7 @@ import numpy as np
 
 from mlddpg.common.errors import DataError
 from mlddpg.common.schema import to_dict
+from mlddpg.common.seeding import collection_streams
 from mlddpg.config.observation_types import OBS_TYPES
 from mlddpg.config.params import Params
 from mlddpg.data.erd import ERD, array_fields, finish, new_meta
@@ -73,8 +74,7 @@ def import_dataset(dataset_id: str, params: Params, seed: int = 0, eval_env: str
     env = eval_env or (ds.env_spec.id if ds.env_spec is not None else None)
     cfg = params.gym.__class__(**(to_dict(params.gym) | {"id": env or f"minari:{dataset_id}"}))
     builders = {k: b for k, b in _builders(cfg, n, p).items() if k in OBS_TYPES}
-    noise = np.random.SeedSequence(seed).spawn(3)[1]
-    rngs = {k: np.random.default_rng(s) for k, s in zip(OBS_TYPES, noise.spawn(2))}
+    _, rngs, _ = collection_streams(seed, OBS_TYPES)  # the noise draws of a collection
     parts = []
     for i, ep in enumerate(ds.iterate_episodes()):
         rows = _episode_rows(ep, builders, rngs)

@@ -16,10 +16,8 @@ import numpy as np
 
 from mlddpg.common.atomic import write_text
 from mlddpg.common.errors import UserError
-from mlddpg.common.schema import build
 from mlddpg.config.params import Params
-from mlddpg.config.plant_constants import upgrade_recorded
-from mlddpg.envs.make import plant, plant_config
+from mlddpg.envs.make import plant_config, with_plant
 from mlddpg.evaluate import figures, recording
 from mlddpg.evaluate.rollout import Evaluator, Rollout, zero_action_return
 from mlddpg.learn.policy_file import PolicyFile
@@ -39,16 +37,14 @@ class Policy(PolicyFile):
 
 
 def load_policy(run_dir: str | Path, params: Params) -> Policy:
-    """A run's final policy with ``params``' plant replaced by the one the run learned on."""
+    """A run's final policy with ``params``' plant replaced by the one the run learned on (the
+    evaluation's own keys stay those of ``params``: ``envs.make.with_plant``, the one merge)."""
     f = read_policy(run_dir)
     if str(f.plant.get("id", "")).startswith("minari:"):
         raise UserError(f"{run_dir}: trained on a Minari dataset that names no env; nothing to "
                         "evaluate on (import it with `mlddpg collect --minari ID --eval-env ENV`)")
-    section = plant(f.spec.env).section
-    kind = type(plant_config(params, f.spec.env))
-    cfg = build(kind, upgrade_recorded(kind, f.plant), f"policy.{section}")
     fields = {k.name: getattr(f, k.name) for k in dataclasses.fields(f)}
-    return Policy(**fields, params=dataclasses.replace(params, **{section: cfg}))
+    return Policy(**fields, params=with_plant(params, f.spec.env, f.plant))
 
 
 def episode_numbers(roll: Rollout, seeds: Sequence[int], gamma: float, bound: float) -> list[dict]:

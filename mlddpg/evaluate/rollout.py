@@ -18,10 +18,10 @@ from mlddpg.common.seeding import numpy_rng
 from mlddpg.config.params import Params
 from mlddpg.envs.make import eval_episodes, make_batch, make_task
 from mlddpg.learn.nets import Actor, Critic
-from mlddpg.runs.curve import CURVE_COLUMNS
+from mlddpg.runs.curve import Measures
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Rollout:
     """E episodes per seed (row k * E + e: seed k's episode e); arrays are (K E, T, ...) and
     ``valid`` masks steps after the end."""
@@ -53,13 +53,14 @@ class Rollout:
         return Rollout(**(pick | {"episodes": 1}))
 
     def episode_summary(self, gamma: float, bound: float) -> np.ndarray:
-        """(K E, 7) rows of CURVE_COLUMNS over the policy's steps (after any warm-up).
+        """(K E, 7) rows of ``Measures`` (curve.csv's columns) over the policy's steps (after
+        any warm-up).
 
         The realised discounted return-to-go of an episode cut by the time limit is bootstrapped
         with the critic's Q(o_n, pi(o_n)), as the critic's own target is: without it every late
         state would look overestimated by the missing tail.
         """
-        out = np.zeros((len(self.reward), len(CURVE_COLUMNS)))
+        out = np.zeros((len(self.reward), len(Measures._fields)))
         w = self.warmup
         for k, (r, v) in enumerate(zip(self.reward, self.valid)):
             n = int(v.sum())
@@ -73,9 +74,11 @@ class Rollout:
                 togo[t] = g
             clip = np.nan if self.clipped is None else float(self.clipped[k, w:n].mean())
             ended = np.nan if self.terminated is None else float(self.terminated[k])
-            out[k] = (r[w:n].sum(), float((np.abs(self.action[k, w:n]) > bound).mean()),
-                      self.distance[k, n - 1], self.q[k, w:n].mean(), togo[w:].mean(), clip,
-                      ended)
+            out[k] = Measures(return_=r[w:n].sum(),
+                              saturation_share=float((np.abs(self.action[k, w:n]) > bound).mean()),
+                              final_distance=self.distance[k, n - 1], mean_q=self.q[k, w:n].mean(),
+                              discounted_return=togo[w:].mean(), limit_share=clip,
+                              terminated_share=ended)
         return out
 
     def summary(self, gamma: float, bound: float) -> np.ndarray:
@@ -197,8 +200,9 @@ class Evaluator:
             critic.train(critic_training)
         feats = actor.state(self._per_seed(b.obs)).reshape(n, t_max, -1).numpy() if features else None
         actor.train(was_training)
-        return Rollout(b.obs, b.act, b.ctrl, b.rew, b.state, b.dist, b.valid, q, feats, b.ended,
-                       self.warmup, q_end, self.episodes, b.clipped)
+        return Rollout(obs=b.obs, action=b.act, control=b.ctrl, reward=b.rew, state=b.state,
+                       distance=b.dist, valid=b.valid, q=q, features=feats, terminated=b.ended,
+                       warmup=self.warmup, q_end=q_end, episodes=self.episodes, clipped=b.clipped)
 
 
 def zero_action_return(env: str, params: Params) -> float:

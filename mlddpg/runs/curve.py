@@ -1,29 +1,40 @@
 """curve.csv, the learning curve a training run writes: its columns, writer and reader.
 
-One row per (evaluation step, seed); the columns after step and seed are what
-``evaluate.Rollout.summary`` measures on each greedy evaluation episode.
+One row per (evaluation step, seed); the columns after step and seed are the fields of
+``Measures``, what ``evaluate.rollout.Rollout.summary`` measures on each greedy evaluation
+episode (its one definition: the header, the writer, the reader and the rollout all use it).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
 from mlddpg.common.atomic import write_text
 from mlddpg.common.errors import DataError
 
-CURVE_COLUMNS = ("return", "saturation_share", "final_distance", "mean_q", "discounted_return",
-                 "limit_share", "terminated_share")
-# saturation_share: share of the action components beyond the saturation bound (+-5 std of the
-# data); limit_share: beyond the actuator's own limits (where the plant clips the command);
-# terminated_share: share of the evaluation episodes that ended on the task's own terms (the
-# octopus: touching the food). Curves written before the last two existed read with NaN there.
+
+class Measures(NamedTuple):
+    """One evaluation's numbers, in curve.csv's column order (``return_`` is column "return").
+    Curves written before the last two existed read with NaN there."""
+
+    return_: float            # undiscounted return of the greedy episode
+    saturation_share: float   # action components beyond the saturation bound (+-5 std of the data)
+    final_distance: float     # tip/target distance at the end (NaN: the plant has none)
+    mean_q: float             # the critic's mean Q(o_t, a_t) along the episode
+    discounted_return: float  # mean realised discounted return-to-go of the visited states
+    limit_share: float        # commands beyond the actuator's own limits (the plant clips them)
+    terminated_share: float   # episodes that ended on the task's own terms (the octopus: touch)
+
+
+CURVE_COLUMNS = tuple(name.rstrip("_") for name in Measures._fields)
 _OLDEST = 5
 
 
 def write_curve(rows: list, path: Path) -> None:
-    """rows: [step, seed, *CURVE_COLUMNS]; written atomically."""
+    """rows: [step, seed, *Measures]; written atomically."""
     lines = ["step,seed," + ",".join(CURVE_COLUMNS)]
     lines += [f"{int(r[0])},{int(r[1])}," + ",".join(f"{v:.8g}" for v in r[2:]) for r in rows]
     write_text(path, "\n".join(lines) + "\n")
