@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 import torch
 
+from mlddpg.common.errors import ConfigError
 from mlddpg.config.algorithms import OBJECTIVE_NAMES, label, objective_suffix
 from mlddpg.config.params import Params
 from mlddpg.data.replay import Transitions
@@ -17,7 +18,13 @@ P = Params()
 
 
 def test_every_objective_name_has_a_loss():
-    assert tuple(pretrain.OBJECTIVES) == OBJECTIVE_NAMES
+    from mlddpg.learn.objectives import Objective
+
+    assert OBJECTIVE_NAMES[0] == "predictive"  # the paper's L_m: paths and labels omit it
+    assert all(isinstance(pretrain.objective(n), Objective) for n in OBJECTIVE_NAMES)
+    assert pretrain.objective("predictive").head is None
+    with pytest.raises(ConfigError, match="unknown objective 'nope'"):
+        pretrain.objective("nope")
     assert objective_suffix("predictive") == "" and objective_suffix("inverse") == "-inverse"
     assert label("mlddpg:next-observation") == "ML-DDPG (next-observation)"
 
@@ -43,13 +50,13 @@ def test_each_objective_falls_and_its_layer_drops_into_mlddpg(arm_erd, name):
 
 def test_reconstruction_target_is_the_observation_itself():
     from mlddpg.data.replay import Batch
-    from mlddpg.learn.objectives import ALTERNATIVES, build_head_model
+    from mlddpg.learn.objectives import build_head_model
 
     gens = [torch.Generator().manual_seed(0)]
-    m = build_head_model(ALTERNATIVES["reconstruction"], 1, 3, 1, P.network, gens)
+    m = build_head_model(pretrain.objective("reconstruction"), 1, 3, 1, P.network, gens)
     o = torch.randn(1, 8, 3)
     b = Batch(o, torch.zeros(1, 8, 1), torch.zeros(1, 8), o, torch.zeros(1, 8))
-    loss, term, zero = ALTERNATIVES["reconstruction"].loss(m, b, P.pretrain)
+    loss, term, zero = pretrain.objective("reconstruction").loss(m, b, P.pretrain)
     want = (o - m.head(m.state(o))).square().sum(-1).mean(-1)
     torch.testing.assert_close(loss, want)
     assert float(zero) == 0.0

@@ -10,6 +10,7 @@ that is this loop with another layer 1 is one entry here (and a kind there if it
 
 from __future__ import annotations
 
+import importlib
 from dataclasses import dataclass
 from typing import Literal
 
@@ -31,10 +32,33 @@ ALGORITHMS: dict[str, Algorithm] = {a.name: a for a in (
     Algorithm("mlddpg-random", "ML-DDPG, random layer 1", "random"),
 )}
 PAIRED = ("ddpg", "mlddpg")  # the report's paired comparison: second minus first
-# pre-training objectives of layer 1 (mlddpg/learn/objectives.py; the first is the paper's L_m). An
-# objective is a parameter of pre-training, not an algorithm: `--algo mlddpg` trains on
-# whatever layer the model file holds.
-OBJECTIVE_NAMES = ("predictive", "reconstruction", "inverse", "reward", "next-observation")
+
+
+@dataclass(frozen=True)
+class ObjectiveEntry:
+    """A layer-1 pre-training objective, declared once: its name (params, CLI, file names, the
+    report) and where its loss lives, imported on first use as a plant's module is. An
+    objective is a parameter of pre-training, not an algorithm: `--algo mlddpg` trains on
+    whatever layer the model file holds. Adding one: its ``Objective`` in mlddpg/learn/
+    objectives.py and one entry here."""
+
+    name: str
+    where: str  # "module:attribute" of its ``learn.objectives.Objective``
+
+    def load(self):
+        module, _, attr = self.where.partition(":")
+        return getattr(importlib.import_module(module), attr)
+
+
+_LOSSES = "mlddpg.learn.objectives"
+OBJECTIVES: dict[str, ObjectiveEntry] = {o.name: o for o in (
+    ObjectiveEntry("predictive", "mlddpg.learn.pretrain:PREDICTIVE"),   # the paper's L_m, first
+    ObjectiveEntry("reconstruction", f"{_LOSSES}:RECONSTRUCTION"),
+    ObjectiveEntry("inverse", f"{_LOSSES}:INVERSE"),
+    ObjectiveEntry("reward", f"{_LOSSES}:REWARD"),
+    ObjectiveEntry("next-observation", f"{_LOSSES}:NEXT_OBSERVATION"),
+)}
+OBJECTIVE_NAMES = tuple(OBJECTIVES)
 
 
 def algorithm(name: str) -> Algorithm:

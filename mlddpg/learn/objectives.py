@@ -74,17 +74,17 @@ def next_observation_loss(model: HeadModel, b: Batch, cfg) -> tuple[torch.Tensor
 
 @dataclass(frozen=True)
 class Objective:
-    name: str
+    """One layer-1 objective's loss and, for a head model, its head's (in, out) widths; its
+    name is its entry in ``config.algorithms.OBJECTIVES``."""
+
     loss: Callable[..., tuple[torch.Tensor, ...]]
     head: Callable[[int, int, int], tuple[int, int]] | None  # (hidden, obs, act) -> (in, out)
 
 
-ALTERNATIVES: dict[str, Objective] = {o.name: o for o in (
-    Objective("reconstruction", reconstruction_loss, lambda h, n, p: (h, n)),
-    Objective("inverse", inverse_loss, lambda h, n, p: (2 * h, p)),
-    Objective("reward", reward_loss, lambda h, n, p: (h + p, 1)),
-    Objective("next-observation", next_observation_loss, lambda h, n, p: (h + p, n)),
-)}
+RECONSTRUCTION = Objective(reconstruction_loss, lambda h, n, p: (h, n))
+INVERSE = Objective(inverse_loss, lambda h, n, p: (2 * h, p))
+REWARD = Objective(reward_loss, lambda h, n, p: (h + p, 1))
+NEXT_OBSERVATION = Objective(next_observation_loss, lambda h, n, p: (h + p, n))
 
 
 def build_head_model(obj: Objective, k: int, obs_dim: int, act_dim: int, net,

@@ -19,11 +19,12 @@ from mlddpg.common.atomic import save_torch, write_text
 from mlddpg.common.errors import ConfigError, DataError, TrainingDiverged
 from mlddpg.common.schema import to_dict
 from mlddpg.common.seeding import parse_seeds, torch_generator
+from mlddpg.config.algorithms import OBJECTIVES
 from mlddpg.config.params import NetworkConfig, PretrainConfig, PretrainDefaults
 from mlddpg.data.erd import ERD
 from mlddpg.data.replay import Batch, Transitions
 from mlddpg.learn.nets import ModelNetwork, StateLayer, frozen_stats
-from mlddpg.learn.objectives import ALTERNATIVES, Objective, build_head_model
+from mlddpg.learn.objectives import Objective, build_head_model
 
 MODEL_FORMAT = "mlddpg-model"
 
@@ -43,14 +44,14 @@ def _predictive_loss(model: ModelNetwork, b: Batch, cfg: PretrainConfig):
                       cfg.target_gradient)
 
 
-OBJECTIVES: dict[str, Objective] = {"predictive": Objective("predictive", _predictive_loss, None),
-                                    **ALTERNATIVES}
+PREDICTIVE = Objective(_predictive_loss, None)
 
 
 def objective(name: str) -> Objective:
+    """The objective registered as ``name`` (``config.algorithms.OBJECTIVES``)."""
     if name not in OBJECTIVES:
         raise ConfigError(f"unknown objective {name!r}; choose one of {', '.join(OBJECTIVES)}")
-    return OBJECTIVES[name]
+    return OBJECTIVES[name].load()
 
 
 def build_model(k: int, obs_dim: int, act_dim: int, net: NetworkConfig,

@@ -25,6 +25,7 @@ and ``foreach`` are DVC's. Nothing is exempt: every module a stage runs is a dep
 from __future__ import annotations
 
 import argparse
+import ast
 import re
 import sys
 from functools import cache
@@ -48,11 +49,16 @@ def _root() -> Path:
 
 
 def command_modules() -> dict[str, str]:
-    """Each `mlddpg` command's name -> the module of ``mlddpg.cli`` that registers it."""
-    from mlddpg.cli import app
-
-    return {(c.name or c.callback.__name__.replace("_", "-")): c.callback.__module__
-            for c in app.registered_commands}
+    """Each `mlddpg` command's name -> the module of ``mlddpg.cli`` that registers it (read off
+    the ``@app.command(...)`` decorators; the pipeline layer imports no CLI)."""
+    out = {}
+    for path in sorted((_root() / PACKAGE / "cli").glob("*.py")):
+        for fn in ast.parse(path.read_text()).body:
+            for dec in getattr(fn, "decorator_list", []):
+                if isinstance(dec, ast.Call) and ast.unparse(dec.func) == "app.command":
+                    name = dec.args[0].value if dec.args else fn.name.replace("_", "-")
+                    out[name] = f"{PACKAGE}.cli.{path.stem}"
+    return out
 
 
 def module_file(module: str) -> str:
