@@ -26,11 +26,11 @@ from mlddpg.runs.spec import RunSpec
 
 @dataclass
 class Built:
-    """A run ready for ``trainer.train``; ``params`` carry the plant its data came from."""
+    """A run ready for ``learn.trainer.train``; ``params`` carry the plant its data came from."""
 
     run: Run
     params: Params
-    source: object             # replay.Transitions or online.OnlineSource
+    source: object             # data.replay.Transitions or learn.online_learning.OnlineSource
     state_layer: dict | None
     fields: dict               # the run folder template's fields (train.out)
     evaluation: bool = True    # False: the data name no env to evaluate on

@@ -1,10 +1,10 @@
 """What `mlddpg train --online` and `--replay` hand the trainer: the run, its source, layer 1.
 
-The CLI parses and loads (the ERD, the plant it records, the online run folder); everything
-that decides what a run learns from lives here, so it is a code dependency of the pipeline's
-online stages: the starting data and the frozen action scaling, the exploration, the model
-network's pre-training, and each replay seed's own data. The method is docs/method.md,
-"Learning online".
+The CLI only parses the options; this module loads the inputs (the ERD, the plant it records,
+the online run folder). Everything that decides what a run learns from lives here, so it is a
+code dependency of the pipeline's online stages: the starting data and the frozen action
+scaling, the exploration, the model network's pre-training, and each replay seed's own data.
+The method is docs/method.md, "Learning online".
 """
 
 from __future__ import annotations

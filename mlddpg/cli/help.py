@@ -1,4 +1,4 @@
-"""What `--help` says about each option's default, and how a missing input is made.
+"""What `--help` says about each option's default (how a missing input is made: ``build.inputs``).
 
 The defaults come from the params file in effect: the one ``--params`` names on the command
 line, else ``./params.yaml`` when there is one, else the built-in paper values; `--help` says
@@ -48,20 +48,3 @@ def default(text: str, dotted: str) -> str:
     for part in dotted.split("."):
         value = getattr(value, part)
     return f"{text} (default {value}, {source})"
-
-
-def collect_hint(path: Path, env: str, seed: int | None = None) -> str:
-    """How to make a missing ERD: the matching `mlddpg collect` (its env read off a file named
-    like the pipeline's, ENV-sSEED.npz, else ``env``), or the DVC stage."""
-    from mlddpg.config.plants import PLANTS
-
-    stem = path.stem.rpartition("-s")[0]
-    env = stem if stem in PLANTS else env
-    s = "" if seed is None else f" --seed {seed}"
-    return (f"make it with `mlddpg collect --env {env}{s} --out {path}` "
-            f"(or `dvc repro` for the pipeline's files)")
-
-
-def pretrain_hint(model: Path, data: Path, obs: str, size: int, seeds: str) -> str:
-    return (f"make it with `mlddpg pretrain --data {data} --obs {obs} --size {size} "
-            f"--seeds {seeds} --out {model}` (or `dvc repro` for the pipeline's files)")

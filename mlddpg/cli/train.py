@@ -1,5 +1,5 @@
 """`mlddpg train`: DDPG or ML-DDPG (one loop) on a fixed ERD, --online while collecting, or
---replay on an online run's data. It parses and loads; ``mlddpg.build`` builds the run."""
+--replay on an online run's data. It parses; ``mlddpg.build`` loads and builds the run."""
 
 from __future__ import annotations
 

@@ -1,3 +1,4 @@
-"""params.yaml as frozen dataclasses, the plant constants, and the registries (plants, algorithms).
+"""params.yaml as frozen dataclasses, the plant constants, the observation types, and the registries
+(plants, algorithms).
 
 Imports only mlddpg.common."""

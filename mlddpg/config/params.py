@@ -3,7 +3,8 @@
 Every [ours] value of docs/benchmarks.md and every setting of the paper's Sec. IV lives in
 params.yaml. The stage configs hold hyperparameters only; the default selections and paths
 of a stage (``train.algo``, ``train.data``, ...) are parsed into ``TrainDefaults`` and
-``PretrainDefaults``, from which the CLI builds a run's one identity (``run.RunSpec``).
+``PretrainDefaults``, from which ``mlddpg.build`` builds a run's one identity
+(``runs.spec.RunSpec``).
 """
 
 from __future__ import annotations
@@ -130,9 +131,10 @@ class TrainConfig:
     eval_interval: int = 100     # [paper] T
     checkpoint_interval: int = 5000
     threads: int = 0             # 0: the rule in mlddpg/learn/engine.py (by the number of seeds)
-    engine: Literal["auto", "eager", "compiled"] = "auto"  # one update either way (engine.py)
+    engine: Literal["auto", "eager", "compiled"] = "auto"  # one update either way (learn/engine.py)
     eval_workers: int = 0        # 1: a second process on the other core shares the curve's
-                                 # evaluations with the trainer (same numbers, evaluate.py)
+                                 # evaluations with the trainer (same numbers,
+                                 # evaluate/during_training.py)
 
     def __post_init__(self) -> None:
         positive("train", steps=self.steps, batch_size=self.batch_size, actor_lr=self.actor_lr,

@@ -14,7 +14,7 @@ from mlddpg.common.schema import positive
 @dataclass(frozen=True)
 class OUConfig:
     """Ornstein-Uhlenbeck exploration, per control step: x <- x + theta (mu - x) + sigma N(0, 1),
-    derived from the plant's action range (``noise.for_range``): mu at the range's centre,
+    derived from the plant's action range (``common.noise.for_range``): mu at the range's centre,
     stationary std ``std_fraction`` of the half range. 1/5 puts the actuator's limit at 5 std
     of the exploration data, where the paper's Sec. III-D puts the saturation limit."""
 

@@ -2,10 +2,11 @@
 
 A plant module provides ``make_task(cfg, reference) -> Task``, ``make_builders(cfg) -> {obs
 type: builder}`` and optionally ``make_batch(tasks, builder)`` (a vectorised evaluation batch;
-the generic ``batch.SeedBatch`` otherwise) and the Gymnasium class named in ``gym_entry``.
+the generic ``envs.batch.SeedBatch`` otherwise) and the Gymnasium class named in ``gym_entry``.
 Modules are imported on first use, so looking a plant up loads no simulator (and the params
 can validate a plant name). Adding a plant is one module plus one ``register`` call below
-(and its constants' section in ``config.Params``); ``mlddpg.envs`` builds tasks from here.
+(and its constants' section in ``config.params.Params``); ``mlddpg.envs.make`` builds tasks
+from here.
 """
 
 from __future__ import annotations
@@ -39,7 +40,7 @@ def register(plant: Plant) -> None:
 
 
 def plant(name: str) -> Plant:
-    """A registered plant, or any other name as a Gymnasium env id (``envs/gymtask.py``,
+    """A registered plant, or any other name as a Gymnasium env id (``envs/from_gym.py``,
     params section ``gym``; the id is checked when the env is built)."""
     if name in PLANTS:
         return PLANTS[name]

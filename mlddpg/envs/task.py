@@ -31,7 +31,7 @@ class Task(Protocol):
         """The do-nothing baseline's action (the zero-action return)."""
 
     def exploration(self, rng: np.random.Generator):
-        """The OU exploration policy of an ERD collection (``noise.OUNoise``)."""
+        """The OU exploration policy of an ERD collection (``common.noise.OUNoise``)."""
 
     def reset(self, rng: np.random.Generator) -> None:
         """Start an episode; ``rng`` draws whatever the task randomises (references, start)."""

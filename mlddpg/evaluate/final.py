@@ -1,7 +1,7 @@
 """`mlddpg eval`: each seed's final policy on the evaluation reference, recorded.
 
-It writes eval.json, Fig. 4 (``figures``) and the Rerun recording (``recording``); the plant
-is the one the run learned on, as its policy.pt records it.
+It writes eval.json, Fig. 4 (``evaluate.figures``) and the Rerun recording
+(``evaluate.recording``); the plant is the one the run learned on, as its policy.pt records it.
 """
 
 from __future__ import annotations

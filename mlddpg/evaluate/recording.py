@@ -56,7 +56,7 @@ def write(path: str | Path, episodes: Sequence[tuple[str, object]], task, seeds:
           bound: float, recording_id: str = "mlddpg-eval") -> Path:
     """Write one ``.rrd`` with every seed's episode; atomic (temp file, then rename).
 
-    ``episodes``: (entity prefix, ``evaluate.Rollout``) pairs, the first with prefix "" (the
+    ``episodes``: (entity prefix, ``evaluate.rollout.Rollout``) pairs, the first with prefix "" (the
     octopus adds its generalisation test as "generalisation/"); ``task`` supplies ``series``,
     ``drawing`` and ``control_dt`` for the plant.
     """

@@ -1,6 +1,6 @@
 """How the learning step runs: eager or compiled, on how many threads.
 
-There is one learning step, ``ddpg.learning_step``; ``compiled`` hands exactly that function
+There is one learning step, ``learn.ddpg.learning_step``; ``compiled`` hands exactly that function
 (the named losses, their autograd gradients, Adam and the soft updates) to ``torch.compile``
 as one graph. Nothing here restates a loss or a gradient.
 

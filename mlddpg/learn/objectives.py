@@ -1,8 +1,8 @@
 """Representation objectives for pre-training layer 1, beside the paper's predictive prior.
 
-Each is one named loss on the same layer 1 (``nets.StateLayer``: width, batch norm), so its
+Each is one named loss on the same layer 1 (``learn.nets.StateLayer``: width, batch norm), so its
 frozen layer drops into the same ML-DDPG loop. The paper's own objective, L_m
-(``pretrain.model_loss``: next learned state plus lambda_m times reward), is ``predictive``;
+(``learn.pretrain.model_loss``: next learned state plus lambda_m times reward), is ``predictive``;
 the others are the contrasts the paper argues against or never tested:
 
 - ``reconstruction``: an autoencoder, o -> s -> 100 -> o-hat (the paper's reference [7]);

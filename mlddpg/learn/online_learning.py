@@ -195,7 +195,7 @@ class Collector:
 
 
 class OnlineSource:
-    """The trainer's data source when learning while collecting (``trainer.Source``).
+    """The trainer's data source when learning while collecting (``learn.trainer.Source``).
 
     Before learning step t every seed's environment takes one step with its greedy action plus
     the exploration noise, and the transition joins that seed's data; the mini-batch then comes

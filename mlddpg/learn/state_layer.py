@@ -1,4 +1,5 @@
-"""Where an algorithm's layer 1 comes from (``algos.Algorithm.layer1``), one provider per kind.
+"""Where an algorithm's layer 1 comes from (``config.algorithms.Algorithm.layer1``), one provider
+per kind.
 
 ``learned``: none (DDPG trains layer 1). ``pretrained``: the model network's layer 1 from a
 model file pre-trained on the same ERD prefix, seeds and network (ML-DDPG). ``random``: a

@@ -1,11 +1,12 @@
 """The training loop of DDPG and ML-DDPG (one loop; the paper's Sec. IV).
 
-The caller hands in everything the loop needs: the data source (a fixed ERD,
-``replay.Transitions``, or data that grows while the run learns, ``online.OnlineSource``), the
-layer 1 to freeze (the ``state_layer`` seam: None for DDPG, a pre-trained or random layer for
-ML-DDPG and its control) and the learning curve's evaluator (any object with ``submit``,
-``results`` and ``close``; the CLI builds ``evaluate.CurveEvaluator`` on the ERD's plant). The
-loop imports no simulator. It writes into the run folder: curve.csv (every eval_interval
+The caller (``build.training.train_in``) hands in everything the loop needs: the data source
+(a fixed ERD, ``data.replay.Transitions``, or data that grows while the run learns,
+``learn.online_learning.OnlineSource``), the layer 1 to freeze (the ``state_layer`` seam: None
+for DDPG, a pre-trained or random layer for ML-DDPG and its control) and the learning curve's
+evaluator (any object with ``submit``, ``results`` and ``close``;
+``build.offline_run.curve_evaluator`` builds ``evaluate.during_training.CurveEvaluator`` on the
+run's plant). The loop imports no simulator. It writes into the run folder: curve.csv (every eval_interval
 steps), checkpoint.pt (every checkpoint_interval steps, with the source's state), policy.pt and
 run.json at the end.
 """
@@ -68,7 +69,7 @@ class Run:
     train: TrainConfig
     network: NetworkConfig
     plant: dict
-    online: dict | None = None   # learning while collecting: its settings (online.py)
+    online: dict | None = None   # learning while collecting: its settings (learn/online_learning.py)
 
     def _online(self) -> dict:
         return {} if self.online is None else {"online": self.online}

@@ -1,7 +1,7 @@
 """Each DVC stage's code dependencies, derived from the package's import graph (grimp).
 
 A stage's command is one or more `mlddpg COMMAND ...` calls (``&&``-chained, as the sweep reads
-them: ``sweep.calls_of``). Each command is registered by one module of ``mlddpg.cli`` (one
+them: ``pipeline.sweep.calls_of``). Each command is registered by one module of ``mlddpg.cli`` (one
 module per command group), and the code a call can run is that module plus everything it
 imports, directly or indirectly, at module level or inside a function (grimp sees both), and
 the ``__init__.py`` of every package on the way (Python runs them on import). The other

@@ -12,7 +12,7 @@ stages, commands and dependencies that `dvc repro` would, side by side where the
 - The driver writes the outputs atomically at the paths `dvc repro` uses and records the stage
   in dvc.lock (``dvc commit``), so `dvc repro` afterwards reruns nothing.
 - A task asks Ray for the threads its stage uses (``cpus``: the training engine's rule of
-  ``engine.choose`` plus its evaluation worker, ``pretrain.threads``, ``eval.threads``).
+  ``learn.engine.choose`` plus its evaluation worker, ``pretrain.threads``, ``eval.threads``).
 - A task whose worker dies is retried (Ray's ``max_retries``); the work folder is keyed by the
   stage's command and inputs, so a retry on the same node finds the run's last checkpoint
   and continues it with ``--resume`` (bit-identical to an uninterrupted run).
@@ -162,7 +162,7 @@ def _option(call: list[str], name: str) -> str | None:
 
 def cpus(stage: Stage, params: Params) -> int:
     """Threads the stage's heaviest call uses: the rule `mlddpg train` applies
-    (``engine.choose`` plus an evaluation worker process), else the command's threads setting."""
+    (``learn.engine.choose`` plus an evaluation worker process), else the command's threads setting."""
     need = 1
     for call in stage.calls:
         command = call[1] if len(call) > 1 else ""

@@ -1,9 +1,10 @@
-"""The report: Table II, the extra normalisations, the paired comparison, Fig. 3 and the probe.
+"""The report: Table II, the extra normalisations, the paired comparison, Fig. 3, the probe, and
+the objectives and online sections (``report.objectives_section``, ``report.online_section``).
 
 The metrics are the paper's Appendix (``mlddpg.report.metrics``); every Table II cell is printed
 beside the paper's; the probe answers the representation question of the paper's conclusion.
-Everything here reads finished runs (``runs``) and writes ``report.md``, PNG figures
-(``figures``) and ``metrics.json``.
+Everything here reads finished runs (``runs.folders``) and writes ``report.md``, PNG figures
+(``report.figures``) and ``metrics.json``.
 """
 
 from __future__ import annotations
@@ -263,7 +264,7 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     """Read every run under ``runs_dir``; write report.md, figures/fig3-<env>.png and
     metrics.json in ``out``. The `mlddpg eval` results in ``cfg.evals`` join the report only
     for the runs it reports on. Online and replay runs (``RunData.mode``) have a section of
-    their own (``online_compare``)."""
+    their own (``report.online_section``)."""
     everything, out = load_runs(runs_dir), Path(out)
     runs = [r for r in everything if r.mode == "offline"]
     zero = _zero_returns(everything, params)

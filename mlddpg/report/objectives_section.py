@@ -1,7 +1,7 @@
 """The report's representation study: layer-1 objectives paired on the same ERD and seeds.
 
 For every (env, obs, size) with runs of ML-DDPG on layers pre-trained with other objectives
-(``runs.RunData.algo`` "mlddpg:OBJECTIVE"), beside DDPG, ML-DDPG (the paper's L_m) and the
+(``runs.folders.RunData.algo`` "mlddpg:OBJECTIVE"), beside DDPG, ML-DDPG (the paper's L_m) and the
 random frozen layer: raw final return, tip distance, the paired difference to ``predictive``
 with bootstrap intervals, each objective's held-out loss, and the probes; then which probe
 discriminates (the random layer's seed mean outside every learned layer's 95% interval).

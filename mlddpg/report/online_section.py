@@ -4,7 +4,7 @@ offline learning on its own final data, all seed by seed.
 An online run (`mlddpg train --online`) collects while it learns; a replay run (`mlddpg train
 --replay RUN`) learns offline, seed k on the data that RUN's seed k collected, with RUN's action
 scaling. Pairing a replay with its online run separates what the data give from what learning
-while collecting gives. The numbers are those of the offline table (``stats.run_numbers``, the
+while collecting gives. The numbers are those of the offline table (``report.stats.run_numbers``, the
 paper's Appendix metrics beside ours) and the intervals the same seed bootstrap.
 """
 

@@ -1,5 +1,5 @@
 """The report's numbers per run and the paired ML-DDPG minus DDPG comparison with bootstrap
-intervals (the paper's metrics of its Appendix via ``metrics``; the rest is ours)."""
+intervals (the paper's metrics of its Appendix via ``report.metrics``; the rest is ours)."""
 
 from __future__ import annotations
 
