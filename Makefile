@@ -10,6 +10,7 @@ STAMP  := $(VENV)/.installed-$(HASH)
 export DVC_NO_ANALYTICS := 1
 export DVC_SITE_CACHE_DIR ?= $(CURDIR)/.dvc/site-cache
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
+export NO_MKDOCS_2_WARNING := 1
 export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 
 # The paper's protocol (its Sec. IV, docs/method.md): every [quick] value of params.yaml back to the paper.
@@ -23,7 +24,7 @@ PAPER_SET := -S 'grid.size=[15000,30000,90000]' -S grid.seeds=0-4 -S collect.siz
 	-S 'online_grid.obs=[unrelated,redundant]' \
 	-S 'online_grid.runs=[{name:arm2,env:arm2,seeds:0-4,steps:40000}]'
 
-.PHONY: install repro paper paper-set fidelity test bench bench-sb3-env clean-venv
+.PHONY: install repro paper paper-set fidelity test docs bench bench-sb3-env clean-venv
 
 install: $(STAMP)
 
@@ -61,7 +62,12 @@ fidelity: $(STAMP)
 test: $(STAMP)
 	$(VENV)/bin/ruff check mlddpg tests benchmarks
 	$(VENV)/bin/lint-imports
+	$(VENV)/bin/mkdocs build --strict --quiet --site-dir $(CURDIR)/.site-check && rm -rf .site-check
 	$(PY) -m pytest -q
+
+# The documentation site (mkdocs.yml, the pages in docs/) into site/; broken links fail.
+docs: $(STAMP)
+	$(VENV)/bin/mkdocs build --strict
 
 bench: $(STAMP) bench-sb3-env
 	$(PY) benchmarks/bench.py
