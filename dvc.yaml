@@ -20,7 +20,13 @@ stages:
       - mlddpg/cli/collect.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
-      - mlddpg/common
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
       - mlddpg/config
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
@@ -53,7 +59,13 @@ stages:
       - mlddpg/cli/help.py
       - mlddpg/cli/pretrain.py
       - mlddpg/cli/progress.py
-      - mlddpg/common
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
       - mlddpg/config
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
@@ -108,6 +120,9 @@ stages:
       - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/deps.py
+      - mlddpg/pipeline/sweep.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -168,6 +183,9 @@ stages:
       - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/deps.py
+      - mlddpg/pipeline/sweep.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -197,7 +215,14 @@ stages:
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
       - mlddpg/cli/help.py
-      - mlddpg/common
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/folder_lock.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
       - mlddpg/config
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -237,7 +262,13 @@ stages:
       - mlddpg/cli/collect.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
-      - mlddpg/common
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
       - mlddpg/config
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
@@ -270,7 +301,13 @@ stages:
       - mlddpg/cli/help.py
       - mlddpg/cli/pretrain.py
       - mlddpg/cli/progress.py
-      - mlddpg/common
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
       - mlddpg/config
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
@@ -325,6 +362,9 @@ stages:
       - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/deps.py
+      - mlddpg/pipeline/sweep.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -385,6 +425,9 @@ stages:
       - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/deps.py
+      - mlddpg/pipeline/sweep.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -414,7 +457,14 @@ stages:
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
       - mlddpg/cli/help.py
-      - mlddpg/common
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/folder_lock.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
       - mlddpg/config
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -458,7 +508,13 @@ stages:
         - mlddpg/cli/collect.py
         - mlddpg/cli/help.py
         - mlddpg/cli/progress.py
-        - mlddpg/common
+        - mlddpg/common/__init__.py
+        - mlddpg/common/atomic.py
+        - mlddpg/common/errors.py
+        - mlddpg/common/noise.py
+        - mlddpg/common/schema.py
+        - mlddpg/common/seeding.py
+        - mlddpg/common/threads.py
         - mlddpg/config
         - mlddpg/data/__init__.py
         - mlddpg/data/collect.py
@@ -490,7 +546,13 @@ stages:
       - mlddpg/cli/help.py
       - mlddpg/cli/pretrain.py
       - mlddpg/cli/progress.py
-      - mlddpg/common
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
       - mlddpg/config
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
@@ -545,6 +607,9 @@ stages:
       - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/deps.py
+      - mlddpg/pipeline/sweep.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -604,6 +669,9 @@ stages:
       - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/deps.py
+      - mlddpg/pipeline/sweep.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -647,7 +715,14 @@ stages:
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
       - mlddpg/cli/help.py
-      - mlddpg/common
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/folder_lock.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
       - mlddpg/config
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -694,7 +769,13 @@ stages:
       - mlddpg/cli/help.py
       - mlddpg/cli/pretrain.py
       - mlddpg/cli/progress.py
-      - mlddpg/common
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
       - mlddpg/config
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
@@ -751,6 +832,9 @@ stages:
       - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/deps.py
+      - mlddpg/pipeline/sweep.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -808,6 +892,9 @@ stages:
       - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/deps.py
+      - mlddpg/pipeline/sweep.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -835,7 +922,14 @@ stages:
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
       - mlddpg/cli/help.py
-      - mlddpg/common
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/folder_lock.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
       - mlddpg/config
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -876,7 +970,13 @@ stages:
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/report.py
-      - mlddpg/common
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
       - mlddpg/config
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
@@ -1079,6 +1179,9 @@ stages:
       - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/deps.py
+      - mlddpg/pipeline/sweep.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -1138,6 +1241,9 @@ stages:
       - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/deps.py
+      - mlddpg/pipeline/sweep.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -1186,7 +1292,13 @@ stages:
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/report.py
-      - mlddpg/common
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
       - mlddpg/config
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py

@@ -1,5 +1,6 @@
-"""Running a built training run in its folder: the folder's state (continue, start over, or
-refuse), the curve's evaluator, then THE training loop (``learn.trainer.train``)."""
+"""Running a built training run in its folder: the folder's lock (one writer), its state
+(continue, start over, or refuse), the curve's evaluator, then THE training loop
+(``learn.trainer.train``)."""
 
 from __future__ import annotations
 
@@ -9,15 +10,17 @@ from pathlib import Path
 from mlddpg.build.offline_run import Built, curve_evaluator
 from mlddpg.common.atomic import ensure_parent
 from mlddpg.common.errors import UserError
+from mlddpg.common.folder_lock import hold
+from mlddpg.learn import checkpoint as checkpoints
 from mlddpg.learn import trainer
 
-RUN_FILES = ("policy.pt", "run.json", "curve.csv", "checkpoint.pt")
+RUN_FILES = ("policy.pt", "run.json", "curve.csv", checkpoints.NEWEST, checkpoints.PREVIOUS)
 
 
 def prepare_run_folder(out: Path, resume: bool, force: bool) -> None:
     """A folder holding a checkpoint is continued (--resume) or started over (--force, which
     removes every file of the earlier run first), never overwritten by accident."""
-    if (out / "checkpoint.pt").exists() and not (resume or force):
+    if checkpoints.exists(out) and not (resume or force):
         raise UserError(f"{out} holds a checkpoint of an earlier run: --resume continues it, "
                         "--force starts over")
     if force and not resume:
@@ -28,9 +31,11 @@ def prepare_run_folder(out: Path, resume: bool, force: bool) -> None:
     ensure_parent(out / "curve.csv")
 
 
-def train_in(b: Built, out: Path, resume: bool, force: bool,
-             progress: Callable[[int, float | None], None] | None = None) -> None:
-    """Train ``b`` in folder ``out`` (curve.csv, checkpoint.pt, policy.pt, run.json)."""
-    prepare_run_folder(out, resume, force)
-    trainer.train(b.run, b.source, curve_evaluator(b), out, b.state_layer, resume=resume,
-                  progress=progress)
+def train_in(b: Built, out: Path, how: trainer.Resume,
+             progress: Callable[[int, float | None], None] | None = None, force: bool = False) -> None:
+    """Train ``b`` in folder ``out`` (curve.csv, checkpoint.pt, policy.pt, run.json), holding
+    the folder's lock from before its first file is touched to the end."""
+    with hold(out, "train"):
+        prepare_run_folder(out, how.resume, force)
+        trainer.train(b.run, b.source, curve_evaluator(b), out, b.state_layer, resume=how,
+                      progress=progress)

@@ -7,16 +7,19 @@ typer and rich are used only in ``mlddpg.cli``. Every option defaults from param
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import functools
 import os
+import signal
+import threading
 from pathlib import Path
 
 import typer
 from rich.console import Console
 
 from mlddpg.cli.help import default
-from mlddpg.common.errors import SimulationError, TrainingDiverged, UserError
+from mlddpg.common.errors import Interrupted, SimulationError, TrainingDiverged, UserError, WriteFailed
 
 app = typer.Typer(no_args_is_help=True, add_completion=False,
                   help="ML-DDPG (Munk, Kober, Babuska, CDC 2016) and DDPG on a fixed ERD.")
@@ -32,23 +35,53 @@ ParamsOpt = typer.Option(Path("params.yaml"), "--params",
                          help="params file: the source of every default shown here")
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM outside a training loop: stop as Ctrl-C does (temporary files removed)."""
+
+
+def _terminate(signum, frame) -> None:
+    raise Terminated
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt():
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.signal(signal.SIGTERM, _terminate)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
+def _stopped(exc: BaseException) -> typer.Exit:
+    """Ctrl-C exits 130, SIGTERM 143 (128 + the signal), each with one line."""
+    if isinstance(exc, Interrupted):
+        code, what = 128 + exc.signum, str(exc)
+    else:
+        code, what = (143 if isinstance(exc, Terminated) else 130), "no file was left half-written"
+    err.print(f"[bold red]interrupted[/]: {what}", highlight=False)
+    return typer.Exit(code)
+
+
 def user_errors(fn):
-    """Our errors as one line on stderr: a UserError exits 2, a failure of ours 1, Ctrl-C 130.
-    ``MLDDPG_DEBUG=1`` re-raises instead, with the traceback."""
+    """Our errors as one line on stderr: a UserError exits 2, a failure of ours 1, Ctrl-C 130,
+    SIGTERM 143. ``MLDDPG_DEBUG=1`` re-raises instead, with the traceback."""
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
         try:
-            return fn(*args, **kwargs)
+            with _sigterm_as_interrupt():
+                return fn(*args, **kwargs)
         except typer.Exit:
             raise
-        except (UserError, SimulationError, TrainingDiverged, KeyboardInterrupt) as exc:
+        except (UserError, SimulationError, TrainingDiverged, WriteFailed, KeyboardInterrupt,
+                Interrupted) as exc:
             if os.environ.get("MLDDPG_DEBUG") == "1":
                 raise
-            if isinstance(exc, KeyboardInterrupt):
-                err.print("[bold red]interrupted[/]: no file was left half-written (a training run "
-                          "keeps its last checkpoint: --resume continues it)", highlight=False)
-                raise typer.Exit(130) from None
+            if isinstance(exc, (KeyboardInterrupt, Interrupted)):
+                raise _stopped(exc) from None
             head = "error" if isinstance(exc, UserError) else type(exc).__name__
             err.print(f"[bold red]{head}:[/] {exc}", highlight=False, soft_wrap=True)
             raise typer.Exit(2 if isinstance(exc, UserError) else 1) from None

@@ -76,11 +76,15 @@ def train(
     warmup: int | None = typer.Option(None, help=default("--online: OU steps per seed first",
                                                          "online.warmup")),
     replay: Path | None = typer.Option(None, help=REPLAY_HELP),
+    allow_code_change: bool = typer.Option(False, help="--resume a checkpoint written by other "
+                                           "learning code (the run then mixes two versions)"),
     params: Path = ParamsOpt,
 ) -> None:
     """Train DDPG or ML-DDPG (one loop) on a fixed ERD, or --online while collecting."""
     from mlddpg.build.training import train_in
     from mlddpg.cli.progress import training_bar
+    from mlddpg.learn.trainer import Resume
+    from mlddpg.pipeline.deps import code_identity
 
     p = load_params(params)
     if algo is not None and algo not in ALGORITHMS:
@@ -96,7 +100,9 @@ def train(
     if not b.evaluation:
         err.print(f"{b.run.spec.data} names no env to evaluate on: training with evaluation off")
     out = Path(out or template(d.out, **b.fields))
+    how = Resume(resume, code_identity("train"), allow_code_change,
+                 notify=lambda line: err.print(line, highlight=False, soft_wrap=True))
     with training_bar(b.run) as advance:
-        train_in(b, out, resume, force, progress=advance)
+        train_in(b, out, how, progress=advance, force=force)
     err.print(f"wrote {out}/curve.csv, policy.pt, checkpoint.pt, run.json"
               + (", data-s*.npz" if online else ""))

@@ -13,7 +13,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import IO
 
-from mlddpg.common.errors import UserError
+from mlddpg.common.errors import UserError, WriteFailed
 
 _UMASK = os.umask(0)
 os.umask(_UMASK)
@@ -32,8 +32,12 @@ def ensure_parent(path: str | Path) -> Path:
 
 
 @contextlib.contextmanager
-def atomic_open(path: str | Path, mode: str = "wb") -> Iterator[IO]:
-    """Open a temporary file for writing; on success it replaces ``path`` atomically."""
+def atomic_open(path: str | Path, mode: str = "wb", keep_previous: str | Path | None = None
+                ) -> Iterator[IO]:
+    """Open a temporary file for writing; on success it replaces ``path`` atomically (the file
+    it replaces moved to ``keep_previous`` first, where given). A write that fails (a full
+    disk, a file-size limit) is one ``WriteFailed`` line; ``path`` is then untouched and the
+    temporary file gone."""
     p = ensure_parent(path)
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=p.parent)
@@ -45,14 +49,19 @@ def atomic_open(path: str | Path, mode: str = "wb") -> Iterator[IO]:
             f.flush()
             os.fsync(f.fileno())
         os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the usual permissions
+        if keep_previous is not None and p.exists():
+            os.replace(p, keep_previous)
         os.replace(tmp, p)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise WriteFailed(f"cannot write {p}: {exc.strerror or exc}; the file it would "
+                              "replace is untouched") from None
         raise
 
 
-def save_torch(obj, path: str | Path) -> None:
+def save_torch(obj, path: str | Path, keep_previous: str | Path | None = None) -> None:
     """torch.save, atomically (serialised in memory first, then written and renamed)."""
     import io
 
@@ -60,8 +69,42 @@ def save_torch(obj, path: str | Path) -> None:
 
     buf = io.BytesIO()
     torch.save(obj, buf)
-    with atomic_open(path) as f:
+    with atomic_open(path, keep_previous=keep_previous) as f:
         f.write(buf.getvalue())
+
+
+def checksum(obj) -> str:
+    """SHA-256 of a file's content as loaded (tensors, arrays, numbers, strings, nested dicts
+    and lists), independent of how the container serialised it: what a loaded checkpoint is
+    checked against."""
+    import hashlib
+
+    import numpy as np
+
+    h = hashlib.sha256()
+
+    def feed(x) -> None:
+        if isinstance(x, dict):
+            h.update(b"{")
+            for k in sorted(x, key=str):
+                feed(str(k))
+                feed(x[k])
+            h.update(b"}")
+        elif isinstance(x, (list, tuple)):
+            h.update(b"[")
+            for v in x:
+                feed(v)
+            h.update(b"]")
+        elif hasattr(x, "detach"):  # a torch tensor
+            feed(x.detach().cpu().contiguous().numpy())
+        elif isinstance(x, np.ndarray):
+            h.update(f"a{x.dtype}{x.shape}".encode())
+            h.update(np.ascontiguousarray(x).tobytes())
+        else:
+            h.update(f"{type(x).__name__}:{x!r};".encode())
+
+    feed(obj)
+    return h.hexdigest()
 
 
 def read_torch(path: Path, what: str, fmt: str, version: int, advice: str) -> dict:

@@ -19,3 +19,16 @@ class SimulationError(RuntimeError):
 
 class TrainingDiverged(RuntimeError):
     """A loss became NaN or infinite; the message names the seed and the learning step."""
+
+
+class WriteFailed(RuntimeError):
+    """A file could not be written (a full disk, a file-size limit); the file it would have
+    replaced is untouched. The CLI prints one line and exits with code 1."""
+
+
+class Interrupted(Exception):
+    """SIGINT or SIGTERM stopped a training run after it wrote a checkpoint at ``step``."""
+
+    def __init__(self, step: int, signum: int):
+        super().__init__(f"checkpoint at step {step}: --resume continues")
+        self.step, self.signum = step, signum

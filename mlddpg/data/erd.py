@@ -110,9 +110,30 @@ class ERD:
 
 
 def save(erd: ERD, path: str | Path) -> None:
-    """Write the ERD as an uncompressed .npz (byte-deterministic) atomically."""
+    """Write the ERD as an uncompressed .npz (byte-deterministic) atomically; data that are not
+    finite are refused before anything is written (``check_finite``)."""
+    check_arrays(path, erd.arrays)
     with atomic_open(path) as f:
         np.savez(f, meta=np.array(json.dumps(erd.meta, sort_keys=True)), **erd.arrays)
+
+
+def check_finite(where, name: str, x: np.ndarray) -> None:
+    """One DataError line naming the first non-finite value of array ``name``: its field and
+    row (a transition), e.g. "reward row 17 is nan"."""
+    if x.dtype.kind != "f":
+        return
+    bad = ~np.isfinite(x)
+    if bad.any():
+        first = np.argwhere(bad)[0]
+        col = f", column {', '.join(map(str, first[1:]))}" if len(first) > 1 else ""
+        raise DataError(f"{where}: {name} row {first[0]}{col} is {x[tuple(first)]} (the data "
+                        "must be finite)")
+
+
+def check_arrays(where, arrays: dict[str, np.ndarray]) -> None:
+    """Every float array of an ERD-to-be finite (``check_finite``), in field order."""
+    for name, x in arrays.items():
+        check_finite(where, name, np.asarray(x))
 
 
 def _check(path: Path, arrays: dict[str, np.ndarray], meta: dict) -> None:
@@ -134,8 +155,7 @@ def _check(path: Path, arrays: dict[str, np.ndarray], meta: dict) -> None:
                             f"{np.dtype(dtype)}")
         if x.shape != (n, *shape):
             raise DataError(f"{path}: array {name!r} has shape {x.shape}, expected {(n, *shape)}")
-        if x.dtype.kind == "f" and not np.isfinite(x).all():
-            raise DataError(f"{path}: array {name!r} holds non-finite values")
+        check_finite(path, name, x)
     mean, std = action_stats(arrays["action"])
     if not (np.allclose(mean, meta["action_mean"]) and np.allclose(std, meta["action_std"])):
         raise DataError(f"{path}: action statistics in the metadata do not match the actions")

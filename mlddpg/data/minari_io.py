@@ -20,7 +20,7 @@ from mlddpg.common.schema import to_dict
 from mlddpg.common.seeding import collection_streams
 from mlddpg.config.observation_types import OBS_TYPES
 from mlddpg.config.params import Params
-from mlddpg.data.erd import ERD, array_fields, finish, new_meta
+from mlddpg.data.erd import ERD, array_fields, check_arrays, finish, new_meta
 from mlddpg.envs.observations import Parts, RedundantObservation, StateObservation, UnrelatedObservation
 
 
@@ -87,6 +87,7 @@ def import_dataset(dataset_id: str, params: Params, seed: int = 0, eval_env: str
                     source={"minari": dataset_id})
     arrays = {k: np.concatenate([r[k] for r in parts]).astype(dtype)
               for k, (dtype, _) in array_fields(meta).items()}
+    check_arrays(f"Minari dataset {dataset_id!r}", arrays)
     return finish(arrays, meta, len(parts))
 
 

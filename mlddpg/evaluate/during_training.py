@@ -35,7 +35,8 @@ def _compact(module: torch.nn.Module) -> torch.nn.Module:
 
 def _evaluation_worker(jobs, done, args: tuple, threads: int) -> None:
     """Child process of a CurveEvaluator: one Evaluator, snapshots in, summaries out."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the trainer handles Ctrl-C and closes us
+    for s in (signal.SIGINT, signal.SIGTERM):  # the trainer checkpoints on them and closes us
+        signal.signal(s, signal.SIG_IGN)
     torch.set_num_threads(threads)
     torch.set_flush_denormal(True)
     *evaluator_args, gamma, bound = args

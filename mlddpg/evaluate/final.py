@@ -6,6 +6,7 @@ It writes eval.json, Fig. 4 (``evaluate.figures``) and the Rerun recording
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 from collections.abc import Sequence
@@ -16,6 +17,7 @@ import numpy as np
 
 from mlddpg.common.atomic import write_text
 from mlddpg.common.errors import UserError
+from mlddpg.common.folder_lock import hold
 from mlddpg.config.params import Params
 from mlddpg.envs.make import plant_config, with_plant
 from mlddpg.evaluate import figures, recording
@@ -91,9 +93,18 @@ def evaluate_run(run_dir: str | Path, params: Params, out: str | Path | None = N
                  rrd: str | Path | None = None, record: bool = True) -> dict:
     """`mlddpg eval`: roll out every seed's final policy once on the evaluation reference;
     write ``eval.json`` and the Fig. 4 PNG into ``out`` (default the run folder) and the
-    Rerun recording to ``rrd`` (default ``out/eval.rrd``). Returns the JSON content."""
+    Rerun recording to ``rrd`` (default ``out/eval.rrd``), holding the run folder's lock and
+    the output folder's (one writer each). Returns the JSON content."""
     run_dir = Path(run_dir)
     out = Path(out) if out is not None else run_dir
+    with contextlib.ExitStack() as held:
+        if run_dir.is_dir():
+            held.enter_context(hold(run_dir, "eval"))
+        held.enter_context(hold(out, "eval"))
+        return _evaluate(run_dir, params, out, rrd, record)
+
+
+def _evaluate(run_dir: Path, params: Params, out: Path, rrd, record: bool) -> dict:
     policy = load_policy(run_dir, params)
     spec, gamma, bound = policy.spec, policy.train["gamma"], policy.train["saturation_bound"]
     evaluator = policy.evaluator()

@@ -22,18 +22,17 @@ from typing import Protocol
 import torch
 
 import mlddpg
-from mlddpg.common.atomic import read_torch, save_torch
-from mlddpg.common.errors import DataError, TrainingDiverged
+from mlddpg.common.errors import Interrupted, TrainingDiverged
+from mlddpg.common.interrupts import StopRequest, deferred_stop
 from mlddpg.common.schema import to_dict
 from mlddpg.common.threads import setup_threads
 from mlddpg.config.params import NetworkConfig, TrainConfig
+from mlddpg.learn import checkpoint as checkpoints
 from mlddpg.learn import engine as engines
 from mlddpg.learn.ddpg import Learner, make_learner
 from mlddpg.learn.policy_file import save_policy
 from mlddpg.runs.curve import write_curve
 from mlddpg.runs.spec import RunSpec, write_run_json
-
-CHECKPOINT_FORMAT, CHECKPOINT_VERSION = "mlddpg-checkpoint", 2
 
 
 class Source(Protocol):
@@ -94,13 +93,6 @@ def _check_finite(seeds, step: int, **losses: torch.Tensor) -> None:
                                    f"step {step}; the last good checkpoint is kept")
 
 
-def _load_checkpoint(path: Path, run: Run) -> dict:
-    ck = read_torch(path, "checkpoint", CHECKPOINT_FORMAT, CHECKPOINT_VERSION, "start the run again")
-    if ck.get("identity") != run.identity():
-        raise DataError(f"{path}: checkpoint belongs to a different run configuration")
-    return ck
-
-
 @dataclass
 class _State:
     learner: Learner
@@ -109,11 +101,21 @@ class _State:
     rows: list
 
 
-def _start(run: Run, tr: Source, ckpt: Path, state_layer, resume: bool) -> _State:
+@dataclass(frozen=True)
+class Resume:
+    """How a run starts: afresh, or from its folder's checkpoint (``learn.checkpoint``)."""
+
+    resume: bool = False
+    code: dict | None = None           # the learning code's identity, recorded and checked
+    allow_code_change: bool = False
+    notify: Callable[[str], None] | None = None   # e.g. "resuming from the previous checkpoint"
+
+
+def _start(run: Run, tr: Source, out: Path, state_layer, how: Resume) -> _State:
     lr = make_learner(tr.obs.shape[-1], tr.action_dim(), run.spec.seeds, run.network, run.train,
                       state_layer, tr.obs)
-    if resume and ckpt.exists():
-        ck = _load_checkpoint(ckpt, run)
+    if how.resume and checkpoints.exists(out):
+        ck = checkpoints.load(out, run.identity(), how.code, how.allow_code_change, how.notify)
         lr.load_state(ck["learner"])
         tr.load_state(ck.get("source", {}))
         return _State(lr, engines.Engine.from_dict(ck["engine"]), int(ck["step"]),
@@ -121,8 +123,18 @@ def _start(run: Run, tr: Source, ckpt: Path, state_layer, resume: bool) -> _Stat
     return _State(lr, engines.choose(run.train, len(run.spec.seeds)), 0, [])
 
 
+def _save(run: Run, st: _State, tr: Source, out: Path, code: dict | None) -> None:
+    blob = {"identity": run.identity(), "engine": st.engine.as_dict(), "step": st.step,
+            "learner": st.learner.state(), "curve": st.rows, "source": tr.state()}
+    checkpoints.save(out, blob | ({} if code is None else {"code": code}))
+    write_curve(st.rows, out / "curve.csv")
+
+
 def _loop(run: Run, st: _State, tr: Source, evaluator: CurveEvaluation, out: Path,
-          progress: Callable[[int, float | None], None] | None) -> None:
+          progress: Callable[[int, float | None], None] | None, stop: StopRequest,
+          code: dict | None) -> None:
+    """Learning steps until ``run.train.steps``; a stop signal ends it at the next step with a
+    checkpoint of that step (``Interrupted``)."""
     cfg, seeds = run.train, run.spec.seeds
     step_fn = engines.step_function(st.engine)
     while st.step < cfg.steps:
@@ -133,33 +145,35 @@ def _loop(run: Run, st: _State, tr: Source, evaluator: CurveEvaluation, out: Pat
         _check_finite(seeds, st.step, critic=closs, actor=aloss)
         if st.step % cfg.eval_interval == 0:
             evaluator.submit(st.step, st.learner.actor, st.learner.critic)
-        checkpoint = st.step % cfg.checkpoint_interval == 0 or st.step == cfg.steps
+        checkpoint = st.step % cfg.checkpoint_interval == 0 or st.step == cfg.steps \
+            or stop.signum is not None
         latest = None
         for at, summary in evaluator.results(wait=checkpoint):
             st.rows += [[at, s, *v] for s, v in zip(seeds, summary.tolist())]
             latest = float(summary[:, 0].mean())
         if checkpoint:
-            save_torch({"format": CHECKPOINT_FORMAT, "version": CHECKPOINT_VERSION,
-                        "identity": run.identity(), "engine": st.engine.as_dict(), "step": st.step,
-                        "learner": st.learner.state(), "curve": st.rows, "source": tr.state()},
-                       out / "checkpoint.pt")
-            write_curve(st.rows, out / "curve.csv")
+            _save(run, st, tr, out, code)
+        if stop.signum is not None and st.step < cfg.steps:
+            raise Interrupted(st.step, stop.signum)
         if progress is not None:
             progress(1, latest)
 
 
 def train(run: Run, tr: Source, evaluator: CurveEvaluation, out: str | Path,
-          state_layer: dict | None = None, resume: bool = False,
+          state_layer: dict | None = None, resume: bool | Resume = False,
           progress: Callable[[int, float | None], None] | None = None) -> Path:
-    """Train K seeds for ``run.train.steps`` learning steps into the run folder ``out``."""
+    """Train K seeds for ``run.train.steps`` learning steps into the run folder ``out``.
+    SIGINT and SIGTERM stop it at the next step, after a checkpoint (``Interrupted``)."""
     out, t0 = Path(out), time.perf_counter()
-    st = _start(run, tr, out / "checkpoint.pt", state_layer, resume)
+    how = resume if isinstance(resume, Resume) else Resume(resume=resume)
+    st = _start(run, tr, out, state_layer, how)
     if progress is not None and st.step:
         last = [r[2] for r in st.rows if r[0] == st.rows[-1][0]] if st.rows else None
         progress(st.step, sum(last) / len(last) if last else None)
     setup_threads(st.engine.threads)
     try:
-        _loop(run, st, tr, evaluator, out, progress)
+        with deferred_stop() as stop:
+            _loop(run, st, tr, evaluator, out, progress, stop, how.code)
     finally:
         evaluator.close()
     record = run.record(st.engine)

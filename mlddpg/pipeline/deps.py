@@ -94,6 +94,23 @@ def required(cmd: str | list[str]) -> set[str]:
     return {module_file(m) for m in mods}
 
 
+def code_identity(command: str) -> dict:
+    """What a checkpoint records of the code that wrote it: the package version and a SHA-256
+    of every file `mlddpg COMMAND` can run (``closure``, the assets of ``WHOLE`` included)."""
+    import hashlib
+
+    root, h = _root(), hashlib.sha256()
+    files = {module_file(m) for m in closure(command_modules()[command])}
+    for whole in WHOLE:
+        if module_file(whole) in files:
+            folder = root / module_file(whole).rpartition("/")[0]
+            files |= {str(f.relative_to(root)) for f in folder.rglob("*") if f.is_file()
+                      and "__pycache__" not in f.parts and f.suffix not in (".pyc", ".nbc", ".nbi")}
+    for f in sorted(files):
+        h.update(f.encode() + b"\0" + (root / f).read_bytes() + b"\0")
+    return {"mlddpg_version": __import__(PACKAGE).__version__, "code_sha256": h.hexdigest()}
+
+
 def _packages() -> dict[str, set[str]]:
     """Each subpackage's folder -> the files of all its modules (sub-subpackages included)."""
     files = {module_file(m) for m in _graph().modules}

@@ -97,11 +97,11 @@ def calls_of(cmd: str | list[str]) -> list[list[str]]:
 
 
 def _files(path: Path) -> list[Path]:
-    """The files of a dependency or output, without Python's and numba's caches (what the
-    project's .dvcignore leaves out: an import writes them, no stage reads them)."""
+    """The files of a dependency or output, without Python's and numba's caches and the run
+    folder locks (what the project's .dvcignore leaves out: no stage reads them)."""
     if path.is_dir():
         return sorted(p for p in path.rglob("*") if p.is_file() and "__pycache__" not in p.parts
-                      and p.suffix != ".pyc")
+                      and p.suffix != ".pyc" and p.name != ".lock")
     return [path] if path.is_file() else []
 
 

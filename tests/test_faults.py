@@ -1,0 +1,212 @@
+"""Faults a long run meets, each through the CLI: two writers on one run folder, SIGINT and
+SIGTERM, a full disk, a torn or corrupted checkpoint, non-finite data, a resume after the code
+changed. Each case checks the exit code, the one line, and that nothing earlier was lost
+(the files' checksums before and after)."""
+
+import hashlib
+import os
+import resource
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+from typer.testing import CliRunner
+
+from mlddpg.cli import app
+from mlddpg.common.atomic import checksum
+from mlddpg.data import erd
+from mlddpg.learn import checkpoint as checkpoints
+
+runner = CliRunner()
+SMALL = ["--size", "3000", "--seeds", "0-1"]
+HELD = """
+import sys, time
+from mlddpg.common.folder_lock import hold
+with hold(sys.argv[1], "test"):
+    print("held", flush=True)
+    time.sleep(120)
+"""
+
+
+@pytest.fixture(scope="module")
+def params(tmp_path_factory) -> str:
+    p = tmp_path_factory.mktemp("faults") / "params.yaml"
+    p.write_text("network: {hidden: 16}\n")
+    return str(p)
+
+
+@pytest.fixture(scope="module")
+def uninterrupted(arm_erd_file, params, tmp_path_factory) -> Path:
+    """The 4,000-step run the interrupted ones must end identical to."""
+    out = tmp_path_factory.mktemp("faults") / "full"
+    r = runner.invoke(app, _train(arm_erd_file, params, out, steps=4000, every=500))
+    assert r.exit_code == 0, r.output
+    return out
+
+
+def _train(erd_file, params, out, *extra, steps=40, every=20) -> list[str]:
+    return ["train", "--algo", "ddpg", "--data", str(erd_file), *SMALL, "--steps", str(steps),
+            "--eval-interval", str(every), "--checkpoint-interval", str(every), "--params", params,
+            "--out", str(out), *extra]
+
+
+def _one_line(r, code: int, match: str) -> str:
+    assert r.exit_code == code, r.output
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in r.output, r.stderr
+    assert match in lines[0], lines[0]
+    return lines[0]
+
+
+def _sums(folder: Path) -> dict[str, str]:
+    return {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(folder.iterdir())
+            if p.is_file() and p.name != ".lock"}
+
+
+def _cli(args, **kw) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "mlddpg", *args], stderr=subprocess.PIPE,
+                            text=True, env=os.environ | {"COLUMNS": "200"}, **kw)
+
+
+def test_a_second_writer_is_refused_with_the_holders_pid(arm_erd_file, params, tmp_path):
+    out = tmp_path / "run"
+    holder = subprocess.Popen([sys.executable, "-c", HELD, str(out)], stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        line = _one_line(runner.invoke(app, _train(arm_erd_file, params, out, "--force")), 2,
+                         f"pid {holder.pid}")
+        assert "in use" in line and not (out / "curve.csv").exists()  # --force removed nothing
+        r = runner.invoke(app, ["eval", str(out), "--params", params])
+        _one_line(r, 2, f"pid {holder.pid}")
+    finally:
+        holder.kill()
+        holder.wait()
+    r = runner.invoke(app, _train(arm_erd_file, params, out))  # a dead holder's lock: no block
+    assert r.exit_code == 0, r.output
+
+
+def _interrupt(args, folder: Path, sig=signal.SIGINT) -> tuple[int, str]:
+    """Run ``args``, send ``sig`` once the first checkpoint is on disk; (exit code, stderr)."""
+    proc = _cli(args)
+    t0 = time.time()
+    while not (folder / "checkpoint.pt").exists() and proc.poll() is None and time.time() - t0 < 120:
+        time.sleep(0.02)
+    proc.send_signal(sig)
+    _, stderr = proc.communicate(timeout=120)
+    return proc.returncode, stderr
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_an_interrupt_checkpoints_the_current_step_and_resumes_exactly(arm_erd_file, params, tmp_path,
+                                                                        uninterrupted, sig, code):
+    args = _train(arm_erd_file, params, tmp_path / "cut", steps=4000, every=500)
+    got, stderr = _interrupt(args, tmp_path / "cut", sig)
+    assert got == code, stderr
+    line = stderr.strip().splitlines()[-1]
+    assert "checkpoint at step" in line and "--resume continues" in line, stderr
+    step = int(line.split("checkpoint at step ")[1].split(":")[0])
+    ck = torch.load(tmp_path / "cut" / "checkpoint.pt", weights_only=True)
+    assert ck["step"] == step and 500 <= step < 4000
+    assert not (tmp_path / "cut" / "policy.pt").exists()
+    r = runner.invoke(app, args + ["--resume"])
+    assert r.exit_code == 0, r.output
+    for name in ("curve.csv", "policy.pt"):
+        assert (tmp_path / "cut" / name).read_bytes() == (uninterrupted / name).read_bytes()
+
+
+def _limit_file_size(limit: int):
+    def preexec():
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)   # write() then fails with EFBIG
+        resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
+    return preexec
+
+
+def test_a_full_disk_during_a_checkpoint_keeps_the_previous_one(arm_erd_file, params, tmp_path,
+                                                                uninterrupted):
+    out = tmp_path / "run"
+    args = _train(arm_erd_file, params, out, steps=4000, every=500)
+    assert _interrupt(args, out)[0] == 130
+    before = _sums(out)
+    size = (out / "checkpoint.pt").stat().st_size
+    proc = _cli(args + ["--resume"], preexec_fn=_limit_file_size(size // 2))
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 1, stderr
+    line = stderr.strip().splitlines()[-1]
+    assert "WriteFailed" in line and "checkpoint.pt" in line, stderr
+    assert _sums(out) == before and not list(out.glob(".*.tmp"))
+    r = runner.invoke(app, args + ["--resume"])
+    assert r.exit_code == 0, r.output
+    assert (out / "curve.csv").read_bytes() == (uninterrupted / "curve.csv").read_bytes()
+
+
+def test_a_full_disk_during_collection_leaves_nothing(params, tmp_path):
+    out = tmp_path / "erd.npz"
+    proc = _cli(["collect", "--size", "2000", "--out", str(out), "--params", params],
+                preexec_fn=_limit_file_size(100_000))
+    _, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == 1 and "cannot write" in stderr.strip().splitlines()[-1], stderr
+    assert not out.exists() and not list(tmp_path.glob(".*.tmp"))
+
+
+@pytest.mark.parametrize("damage", ["truncate", "flip"])
+def test_a_damaged_newest_checkpoint_falls_back_to_the_previous(arm_erd_file, params, tmp_path, damage):
+    out = tmp_path / "run"
+    args = _train(arm_erd_file, params, out, steps=60)
+    assert runner.invoke(app, args).exit_code == 0
+    reference = _sums(out)
+    newest, previous = out / checkpoints.NEWEST, out / checkpoints.PREVIOUS
+    assert torch.load(previous, weights_only=True)["step"] == 40
+    blob = bytearray(newest.read_bytes())
+    if damage == "truncate":
+        blob = blob[: len(blob) // 2]
+    else:  # bytes inside the largest stored tensor: the zip container still reads
+        ck = torch.load(newest, weights_only=True)
+        w = ck["learner"]["critic"]["state.linear.weight"].numpy().tobytes()
+        at = bytes(blob).index(w[:64]) + 8
+        blob[at:at + 4] = bytes(b ^ 0xFF for b in blob[at:at + 4])
+    newest.write_bytes(bytes(blob))
+    r = runner.invoke(app, args + ["--resume"])
+    assert r.exit_code == 0, r.output
+    assert "previous checkpoint" in r.stderr and "step 40" in r.stderr, r.stderr
+    for name in ("curve.csv", "policy.pt"):
+        assert _sums(out)[name] == reference[name]
+    newest.write_bytes(b"torn")
+    previous.write_bytes(b"torn too")
+    _one_line(runner.invoke(app, args + ["--resume"]), 2, "both checkpoints are damaged")
+    r = runner.invoke(app, args + ["--force"])  # removes both, starts over
+    assert r.exit_code == 0 and _sums(out)["curve.csv"] == reference["curve.csv"]
+
+
+def test_non_finite_data_names_the_field_and_row(arm_erd, params, tmp_path):
+    arrays = {k: v.copy() for k, v in arm_erd.arrays.items()}
+    arrays["reward"][17] = np.nan
+    with pytest.raises(Exception, match="reward row 17 is nan"):
+        erd.save(erd.ERD(arrays, arm_erd.meta), tmp_path / "x.npz")
+    assert not (tmp_path / "x.npz").exists()
+    path = tmp_path / "bad.npz"  # written by other means: the loader says the same
+    np.savez(path, meta=np.array(__import__("json").dumps(arm_erd.meta)), **arrays)
+    r = runner.invoke(app, ["train", "--data", str(path), *SMALL, "--params", params, "--out",
+                            str(tmp_path / "r")])
+    _one_line(r, 2, "reward row 17 is nan")
+
+
+def test_a_resume_after_a_code_change_is_refused_unless_allowed(arm_erd_file, params, tmp_path):
+    out = tmp_path / "run"
+    args = _train(arm_erd_file, params, out, steps=40)
+    assert runner.invoke(app, args).exit_code == 0
+    path = out / checkpoints.NEWEST
+    ck = torch.load(path, weights_only=True)
+    mine = ck["code"]["code_sha256"]
+    ck.pop("checksum")
+    ck["code"] = ck["code"] | {"code_sha256": "0" * 64}
+    torch.save(ck | {"checksum": checksum(ck)}, path)  # a checkpoint of other code, intact
+    before = _sums(out)
+    line = _one_line(runner.invoke(app, args + ["--resume"]), 2, "--allow-code-change")
+    assert "000000000000" in line and mine[:12] in line and _sums(out) == before
+    r = runner.invoke(app, args + ["--resume", "--allow-code-change"])
+    assert r.exit_code == 0, r.output
