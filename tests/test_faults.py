@@ -210,3 +210,20 @@ def test_a_resume_after_a_code_change_is_refused_unless_allowed(arm_erd_file, pa
     assert "000000000000" in line and mine[:12] in line and _sums(out) == before
     r = runner.invoke(app, args + ["--resume", "--allow-code-change"])
     assert r.exit_code == 0, r.output
+
+
+def test_the_sweep_forwards_sigterm_to_its_stage(tmp_path):
+    """A Ray task's body (``sweep.run_in``) passes SIGTERM on to the `mlddpg` call it runs, so
+    a training stage checkpoints before the worker goes."""
+    import threading
+
+    from mlddpg.pipeline import sweep
+
+    child = ("import signal, sys, time; signal.signal(signal.SIGTERM, lambda *a: sys.exit(143)); "
+             "time.sleep(60)")
+    timer = threading.Timer(1.0, os.kill, (os.getpid(), signal.SIGTERM))
+    timer.start()
+    t0 = time.time()
+    code, _ = sweep._run_call([sys.executable, "-c", child], tmp_path, dict(os.environ))
+    timer.join()
+    assert code == 143 and time.time() - t0 < 30

@@ -58,9 +58,12 @@ def test_old_policy_evaluates_to_the_same_numbers(old):
 
 def test_old_checkpoint_resumes_and_a_new_run_matches_the_old_one(old):
     """The old checkpoint resumes (its step is the run's last: nothing left to learn, the same
-    final weights), and the same run trained from scratch now gives the old curve."""
+    final weights) once the resume accepts that it records no code hash, and the same run
+    trained from scratch now gives the old curve."""
     before = torch.load(old / "run-mlddpg" / "policy.pt", weights_only=True)
     r = CliRunner().invoke(app, TRAIN + ["--out", "run-mlddpg", "--resume"])
+    assert r.exit_code == 2 and "code it did not record" in r.stderr, r.output  # no code hash
+    r = CliRunner().invoke(app, TRAIN + ["--out", "run-mlddpg", "--resume", "--allow-code-change"])
     assert r.exit_code == 0, r.output
     after = torch.load(old / "run-mlddpg" / "policy.pt", weights_only=True)
     for net in ("actor", "critic"):

@@ -179,13 +179,24 @@ class _Sweep:
         with Live(_view(self.result, self.started), console=console, refresh_per_second=2) as live:
             self._schedule()
             while self.running:
-                done, _ = ray.wait(list(self.running), num_returns=1, timeout=0.5)
+                try:
+                    done, _ = ray.wait(list(self.running), num_returns=1, timeout=0.5)
+                except KeyboardInterrupt:  # Ctrl-C or SIGTERM: the running stages checkpoint first
+                    self._stop_running()
+                    raise
                 for ref in done:
                     self._finish(ref)
                     self._schedule()
                 live.update(_view(self.result, self.started))
             live.update(_view(self.result, self.started))
         return self.result
+
+    def _stop_running(self, grace: float = 120.0) -> None:
+        """Interrupt every running task (``sweep.run_in`` forwards it to its stage as SIGTERM,
+        so a training stage writes a checkpoint) and give them ``grace`` seconds to end."""
+        for ref in self.running:
+            ray.cancel(ref)
+        ray.wait(list(self.running), num_returns=len(self.running), timeout=grace)
 
 
 def run_sweep(root: Path, console: Console, address: str | None = None, only: str | None = None,

@@ -31,6 +31,7 @@ import signal
 import subprocess
 import sys
 import tempfile
+import threading
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -210,11 +211,10 @@ def run_in(work: Path, stage_calls: list[list[str]], inputs: dict[str, bytes],
         call = _resumable(call, work)
         if call[-1] == "--resume":
             resumed.append(shlex.join(call[:-1]))
-        proc = subprocess.run([sys.executable, "-m", "mlddpg", *call[1:]], cwd=work, env=env,
-                              capture_output=True, text=True)
-        if proc.returncode != 0:
-            tail = (proc.stderr.strip().splitlines() or ["(no output)"])[-1]
-            raise StageFailed(f"`{shlex.join(call)}` exited {proc.returncode}: {tail}")
+        code, stderr = _run_call([sys.executable, "-m", "mlddpg", *call[1:]], work, env)
+        if code != 0:
+            tail = (stderr.strip().splitlines() or ["(no output)"])[-1]
+            raise StageFailed(f"`{shlex.join(call)}` exited {code}: {tail}")
     result = {}
     for rel in outs:
         for f in _files(work / rel):
@@ -222,6 +222,26 @@ def run_in(work: Path, stage_calls: list[list[str]], inputs: dict[str, bytes],
         if not (work / rel).exists():
             raise StageFailed(f"the stage did not write its output {rel}")
     return Ran(result, resumed)
+
+
+def _run_call(argv: list[str], work: Path, env: dict) -> tuple[int, str]:
+    """One `mlddpg` call of a stage; SIGTERM to this process, or an interrupt of the task
+    (``ray.cancel``), reaches the call as SIGTERM, so a training run checkpoints first."""
+    proc = subprocess.Popen(argv, cwd=work, env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    main = threading.current_thread() is threading.main_thread()
+    old = signal.signal(signal.SIGTERM, lambda *_: proc.send_signal(signal.SIGTERM)) if main else None
+    try:
+        try:
+            _, stderr = proc.communicate()
+        except KeyboardInterrupt:
+            proc.send_signal(signal.SIGTERM)
+            proc.communicate()
+            raise
+    finally:
+        if main:
+            signal.signal(signal.SIGTERM, old)
+    return proc.returncode, stderr
 
 
 class StageFailed(Exception):
