@@ -121,8 +121,7 @@ stages:
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
       - mlddpg/pipeline/__init__.py
-      - mlddpg/pipeline/deps.py
-      - mlddpg/pipeline/sweep.py
+      - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -184,8 +183,7 @@ stages:
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
       - mlddpg/pipeline/__init__.py
-      - mlddpg/pipeline/deps.py
-      - mlddpg/pipeline/sweep.py
+      - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -363,8 +361,7 @@ stages:
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
       - mlddpg/pipeline/__init__.py
-      - mlddpg/pipeline/deps.py
-      - mlddpg/pipeline/sweep.py
+      - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -426,8 +423,7 @@ stages:
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
       - mlddpg/pipeline/__init__.py
-      - mlddpg/pipeline/deps.py
-      - mlddpg/pipeline/sweep.py
+      - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -608,8 +604,7 @@ stages:
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
       - mlddpg/pipeline/__init__.py
-      - mlddpg/pipeline/deps.py
-      - mlddpg/pipeline/sweep.py
+      - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -670,8 +665,7 @@ stages:
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
       - mlddpg/pipeline/__init__.py
-      - mlddpg/pipeline/deps.py
-      - mlddpg/pipeline/sweep.py
+      - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -833,8 +827,7 @@ stages:
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
       - mlddpg/pipeline/__init__.py
-      - mlddpg/pipeline/deps.py
-      - mlddpg/pipeline/sweep.py
+      - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -893,8 +886,7 @@ stages:
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
       - mlddpg/pipeline/__init__.py
-      - mlddpg/pipeline/deps.py
-      - mlddpg/pipeline/sweep.py
+      - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -1180,8 +1172,7 @@ stages:
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
       - mlddpg/pipeline/__init__.py
-      - mlddpg/pipeline/deps.py
-      - mlddpg/pipeline/sweep.py
+      - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -1242,8 +1233,7 @@ stages:
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn
       - mlddpg/pipeline/__init__.py
-      - mlddpg/pipeline/deps.py
-      - mlddpg/pipeline/sweep.py
+      - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py

@@ -84,7 +84,7 @@ def train(
     from mlddpg.build.training import train_in
     from mlddpg.cli.progress import training_bar
     from mlddpg.learn.trainer import Resume
-    from mlddpg.pipeline.deps import code_identity
+    from mlddpg.pipeline.import_graph import code_identity
 
     p = load_params(params)
     if algo is not None and algo not in ALGORITHMS:

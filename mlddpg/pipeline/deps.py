@@ -1,19 +1,12 @@
-"""Each DVC stage's code dependencies, derived from the package's import graph (grimp).
+"""Each DVC stage's code dependencies, derived from the package's import graph.
 
 A stage's command is one or more `mlddpg COMMAND ...` calls (``&&``-chained, as the sweep reads
-them: ``pipeline.sweep.calls_of``). Each command is registered by one module of ``mlddpg.cli`` (one
-module per command group), and the code a call can run is that module plus everything it
-imports, directly or indirectly, at module level or inside a function (grimp sees both), and
-the ``__init__.py`` of every package on the way (Python runs them on import). The other
-command modules are imported by ``mlddpg/cli/__init__.py`` only to register their commands;
-none of their functions runs, so they are no dependency. That is what keeps the caching
-fine-grained: `mlddpg train` imports nothing of ``mlddpg.report``, so editing the report
-reruns no training.
-
-``mlddpg.envs`` counts whole wherever a stage touches it: the plant registry imports plant
-modules by name (``importlib``) and Gymnasium by entry-point string, and the MJCF files in
-``envs/assets`` are read at run time; neither shows in an import graph. A subpackage whose
-every module a stage needs is listed as its folder.
+them: ``pipeline.sweep.calls_of``); the code a call can run is ``import_graph.closure`` of the
+module of ``mlddpg.cli`` that registers COMMAND. The other command modules are imported by
+``mlddpg/cli/__init__.py`` only to register their commands; none of their functions runs, so
+they are no dependency. That keeps the caching fine-grained: `mlddpg train` imports nothing of
+``mlddpg.report``, so editing the report reruns no training. A subpackage whose every module a
+stage needs is listed as its folder (``mlddpg/envs`` always whole: ``import_graph.WHOLE``).
 
 The stages are read through DVC's own API (as ``mlddpg sweep`` does), so templating, matrices
 and ``foreach`` are DVC's. Nothing is exempt: every module a stage runs is a dependency.
@@ -25,60 +18,14 @@ and ``foreach`` are DVC's. Nothing is exempt: every module a stage runs is a dep
 from __future__ import annotations
 
 import argparse
-import ast
 import re
 import sys
-from functools import cache
 from pathlib import Path
 
-PACKAGE = "mlddpg"
-WHOLE = ("mlddpg.envs",)  # reached by name at run time (plant modules, entry points, assets)
+from mlddpg.pipeline.import_graph import PACKAGE, WHOLE, _graph, closure, command_modules, module_file
+
 STAGE = re.compile(r"^  ([\w-]+):\s*$")
 DEPS = re.compile(r"^(\s+)deps:\s*$")
-
-
-@cache
-def _graph():
-    import grimp
-
-    return grimp.build_graph(PACKAGE, cache_dir=None)
-
-
-def _root() -> Path:
-    return Path(__import__(PACKAGE).__file__).resolve().parent.parent
-
-
-def command_modules() -> dict[str, str]:
-    """Each `mlddpg` command's name -> the module of ``mlddpg.cli`` that registers it (read off
-    the ``@app.command(...)`` decorators; the pipeline layer imports no CLI)."""
-    out = {}
-    for path in sorted((_root() / PACKAGE / "cli").glob("*.py")):
-        for fn in ast.parse(path.read_text()).body:
-            for dec in getattr(fn, "decorator_list", []):
-                if isinstance(dec, ast.Call) and ast.unparse(dec.func) == "app.command":
-                    name = dec.args[0].value if dec.args else fn.name.replace("_", "-")
-                    out[name] = f"{PACKAGE}.cli.{path.stem}"
-    return out
-
-
-def module_file(module: str) -> str:
-    """The path of a module's source, relative to the project root."""
-    path = Path(*module.split("."))
-    package = _root() / path / "__init__.py"
-    return str(path / "__init__.py") if package.is_file() else str(path) + ".py"
-
-
-def closure(module: str) -> set[str]:
-    """The modules that running ``module``'s functions can import, with their packages."""
-    mods = {module} | _graph().find_upstream_modules(module)
-    mods = {m for m in mods if m == PACKAGE or m.startswith(PACKAGE + ".")}
-    for m in list(mods):
-        parts = m.split(".")
-        mods |= {".".join(parts[:i]) for i in range(1, len(parts))}
-    for whole in WHOLE:
-        if any(m == whole or m.startswith(whole + ".") for m in mods):
-            mods |= {m for m in _graph().modules if m.startswith(whole + ".")} | {whole}
-    return mods
 
 
 def required(cmd: str | list[str]) -> set[str]:
@@ -92,23 +39,6 @@ def required(cmd: str | list[str]) -> set[str]:
             raise SystemExit(f"stage command {cmd!r}: no `mlddpg {name}` command")
         mods |= closure(commands[name])
     return {module_file(m) for m in mods}
-
-
-def code_identity(command: str) -> dict:
-    """What a checkpoint records of the code that wrote it: the package version and a SHA-256
-    of every file `mlddpg COMMAND` can run (``closure``, the assets of ``WHOLE`` included)."""
-    import hashlib
-
-    root, h = _root(), hashlib.sha256()
-    files = {module_file(m) for m in closure(command_modules()[command])}
-    for whole in WHOLE:
-        if module_file(whole) in files:
-            folder = root / module_file(whole).rpartition("/")[0]
-            files |= {str(f.relative_to(root)) for f in folder.rglob("*") if f.is_file()
-                      and "__pycache__" not in f.parts and f.suffix not in (".pyc", ".nbc", ".nbi")}
-    for f in sorted(files):
-        h.update(f.encode() + b"\0" + (root / f).read_bytes() + b"\0")
-    return {"mlddpg_version": __import__(PACKAGE).__version__, "code_sha256": h.hexdigest()}
 
 
 def _packages() -> dict[str, set[str]]:
