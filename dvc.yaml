@@ -23,10 +23,10 @@ stages:
       - mlddpg/common/__init__.py
       - mlddpg/common/atomic.py
       - mlddpg/common/errors.py
+      - mlddpg/common/interrupts.py
       - mlddpg/common/noise.py
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
-      - mlddpg/common/threads.py
       - mlddpg/config
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
@@ -62,6 +62,7 @@ stages:
       - mlddpg/common/__init__.py
       - mlddpg/common/atomic.py
       - mlddpg/common/errors.py
+      - mlddpg/common/interrupts.py
       - mlddpg/common/noise.py
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
@@ -213,14 +214,7 @@ stages:
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
       - mlddpg/cli/help.py
-      - mlddpg/common/__init__.py
-      - mlddpg/common/atomic.py
-      - mlddpg/common/errors.py
-      - mlddpg/common/folder_lock.py
-      - mlddpg/common/noise.py
-      - mlddpg/common/schema.py
-      - mlddpg/common/seeding.py
-      - mlddpg/common/threads.py
+      - mlddpg/common
       - mlddpg/config
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -263,10 +257,10 @@ stages:
       - mlddpg/common/__init__.py
       - mlddpg/common/atomic.py
       - mlddpg/common/errors.py
+      - mlddpg/common/interrupts.py
       - mlddpg/common/noise.py
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
-      - mlddpg/common/threads.py
       - mlddpg/config
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
@@ -302,6 +296,7 @@ stages:
       - mlddpg/common/__init__.py
       - mlddpg/common/atomic.py
       - mlddpg/common/errors.py
+      - mlddpg/common/interrupts.py
       - mlddpg/common/noise.py
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
@@ -453,14 +448,7 @@ stages:
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
       - mlddpg/cli/help.py
-      - mlddpg/common/__init__.py
-      - mlddpg/common/atomic.py
-      - mlddpg/common/errors.py
-      - mlddpg/common/folder_lock.py
-      - mlddpg/common/noise.py
-      - mlddpg/common/schema.py
-      - mlddpg/common/seeding.py
-      - mlddpg/common/threads.py
+      - mlddpg/common
       - mlddpg/config
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -507,10 +495,10 @@ stages:
         - mlddpg/common/__init__.py
         - mlddpg/common/atomic.py
         - mlddpg/common/errors.py
+        - mlddpg/common/interrupts.py
         - mlddpg/common/noise.py
         - mlddpg/common/schema.py
         - mlddpg/common/seeding.py
-        - mlddpg/common/threads.py
         - mlddpg/config
         - mlddpg/data/__init__.py
         - mlddpg/data/collect.py
@@ -545,6 +533,7 @@ stages:
       - mlddpg/common/__init__.py
       - mlddpg/common/atomic.py
       - mlddpg/common/errors.py
+      - mlddpg/common/interrupts.py
       - mlddpg/common/noise.py
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
@@ -709,14 +698,7 @@ stages:
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
       - mlddpg/cli/help.py
-      - mlddpg/common/__init__.py
-      - mlddpg/common/atomic.py
-      - mlddpg/common/errors.py
-      - mlddpg/common/folder_lock.py
-      - mlddpg/common/noise.py
-      - mlddpg/common/schema.py
-      - mlddpg/common/seeding.py
-      - mlddpg/common/threads.py
+      - mlddpg/common
       - mlddpg/config
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -743,7 +725,7 @@ stages:
       - data/eval/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/representation.png
 
   # The representation study (params.yaml ``representation``): ML-DDPG on a layer 1
-  # pre-trained with each other objective (mlddpg/objectives.py), and the random frozen layer,
+  # pre-trained with each other objective (mlddpg/learn/objectives.py), and the random frozen layer,
   # on one ERD prefix of the arm; DDPG and ML-DDPG with the paper's L_m come from the grid.
   repr-pretrain:
     matrix:
@@ -766,6 +748,7 @@ stages:
       - mlddpg/common/__init__.py
       - mlddpg/common/atomic.py
       - mlddpg/common/errors.py
+      - mlddpg/common/interrupts.py
       - mlddpg/common/noise.py
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
@@ -914,14 +897,7 @@ stages:
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
       - mlddpg/cli/help.py
-      - mlddpg/common/__init__.py
-      - mlddpg/common/atomic.py
-      - mlddpg/common/errors.py
-      - mlddpg/common/folder_lock.py
-      - mlddpg/common/noise.py
-      - mlddpg/common/schema.py
-      - mlddpg/common/seeding.py
-      - mlddpg/common/threads.py
+      - mlddpg/common
       - mlddpg/config
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -965,6 +941,7 @@ stages:
       - mlddpg/common/__init__.py
       - mlddpg/common/atomic.py
       - mlddpg/common/errors.py
+      - mlddpg/common/interrupts.py
       - mlddpg/common/noise.py
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
@@ -1285,6 +1262,7 @@ stages:
       - mlddpg/common/__init__.py
       - mlddpg/common/atomic.py
       - mlddpg/common/errors.py
+      - mlddpg/common/interrupts.py
       - mlddpg/common/noise.py
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py

@@ -118,7 +118,7 @@ def test_validation_names_the_problem(arm_erd_file, tmp_path):
         reward, obs = z["reward"].copy(), z["obs_unrelated"].copy()
     reward[5] = np.nan
     _rewrite(arm_erd_file, tmp_path / "nan.npz", reward=reward)
-    with pytest.raises(DataError, match="'reward' holds non-finite"):
+    with pytest.raises(DataError, match="reward row 5 is nan"):
         erd.load(tmp_path / "nan.npz")
     _rewrite(arm_erd_file, tmp_path / "shape.npz", obs_unrelated=obs[:, :10])
     with pytest.raises(DataError, match="'obs_unrelated' has shape"):

@@ -24,6 +24,7 @@ from mlddpg.learn import checkpoint as checkpoints
 
 runner = CliRunner()
 SMALL = ["--size", "3000", "--seeds", "0-1"]
+LONG, EVERY = 1200, 200  # a run long enough to interrupt after its first checkpoints
 HELD = """
 import sys, time
 from mlddpg.common.folder_lock import hold
@@ -42,9 +43,9 @@ def params(tmp_path_factory) -> str:
 
 @pytest.fixture(scope="module")
 def uninterrupted(arm_erd_file, params, tmp_path_factory) -> Path:
-    """The 4,000-step run the interrupted ones must end identical to."""
+    """The uninterrupted run the interrupted ones must end identical to."""
     out = tmp_path_factory.mktemp("faults") / "full"
-    r = runner.invoke(app, _train(arm_erd_file, params, out, steps=4000, every=500))
+    r = runner.invoke(app, _train(arm_erd_file, params, out, steps=LONG, every=EVERY))
     assert r.exit_code == 0, r.output
     return out
 
@@ -90,11 +91,11 @@ def test_a_second_writer_is_refused_with_the_holders_pid(arm_erd_file, params, t
     assert r.exit_code == 0, r.output
 
 
-def _interrupt(args, folder: Path, sig=signal.SIGINT) -> tuple[int, str]:
-    """Run ``args``, send ``sig`` once the first checkpoint is on disk; (exit code, stderr)."""
+def _interrupt(args, folder: Path, sig=signal.SIGINT, wait_for: str = "checkpoint.pt") -> tuple[int, str]:
+    """Run ``args``, send ``sig`` once ``folder/wait_for`` is on disk; (exit code, stderr)."""
     proc = _cli(args)
     t0 = time.time()
-    while not (folder / "checkpoint.pt").exists() and proc.poll() is None and time.time() - t0 < 120:
+    while not (folder / wait_for).exists() and proc.poll() is None and time.time() - t0 < 120:
         time.sleep(0.02)
     proc.send_signal(sig)
     _, stderr = proc.communicate(timeout=120)
@@ -104,14 +105,14 @@ def _interrupt(args, folder: Path, sig=signal.SIGINT) -> tuple[int, str]:
 @pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_an_interrupt_checkpoints_the_current_step_and_resumes_exactly(arm_erd_file, params, tmp_path,
                                                                         uninterrupted, sig, code):
-    args = _train(arm_erd_file, params, tmp_path / "cut", steps=4000, every=500)
+    args = _train(arm_erd_file, params, tmp_path / "cut", steps=LONG, every=EVERY)
     got, stderr = _interrupt(args, tmp_path / "cut", sig)
     assert got == code, stderr
     line = stderr.strip().splitlines()[-1]
     assert "checkpoint at step" in line and "--resume continues" in line, stderr
     step = int(line.split("checkpoint at step ")[1].split(":")[0])
     ck = torch.load(tmp_path / "cut" / "checkpoint.pt", weights_only=True)
-    assert ck["step"] == step and 500 <= step < 4000
+    assert ck["step"] == step and EVERY <= step < LONG
     assert not (tmp_path / "cut" / "policy.pt").exists()
     r = runner.invoke(app, args + ["--resume"])
     assert r.exit_code == 0, r.output
@@ -129,7 +130,7 @@ def _limit_file_size(limit: int):
 def test_a_full_disk_during_a_checkpoint_keeps_the_previous_one(arm_erd_file, params, tmp_path,
                                                                 uninterrupted):
     out = tmp_path / "run"
-    args = _train(arm_erd_file, params, out, steps=4000, every=500)
+    args = _train(arm_erd_file, params, out, steps=LONG, every=EVERY)
     assert _interrupt(args, out)[0] == 130
     before = _sums(out)
     size = (out / "checkpoint.pt").stat().st_size
@@ -154,13 +155,14 @@ def test_a_full_disk_during_collection_leaves_nothing(params, tmp_path):
 
 
 @pytest.mark.parametrize("damage", ["truncate", "flip"])
-def test_a_damaged_newest_checkpoint_falls_back_to_the_previous(arm_erd_file, params, tmp_path, damage):
+def test_a_damaged_newest_checkpoint_falls_back_to_the_previous(arm_erd_file, params, tmp_path,
+                                                                uninterrupted, damage):
     out = tmp_path / "run"
-    args = _train(arm_erd_file, params, out, steps=60)
-    assert runner.invoke(app, args).exit_code == 0
-    reference = _sums(out)
+    args = _train(arm_erd_file, params, out, steps=LONG, every=EVERY)
+    assert _interrupt(args, out, wait_for=checkpoints.PREVIOUS)[0] == 130
     newest, previous = out / checkpoints.NEWEST, out / checkpoints.PREVIOUS
-    assert torch.load(previous, weights_only=True)["step"] == 40
+    step = torch.load(previous, weights_only=True)["step"]
+    assert step >= EVERY and torch.load(newest, weights_only=True)["step"] > step
     blob = bytearray(newest.read_bytes())
     if damage == "truncate":
         blob = blob[: len(blob) // 2]
@@ -172,14 +174,16 @@ def test_a_damaged_newest_checkpoint_falls_back_to_the_previous(arm_erd_file, pa
     newest.write_bytes(bytes(blob))
     r = runner.invoke(app, args + ["--resume"])
     assert r.exit_code == 0, r.output
-    assert "previous checkpoint" in r.stderr and "step 40" in r.stderr, r.stderr
+    assert "previous checkpoint" in r.stderr and f"step {step}" in r.stderr, r.stderr
     for name in ("curve.csv", "policy.pt"):
-        assert _sums(out)[name] == reference[name]
+        assert (out / name).read_bytes() == (uninterrupted / name).read_bytes()
+    assert not previous.exists()  # a complete run keeps its final checkpoint only
     newest.write_bytes(b"torn")
     previous.write_bytes(b"torn too")
     _one_line(runner.invoke(app, args + ["--resume"]), 2, "both checkpoints are damaged")
-    r = runner.invoke(app, args + ["--force"])  # removes both, starts over
-    assert r.exit_code == 0 and _sums(out)["curve.csv"] == reference["curve.csv"]
+    r = runner.invoke(app, _train(arm_erd_file, params, out, "--force", steps=EVERY // 2))
+    assert r.exit_code == 0 and not previous.exists()  # --force removed both and started over
+    assert torch.load(newest, weights_only=True)["step"] == EVERY // 2
 
 
 def test_non_finite_data_names_the_field_and_row(arm_erd, params, tmp_path):

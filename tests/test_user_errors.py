@@ -174,9 +174,12 @@ def test_every_command_worst_inputs(arm_erd_file, tmp_path, args, code, match):
     args = [next((a.replace(k, v) for k, v in fill.items() if k in a), a) for a in args]
     if "--params" not in args:
         args += ["--params", _params(tmp_path)]
-    before = sorted(p.name for p in tmp_path.rglob("*"))
+    def files():  # a run folder's empty .lock aside (common/folder_lock.py): nothing written
+        return sorted(p.name for p in tmp_path.rglob("*") if p.name != ".lock")
+
+    before = files()
     _fails(args, code, match=match)
-    assert sorted(p.name for p in tmp_path.rglob("*")) == before  # nothing written
+    assert files() == before
 
 
 def test_files_of_the_old_layout_fail_with_their_format_version(arm_erd_file, tmp_path):

@@ -19,10 +19,14 @@ RUN_FILES = ("policy.pt", "run.json", "curve.csv", checkpoints.NEWEST, checkpoin
 
 def prepare_run_folder(out: Path, resume: bool, force: bool) -> None:
     """A folder holding a checkpoint is continued (--resume) or started over (--force, which
-    removes every file of the earlier run first), never overwritten by accident."""
-    if checkpoints.exists(out) and not (resume or force):
+    removes every file of the earlier run first), never overwritten by accident. A previous
+    generation without its newest one (what `dvc repro` leaves of an interrupted stage: it
+    removes the declared outputs) does not block a fresh start; it is removed."""
+    if (out / checkpoints.NEWEST).exists() and not (resume or force):
         raise UserError(f"{out} holds a checkpoint of an earlier run: --resume continues it, "
                         "--force starts over")
+    if not resume:
+        (out / checkpoints.PREVIOUS).unlink(missing_ok=True)
     if force and not resume:
         for name in RUN_FILES:
             (out / name).unlink(missing_ok=True)

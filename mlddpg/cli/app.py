@@ -7,12 +7,10 @@ typer and rich are used only in ``mlddpg.cli``. Every option defaults from param
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import functools
 import os
 import signal
-import threading
 from pathlib import Path
 
 import typer
@@ -20,6 +18,7 @@ from rich.console import Console
 
 from mlddpg.cli.help import default
 from mlddpg.common.errors import Interrupted, SimulationError, TrainingDiverged, UserError, WriteFailed
+from mlddpg.common.interrupts import handling
 
 app = typer.Typer(no_args_is_help=True, add_completion=False,
                   help="ML-DDPG (Munk, Kober, Babuska, CDC 2016) and DDPG on a fixed ERD.")
@@ -43,18 +42,6 @@ def _terminate(signum, frame) -> None:
     raise Terminated
 
 
-@contextlib.contextmanager
-def _sigterm_as_interrupt():
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    old = signal.signal(signal.SIGTERM, _terminate)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, old)
-
-
 def _stopped(exc: BaseException) -> typer.Exit:
     """Ctrl-C exits 130, SIGTERM 143 (128 + the signal), each with one line."""
     if isinstance(exc, Interrupted):
@@ -72,7 +59,7 @@ def user_errors(fn):
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
         try:
-            with _sigterm_as_interrupt():
+            with handling((signal.SIGTERM,), _terminate):
                 return fn(*args, **kwargs)
         except typer.Exit:
             raise
@@ -136,9 +123,3 @@ def checked_objective(name: str | None) -> str | None:
     if name is not None and name not in OBJECTIVE_NAMES:
         raise UserError(f"unknown --objective {name!r}; choose one of {', '.join(OBJECTIVE_NAMES)}")
     return name
-
-
-def setup_threads(threads: int) -> None:
-    from mlddpg.common.threads import setup_threads as setup
-
-    setup(threads)

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from mlddpg.cli.app import ParamsOpt, app, err, load_params, override, setup_threads, user_errors
+from mlddpg.cli.app import ParamsOpt, app, err, load_params, override, user_errors
 from mlddpg.cli.help import default
 
 
@@ -25,7 +25,6 @@ def eval_(
 
     p = load_params(params)
     c = override(p.eval, record=record)
-    setup_threads(c.threads)
     result = evaluate_run(run_dir, p, out=out, rrd=rrd, record=c.record)
     where = Path(out or run_dir)
     err.print(f"mean return {result['mean_return']:.1f} over seeds {[s['seed'] for s in result['seeds']]} "

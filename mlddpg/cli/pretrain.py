@@ -17,7 +17,6 @@ from mlddpg.cli.app import (
     obs_opt,
     override,
     seeds_opt,
-    setup_threads,
     template,
     user_errors,
 )
@@ -58,7 +57,6 @@ def pretrain(
     erd_ = whole.prefix(d.size)
     out = ensure_parent(out or template(d.out, env=file_safe(erd_.meta["env"]), obs=d.obs,
                                         size=d.size, objective=objective_suffix(c.objective)))
-    setup_threads(c.threads)
     with progress_bar(f"pretrain {c.objective} {d.obs} {d.size} seeds {d.seeds}", c.steps,
                       "steps") as advance:
         result = pre.fit_and_save(whole, d, c, p.network, out, str(data), progress=advance)

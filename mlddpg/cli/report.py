@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from mlddpg.cli.app import ParamsOpt, app, err, load_params, override, setup_threads, user_errors
+from mlddpg.cli.app import ParamsOpt, app, err, load_params, override, user_errors
 from mlddpg.cli.help import default
 
 
@@ -29,6 +29,5 @@ def report(
     p = load_params(params)
     c = override(p.report, runs=runs, out=None if out is None else str(out),
                  evals=None if evals is None else str(evals), probe=probe)
-    setup_threads(1)
     build_report(c.runs, c.out, p, c, probe=c.probe)
     err.print(f"wrote {c.out}/report.md, metrics.json and figures")

@@ -52,13 +52,24 @@ def atomic_open(path: str | Path, mode: str = "wb", keep_previous: str | Path | 
         if keep_previous is not None and p.exists():
             os.replace(p, keep_previous)
         os.replace(tmp, p)
+        _sync_folder(p.parent)  # the renames themselves survive a crash of the machine
     except BaseException as exc:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         if isinstance(exc, OSError):
-            raise WriteFailed(f"cannot write {p}: {exc.strerror or exc}; the file it would "
-                              "replace is untouched") from None
+            kept = "the file it would replace is untouched" if p.exists() or keep_previous is None \
+                else f"the file it replaces is {keep_previous}"
+            raise WriteFailed(f"cannot write {p}: {exc.strerror or exc}; {kept}") from None
         raise
+
+
+def _sync_folder(folder: Path) -> None:
+    with contextlib.suppress(OSError):
+        fd = os.open(folder, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
 
 
 def save_torch(obj, path: str | Path, keep_previous: str | Path | None = None) -> None:

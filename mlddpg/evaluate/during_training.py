@@ -7,6 +7,7 @@ whoever evaluated which step.
 from __future__ import annotations
 
 import copy
+import os
 import pickle
 import queue
 import signal
@@ -37,12 +38,18 @@ def _evaluation_worker(jobs, done, args: tuple, threads: int) -> None:
     """Child process of a CurveEvaluator: one Evaluator, snapshots in, summaries out."""
     for s in (signal.SIGINT, signal.SIGTERM):  # the trainer checkpoints on them and closes us
         signal.signal(s, signal.SIG_IGN)
+    parent = os.getppid()
     torch.set_num_threads(threads)
     torch.set_flush_denormal(True)
     *evaluator_args, gamma, bound = args
     evaluator = Evaluator(*evaluator_args)
     while True:
-        msg = jobs.get()
+        try:
+            msg = jobs.get(timeout=1.0)
+        except queue.Empty:
+            if os.getppid() != parent:  # the trainer died (SIGKILL): so do we
+                return
+            continue
         if msg is None:
             return
         step, actor, critic = pickle.loads(msg)

@@ -18,6 +18,7 @@ import numpy as np
 from mlddpg.common.atomic import write_text
 from mlddpg.common.errors import UserError
 from mlddpg.common.folder_lock import hold
+from mlddpg.common.threads import setup_threads
 from mlddpg.config.params import Params
 from mlddpg.envs.make import plant_config, with_plant
 from mlddpg.evaluate import figures, recording
@@ -97,6 +98,7 @@ def evaluate_run(run_dir: str | Path, params: Params, out: str | Path | None = N
     the output folder's (one writer each). Returns the JSON content."""
     run_dir = Path(run_dir)
     out = Path(out) if out is not None else run_dir
+    setup_threads(params.eval.threads)
     with contextlib.ExitStack() as held:
         if run_dir.is_dir():
             held.enter_context(hold(run_dir, "eval"))

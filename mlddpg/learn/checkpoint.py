@@ -2,7 +2,8 @@
 
 The newest checkpoint is ``checkpoint.pt``; writing a new one moves it to
 ``checkpoint.prev.pt`` first (after the new one is on disk), so a crash or a full disk at any
-point leaves at least one good generation. Each carries a SHA-256 of its content as loaded
+point leaves at least one good generation; a run that completes keeps its final checkpoint
+only. Each carries a SHA-256 of its content as loaded
 (``common.atomic.checksum``): a torn or corrupted newest checkpoint makes a resume fall back
 to the previous one. Each also records the package version and a hash of the learning code
 that wrote it (the caller's ``code``); a resume with other code is refused unless allowed.
@@ -26,6 +27,12 @@ class Damaged(DataError):
 
 def exists(out: Path) -> bool:
     return (out / NEWEST).exists() or (out / PREVIOUS).exists()
+
+
+def finish(out: Path) -> None:
+    """A complete run keeps its final checkpoint only: the previous generation served while it
+    ran (a stage's declared outputs are the run's files, which DVC removes before a rerun)."""
+    (out / PREVIOUS).unlink(missing_ok=True)
 
 
 def save(out: Path, blob: dict) -> None:
@@ -77,6 +84,7 @@ def load(out: Path, identity: dict, code: dict | None = None, allow_code_change:
         except Damaged as second:
             raise DataError(f"both checkpoints are damaged: {first}; {second} (--force starts "
                             "over)") from None
+        newest.unlink(missing_ok=True)  # the next save must not rotate it over the good one
         if notify is not None:
             notify(f"{newest} is damaged ({str(first).removeprefix(f'{newest}: ')}): resuming "
                    f"from the previous checkpoint, {previous.name} at step {ck['step']}")

@@ -19,6 +19,7 @@ from mlddpg.common.atomic import save_torch, write_text
 from mlddpg.common.errors import ConfigError, DataError, TrainingDiverged
 from mlddpg.common.schema import to_dict
 from mlddpg.common.seeding import parse_seeds, torch_generator
+from mlddpg.common.threads import setup_threads
 from mlddpg.config.algorithms import OBJECTIVES
 from mlddpg.config.params import NetworkConfig, PretrainConfig, PretrainDefaults
 from mlddpg.data.erd import ERD
@@ -155,6 +156,7 @@ def fit_and_save(whole: ERD, d: PretrainDefaults, cfg: PretrainConfig, net: Netw
                  progress: Callable[[int], None] | None = None) -> PretrainResult:
     """`mlddpg pretrain`: fit on the prefix of ``d.size`` transitions of ``whole`` with seeds
     ``d.seeds``, measure the held-out loss (``ERD.held_out``), save model and loss curve."""
+    setup_threads(cfg.threads)
     data = whole.prefix(d.size)
     result = fit(data, d.obs, parse_seeds(d.seeds), cfg, net, progress=progress)
     result.held_out = held_out_loss(result.model, whole, d.obs, d.size, cfg)

@@ -177,6 +177,7 @@ def train(run: Run, tr: Source, evaluator: CurveEvaluation, out: str | Path,
     finally:
         evaluator.close()
     record = run.record(st.engine)
+    checkpoints.finish(out)
     tr.save(out)   # before run.json, which says the run folder is complete
     save_policy(out / "policy.pt", run.spec, record, st.learner.actor, st.learner.critic,
                 tr.action_mean, tr.action_std)

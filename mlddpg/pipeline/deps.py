@@ -34,7 +34,7 @@ def required(cmd: str | list[str]) -> set[str]:
 
     commands, mods = command_modules(), set()
     for call in calls_of(cmd):
-        name = next((a for a in call[1:] if not a.startswith("-")), None)
+        name = call[1] if len(call) > 1 else None   # `mlddpg COMMAND ...`, as the sweep reads it
         if name not in commands:
             raise SystemExit(f"stage command {cmd!r}: no `mlddpg {name}` command")
         mods |= closure(commands[name])

@@ -64,11 +64,13 @@ def closure(module: str) -> set[str]:
 
 def code_identity(command: str) -> dict:
     """What a checkpoint records of the code that wrote it: the package version and a SHA-256
-    of every file `mlddpg COMMAND` can run (``closure``, the assets of ``WHOLE`` included)."""
+    of every file `mlddpg COMMAND` can run (``closure``, the assets of ``WHOLE`` included),
+    the command line's own modules aside (help texts and progress bars compute nothing)."""
     import hashlib
 
     root, h = _root(), hashlib.sha256()
-    files = {module_file(m) for m in closure(command_modules()[command])}
+    files = {module_file(m) for m in closure(command_modules()[command])
+             if m != f"{PACKAGE}.cli" and not m.startswith(f"{PACKAGE}.cli.")}
     for whole in WHOLE:
         if module_file(whole) in files:
             folder = root / module_file(whole).rpartition("/")[0]

@@ -30,14 +30,20 @@ STYLE = {"done": "green", "skipped": "dim", "running": "yellow", "failed": "bold
 @ray.remote
 def stage_task(key: str, calls: list[list[str]], refs: dict, outs: list[str]) -> sw.Ran:
     """One stage on whichever node Ray picks: inputs in, outputs back. The work folder stays
-    only while the stage is unfinished and its worker died (the retry resumes from it)."""
+    only while the stage is unfinished: its worker died (the retry resumes from it) or a
+    signal stopped it after a checkpoint (the next sweep of the same inputs resumes it)."""
     work = sw.work_folder(key)
     work.mkdir(parents=True, exist_ok=True)
     inputs = dict(zip(refs, ray.get(list(refs.values()))))
+    keep = False
     try:
         return sw.run_in(work, calls, inputs, outs, str(Path(mlddpg.__file__).resolve().parent.parent))
+    except (sw.StageInterrupted, KeyboardInterrupt):
+        keep = True
+        raise
     finally:
-        shutil.rmtree(work, ignore_errors=True)
+        if not keep:
+            shutil.rmtree(work, ignore_errors=True)
 
 
 @dataclass

@@ -31,14 +31,15 @@ import signal
 import subprocess
 import sys
 import tempfile
-import threading
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from mlddpg.common.atomic import atomic_open
 from mlddpg.common.errors import UserError
+from mlddpg.common.interrupts import deferred_stop, handling
 from mlddpg.common.seeding import parse_seeds
 from mlddpg.config.params import Params
+from mlddpg.learn import checkpoint as checkpoints
 from mlddpg.learn.engine import choose
 
 CODE = "mlddpg"  # deps under the package travel as code (the workers run the same package)
@@ -182,8 +183,7 @@ def cpus(stage: Stage, params: Params) -> int:
 def _resumable(call: list[str], work: Path) -> list[str]:
     """A retried training call continues the checkpoint the earlier attempt left."""
     out = _option(call, "out")
-    if call[1:2] == ["train"] and out and (work / out / "checkpoint.pt").exists() \
-            and "--resume" not in call:
+    if call[1:2] == ["train"] and out and checkpoints.exists(work / out) and "--resume" not in call:
         return [*call, "--resume"]
     return call
 
@@ -212,6 +212,8 @@ def run_in(work: Path, stage_calls: list[list[str]], inputs: dict[str, bytes],
         if call[-1] == "--resume":
             resumed.append(shlex.join(call[:-1]))
         code, stderr = _run_call([sys.executable, "-m", "mlddpg", *call[1:]], work, env)
+        if code in (128 + signal.SIGINT, 128 + signal.SIGTERM):
+            raise StageInterrupted(f"`{shlex.join(call)}` was interrupted and kept its checkpoint")
         if code != 0:
             tail = (stderr.strip().splitlines() or ["(no output)"])[-1]
             raise StageFailed(f"`{shlex.join(call)}` exited {code}: {tail}")
@@ -229,23 +231,23 @@ def _run_call(argv: list[str], work: Path, env: dict) -> tuple[int, str]:
     (``ray.cancel``), reaches the call as SIGTERM, so a training run checkpoints first."""
     proc = subprocess.Popen(argv, cwd=work, env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
-    main = threading.current_thread() is threading.main_thread()
-    old = signal.signal(signal.SIGTERM, lambda *_: proc.send_signal(signal.SIGTERM)) if main else None
-    try:
+    with handling((signal.SIGTERM,), lambda *_: proc.send_signal(signal.SIGTERM)):
         try:
             _, stderr = proc.communicate()
         except KeyboardInterrupt:
             proc.send_signal(signal.SIGTERM)
             proc.communicate()
             raise
-    finally:
-        if main:
-            signal.signal(signal.SIGTERM, old)
     return proc.returncode, stderr
 
 
 class StageFailed(Exception):
     """A stage's command failed (not retried: it would fail again)."""
+
+
+class StageInterrupted(Exception):
+    """A stage's call was stopped by a signal after it checkpointed: its work folder stays, so
+    the next sweep of the same inputs resumes it."""
 
 
 def work_folder(key: str) -> Path:
@@ -275,13 +277,9 @@ def write_outputs(root: Path, stage: Stage, files: dict[str, bytes]) -> None:
 @contextlib.contextmanager
 def deferred_interrupt():
     """Ctrl-C waits until the block is done (an output and its dvc.lock entry stay together)."""
-    hit: list[int] = []
-    previous = signal.signal(signal.SIGINT, lambda *a: hit.append(1))
-    try:
+    with deferred_stop((signal.SIGINT,)) as stop:
         yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    if hit:
+    if stop.signum is not None:
         raise KeyboardInterrupt
 
 

@@ -16,6 +16,7 @@ import numpy as np
 
 from mlddpg.common.atomic import write_text
 from mlddpg.common.errors import DataError
+from mlddpg.common.threads import setup_threads
 from mlddpg.config.algorithms import label
 from mlddpg.config.params import Params, ReportConfig
 from mlddpg.config.plants import file_safe
@@ -264,7 +265,9 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     """Read every run under ``runs_dir``; write report.md, figures/fig3-<env>.png and
     metrics.json in ``out``. The `mlddpg eval` results in ``cfg.evals`` join the report only
     for the runs it reports on. Online and replay runs (``RunData.mode``) have a section of
-    their own (``report.online_section``)."""
+    their own (``report.online_section``). One thread: the probe's fits are then the same
+    bits on every machine of a kind."""
+    setup_threads(1)
     everything, out = load_runs(runs_dir), Path(out)
     runs = [r for r in everything if r.mode == "offline"]
     zero = _zero_returns(everything, params)
