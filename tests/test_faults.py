@@ -76,18 +76,20 @@ def _cli(args, **kw) -> subprocess.Popen:
 
 def test_a_second_writer_is_refused_with_the_holders_pid(arm_erd_file, params, tmp_path):
     out = tmp_path / "run"
+    assert runner.invoke(app, _train(arm_erd_file, params, out)).exit_code == 0
+    before = _sums(out)
     holder = subprocess.Popen([sys.executable, "-c", HELD, str(out)], stdout=subprocess.PIPE, text=True)
     try:
         assert holder.stdout.readline().strip() == "held"
         line = _one_line(runner.invoke(app, _train(arm_erd_file, params, out, "--force")), 2,
                          f"pid {holder.pid}")
-        assert "in use" in line and not (out / "curve.csv").exists()  # --force removed nothing
-        r = runner.invoke(app, ["eval", str(out), "--params", params])
-        _one_line(r, 2, f"pid {holder.pid}")
+        assert "in use" in line and _sums(out) == before  # --force removed nothing
+        _one_line(runner.invoke(app, ["eval", str(out), "--params", params]), 2, f"pid {holder.pid}")
+        assert _sums(out) == before
     finally:
         holder.kill()
         holder.wait()
-    r = runner.invoke(app, _train(arm_erd_file, params, out))  # a dead holder's lock: no block
+    r = runner.invoke(app, _train(arm_erd_file, params, out, "--force"))  # a dead holder: no block
     assert r.exit_code == 0, r.output
 
 

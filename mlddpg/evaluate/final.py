@@ -99,9 +99,10 @@ def evaluate_run(run_dir: str | Path, params: Params, out: str | Path | None = N
     run_dir = Path(run_dir)
     out = Path(out) if out is not None else run_dir
     setup_threads(params.eval.threads)
+    if not (run_dir / "policy.pt").is_file():
+        load_policy(run_dir, params)  # says what is missing, before any folder is made
     with contextlib.ExitStack() as held:
-        if run_dir.is_dir():
-            held.enter_context(hold(run_dir, "eval"))
+        held.enter_context(hold(run_dir, "eval"))
         held.enter_context(hold(out, "eval"))
         return _evaluate(run_dir, params, out, rrd, record)
 
