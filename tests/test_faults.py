@@ -19,6 +19,7 @@ from typer.testing import CliRunner
 
 from mlddpg.cli import app
 from mlddpg.common.atomic import checksum
+from mlddpg.common.errors import DataError
 from mlddpg.data import erd
 from mlddpg.learn import checkpoint as checkpoints
 
@@ -191,7 +192,7 @@ def test_a_damaged_newest_checkpoint_falls_back_to_the_previous(arm_erd_file, pa
 def test_non_finite_data_names_the_field_and_row(arm_erd, params, tmp_path):
     arrays = {k: v.copy() for k, v in arm_erd.arrays.items()}
     arrays["reward"][17] = np.nan
-    with pytest.raises(Exception, match="reward row 17 is nan"):
+    with pytest.raises(DataError, match="reward row 17 is nan"):
         erd.save(erd.ERD(arrays, arm_erd.meta), tmp_path / "x.npz")
     assert not (tmp_path / "x.npz").exists()
     path = tmp_path / "bad.npz"  # written by other means: the loader says the same

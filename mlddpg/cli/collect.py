@@ -89,5 +89,6 @@ def export(
 
     p = load_params(params)
     obs = checked_obs(obs)
-    where, erd_ = export_erd(load_prefix(data, None, p), minari, obs, p)
+    erd_ = load_prefix(data, None, p)
+    where = export_erd(erd_, minari, obs, p)
     err.print(f"wrote Minari dataset {minari} ({erd_.size} transitions, o_{obs}) at {where}")

@@ -91,11 +91,12 @@ def train(
         raise UserError(f"unknown --algo {algo!r}; choose one of {', '.join(ALGORITHMS)}")
     if min(v for v in (steps, eval_interval, checkpoint_interval, 1) if v is not None) <= 0:
         raise UserError("--steps, --eval-interval and --checkpoint-interval must be > 0")
-    d = override(p.train_defaults, algo=algo, obs=checked_obs(obs), size=size, seeds=seeds)
+    obs = checked_obs(obs)
+    d = override(p.train_defaults, algo=algo, obs=obs, size=size, seeds=seeds)
     c = override(p.train, steps=steps, eval_interval=eval_interval,
                  checkpoint_interval=checkpoint_interval, tau=tau)
     objective = checked_objective(objective) or p.pretrain.objective
-    b = _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, checked_obs(obs),
+    b = _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs,
                steps, objective, plant_mismatch_ok)
     if not b.evaluation:
         err.print(f"{b.run.spec.data} names no env to evaluate on: training with evaluation off")

@@ -139,7 +139,7 @@ def export_dataset(data: ERD, dataset_id: str, obs_type: str = "state", low=None
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def export_erd(data: ERD, dataset_id: str, obs_type: str, p: Params) -> tuple[Path, ERD]:
+def export_erd(data: ERD, dataset_id: str, obs_type: str, p: Params) -> Path:
     """`mlddpg export`: ``data`` as Minari dataset ``dataset_id``, its action space the plant's
     actuator range where the ERD names an env (its data's range otherwise)."""
     from mlddpg.envs.make import make_task, with_plant
@@ -149,6 +149,5 @@ def export_erd(data: ERD, dataset_id: str, obs_type: str, p: Params) -> tuple[Pa
         if data.meta.get("evaluation", True) else None
     low = task.action_low if task is not None else data.arrays["action"].min(0)
     high = task.action_high if task is not None else data.arrays["action"].max(0)
-    where = export_dataset(data, dataset_id, obs_type, np.broadcast_to(low, (dim,)),
-                           np.broadcast_to(high, (dim,)))
-    return where, data
+    return export_dataset(data, dataset_id, obs_type, np.broadcast_to(low, (dim,)),
+                          np.broadcast_to(high, (dim,)))
