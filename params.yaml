@@ -78,6 +78,8 @@ octopus:                       # octopus arm, docs/benchmarks.md#the-octopus-arm
     theta: 0.05
     std_fraction: 0.2          # [paper] Sec. III-D: std 0.1, [0, 1] at 5 std (was sigma 0.15,
                                # std 0.48 before the clip: the range at ~1 std)
+    start: stationary          # [ours] each episode's OU drawn from its stationary distribution
+                               # (from the centre, the 90K data's std was ~5% below 0.1)
 
 collect:
   env: arm2

@@ -56,11 +56,35 @@ def test_exploration_from_the_action_range():
     np.testing.assert_allclose(z.mean(0), [0.0, 0.5], atol=0.01)
 
 
+def _episode_std(start: str, episodes: int = 400, steps: int = 100) -> float:
+    ou = for_range(0.0, 1.0, 0.05, 0.2, np.random.default_rng(6), 4, start=start)
+    x = []
+    for _ in range(episodes):
+        ou.reset()
+        x += [ou.sample() for _ in range(steps)]
+    return float(np.std(x))
+
+
+def test_stationary_start_keeps_the_episodes_at_the_stationary_std():
+    """The octopus's slow OU (theta 0.05) over 100-step episodes: started at the centre, the
+    data's std falls ~5% short of the stationary 0.1; started from the stationary
+    distribution, it is 0.1."""
+    assert _episode_std("stationary") == pytest.approx(0.1, rel=0.015)
+    assert _episode_std("centre") < 0.097
+    first = for_range(0.0, 1.0, 0.05, 0.2, np.random.default_rng(2), 20_000, start="stationary")
+    x0 = first.reset()
+    assert x0.std() == pytest.approx(0.1, rel=0.02) and abs(x0.mean() - 0.5) < 0.003
+    assert (for_range(0.0, 1.0, 0.05, 0.2, np.random.default_rng(2), 3).reset() == 0.5).all()
+    with pytest.raises(ConfigError, match="ou.start"):
+        OUConfig(theta=0.05, start="middle")
+
+
 def test_params_file_round_trip(tmp_path):
     """A params file in tmp_path: what it sets, the rest stays at the built-in defaults."""
     p = Params()
     assert p.arm2.gear == (24.5, 12.25) and p.arm2.substeps == 10 and p.arm2.episode_steps == 1000
-    assert p.arm2.ou.theta == 0.6 and p.octopus.ou == OUConfig(theta=0.05, std_fraction=0.2)
+    assert p.arm2.ou.theta == 0.6
+    assert p.octopus.ou == OUConfig(theta=0.05, std_fraction=0.2, start="stationary")
     f = tmp_path / "params.yaml"
     f.write_text("# empty\n")
     assert load_params(f) == p

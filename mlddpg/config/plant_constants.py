@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 from typing import ClassVar
 
 from mlddpg.common.errors import ConfigError, DataError
-from mlddpg.common.noise import sigma_for_std
+from mlddpg.common.noise import START_MODES, sigma_for_std
 from mlddpg.common.schema import positive
 
 
@@ -16,15 +16,20 @@ class OUConfig:
     """Ornstein-Uhlenbeck exploration, per control step: x <- x + theta (mu - x) + sigma N(0, 1),
     derived from the plant's action range (``common.noise.for_range``): mu at the range's centre,
     stationary std ``std_fraction`` of the half range. 1/5 puts the actuator's limit at 5 std
-    of the exploration data, where the paper's Sec. III-D puts the saturation limit."""
+    of the exploration data, where the paper's Sec. III-D puts the saturation limit.
+    ``start``: each episode's first value, the centre or a draw from the stationary
+    distribution (records without it started at the centre)."""
 
     theta: float
     std_fraction: float = 0.2
+    start: str = "centre"
 
     def __post_init__(self) -> None:
         if not 0 < self.theta <= 1:
             raise ConfigError(f"ou.theta must be in (0, 1], got {self.theta!r}")
         positive("ou", std_fraction=self.std_fraction)
+        if self.start not in START_MODES:
+            raise ConfigError(f"ou.start must be one of {', '.join(START_MODES)}, got {self.start!r}")
 
 
 def upgrade_recorded(cls: type, raw: dict) -> dict:
@@ -114,7 +119,7 @@ class OctopusConfig:
     n_noise: int = 96            # [paper] white-noise inputs of o_unrelated
     frames: int = 4              # o_redundant: q_t .. q_{t-3}
     action_frames: int = 3       # o_redundant: a_{t-1} .. a_{t-3}
-    ou: OUConfig = field(default_factory=lambda: OUConfig(theta=0.05))
+    ou: OUConfig = field(default_factory=lambda: OUConfig(theta=0.05, start="stationary"))
 
     def __post_init__(self) -> None:
         positive("octopus", episode_actions=self.episode_actions, eval_actions=self.eval_actions,

@@ -65,7 +65,7 @@ class ConfiguredExploration:
         docs/benchmarks.md#exploration)."""
         ou = self.cfg.ou
         return for_range(self.action_low, self.action_high, ou.theta, ou.std_fraction, rng,
-                         self.action_dim)
+                         self.action_dim, start=ou.start)
 
     @property
     def rest_action(self) -> np.ndarray:
