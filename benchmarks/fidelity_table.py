@@ -26,7 +26,7 @@ from mlddpg.data.collect import collect
 from mlddpg.envs.make import with_plant
 from mlddpg.report.document import build_report
 from mlddpg.report.metrics import final_window
-from mlddpg.report.stats import paired_bootstrap
+from mlddpg.report.stats import interval, interval_cell
 from mlddpg.runs.folders import load_runs
 
 OCTOPUS_BEFORE = {"ou": {"theta": 0.05, "std_fraction": 0.9608}}  # sigma 0.15: std 0.48
@@ -119,7 +119,7 @@ def tables(results: dict) -> list[str]:
                             f"{_cell(m, 'settling_time', 1000)} | "
                             f"{_cell(m, 'settling_time_robust', 1000)} | "
                             f"{_cell(m, 'final_return', digits=2)} | "
-                            f"{m['raw_final_return']:.1f} +- {m['raw_final_return_std']:.1f} | "
+                            f"{m['raw_final_return']:.1f} +- {_std(m)} | "
                             f"{_cell(m, 'zero_normalised_return', digits=3)} | "
                             f"{_cell(m, 'final_distance', digits=3)} | "
                             f"{_cell(m, 'limit_share', digits=3)} | "
@@ -183,6 +183,11 @@ def per_run(exp: Path) -> dict:
     return out
 
 
+def _std(m: dict) -> str:
+    """The sample std over seeds (ddof 1), "-" for one seed."""
+    return "-" if m.get("raw_final_return_std") is None else f"{m['raw_final_return_std']:.1f}"
+
+
 BASE = {"arm2": "arm-defaults", "octopus": "octo-defaults"}  # each plant's defaults experiment
 
 
@@ -198,8 +203,8 @@ def change_tables(runs: dict, samples: int = 10000) -> list[str]:
             cell = "-"
             if b is not None and name != base and r["seeds"] == b["seeds"]:
                 rng = numpy_rng(0, f"fidelity/{name}/{algo}")
-                m, lo, hi = paired_bootstrap(r["raw"] - b["raw"], rng, samples)
-                cell = f"{m:+.1f} [{lo:+.1f}, {hi:+.1f}]"
+                cell = interval_cell(interval(r["raw"] - b["raw"], rng, samples), digits=1, signed=True)
+                cell += f" ({len(r['raw'])}, t-interval)" if len(r["raw"]) >= 3 else " (values)"
             lines.append(f"| {name} | {key[0]} o_{key[1]} {key[2] // 1000}K | {algo} | {cell} | "
                          f"{r['worst']:.0f} | {r['q_over_g']:.2f} |")
     return lines

@@ -63,7 +63,7 @@ def test_report_reproduces_hand_computed_cells(tmp_path, params_file):
     assert ml["final_return"] == pytest.approx(-0.2)
     assert ml["rise_time"] == 400 and ml["settling_time"] == 600
     assert d["raw_final_return"] == pytest.approx(-3) and ml["raw_final_return"] == pytest.approx(-2)
-    assert ml["raw_final_return_std"] == pytest.approx(1.0)
+    assert ml["raw_final_return_std"] == pytest.approx(np.sqrt(2))  # sample std of -1, -3
     assert d["limit_share"] == pytest.approx(0.25) and d["saturation_share"] == 0
     # the last 10 evaluations: seed 1 ended in 2 of them (0.2), seed 0 in none: mean 0.1;
     # at the last evaluation 1 of 2 seeds
@@ -72,16 +72,23 @@ def test_report_reproduces_hand_computed_cells(tmp_path, params_file):
     assert ml["zero_normalised_return"] == pytest.approx(-2 / abs(zero))
     assert d["final_distance"] == pytest.approx(0.15) and d["overestimation"] == pytest.approx(3.0)
     p = m["paired"]
-    # raw finals: ML-DDPG (-1, -3) vs DDPG (-2, -4): +1 for both seeds, an interval of width 0
-    assert p["raw_final_return"] == pytest.approx({"mean": 1.0, "ci_low": 1.0, "ci_high": 1.0})
+    # raw finals: ML-DDPG (-1, -3) vs DDPG (-2, -4): +1 for both seeds; two pairs are below
+    # n = 3, so the values stand in for an interval
+    assert p["raw_final_return"]["mean"] == 1.0 and p["raw_final_return"]["values"] == [1.0, 1.0]
+    assert p["raw_final_return"]["ci_low"] is None and p["raw_final_return"]["n"] == 2
     # each seed's own normalisation: ML-DDPG -1/9, -3/11 against DDPG -0.2, -0.4
     per_seed = np.array([-1 / 9 + 0.2, -3 / 11 + 0.4])
     assert p["final_return"]["mean"] == pytest.approx(per_seed.mean())
-    assert per_seed.min() - 1e-12 <= p["final_return"]["ci_low"] <= p["final_return"]["ci_high"] \
-        <= per_seed.max() + 1e-12
+    assert p["final_return"]["values"] == pytest.approx(per_seed)
+    # Table II's R_f on the seed-averaged curves: -0.2 - (-0.3), the same sign as per seed
+    assert p["final_return"]["of_seed_averaged_curves"] == pytest.approx(0.1)
+    assert not p["final_return"]["sign_differs"]
     md = (out / "report.md").read_text()
     assert "| arm2 | unrelated | 30K | ML-DDPG | 2 | 0.4 / 2.8 | 0.6 / 3.8 | -0.20 / -0.16 |" in md
     assert "| arm2 | unrelated | 30K | DDPG | 2 | 0.0 / 3 | 0.5 / 8.6 | -0.30 / -0.24 |" in md
+    # below 3 pairs the paired cell lists the two differences, with n and "values" beside them
+    assert "| arm2 | unrelated | 30K | 2, values (n < 3) | +1, +1 |" in md
+    assert "| 2, t-interval |" not in md and "ci_low" in (out / "metrics.json").read_text()
     png = (out / "figures" / "fig3-arm2.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
 

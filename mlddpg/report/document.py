@@ -27,7 +27,7 @@ from mlddpg.evaluate.rollout import zero_action_return
 from mlddpg.learn.policy_file import load_policy
 from mlddpg.report import objectives_section, online_section
 from mlddpg.report.figures import fig3, online_curves, size_label
-from mlddpg.report.stats import interval_cell, paired, run_numbers
+from mlddpg.report.stats import interval_cell, method_cell, paired, raw_cell, run_numbers
 from mlddpg.report.stats import number_cell as _fmt
 from mlddpg.runs.folders import RunData, load_evals, load_runs
 
@@ -43,15 +43,26 @@ PAPER_TABLE2 = {
 
 
 
+# The paper's headline percentages (Sec. IV-A), per obs: (final performance, rise, settling)
+PAPER_HEADLINE = {"unrelated": (37.8, -29.0, -36.2), "redundant": (8.1, 28.7, 39.0)}
+PAPER_SIZES = (15000, 30000, 90000)
+INTERVALS = ("Intervals: 95% t-interval of the mean over seeds (Student t, n - 1 degrees of "
+             "freedom, on per-seed values or per-seed paired differences), n and the method beside "
+             "each; below n = 3 the values themselves. +- is the sample standard deviation (ddof 1).")
+
+
 def _table2(table: dict, cfg: ReportConfig) -> list[str]:
     lines = ["# mlddpg report", "",
              f"Metrics of the paper's Appendix (c = {cfg.final_steps} steps, eps = {cfg.settle_eps}); "
-             "times in thousands of learning steps; `ours / paper`. tau_s robust (ours): the "
-             "settling band widened to twice the standard deviation of the final window's "
-             "normalised returns, where that is wider than eps |R_f|.", "",
+             "times in thousands of learning steps; `ours / paper`, on the seed-averaged curve as "
+             "the paper defines them. Per seed: the same metric on each seed's own curve, their "
+             "mean and interval. tau_s robust (ours): the settling band widened to twice the "
+             "standard deviation of the final window's normalised returns, where that is wider "
+             "than eps |R_f|.", "", INTERVALS, "",
              "## Table II", "",
-             "| env | obs | ERD | algo | seeds | tau_rise | tau_s | R_f | tau_s robust |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "| env | obs | ERD | algo | seeds | tau_rise | tau_s | R_f | tau_s robust | "
+             "tau_rise per seed | tau_s per seed | R_f per seed | n, interval |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for key, algos in table.items():
         for algo, n in algos["algos"].items():
             paper = PAPER_TABLE2.get(key, {}).get(algo)
@@ -59,29 +70,33 @@ def _table2(table: dict, cfg: ReportConfig) -> list[str]:
                      _fmt(n["final_return"], 2)]
             if paper:
                 cells = [f"{c} / {v:g}" for c, v in zip(cells, paper)]
+            seeds = [interval_cell(n["seed_rise_time"], 1000, 1),
+                     interval_cell(n["seed_settling_time"], 1000, 1),
+                     interval_cell(n["seed_final_return"], digits=2), method_cell(n["seed_rise_time"])]
             lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | {n['n_seeds']} | "
-                         + " | ".join(cells) + f" | {_fmt(n['settling_time_robust'] / 1000, 1)} |")
+                         + " | ".join(cells) + f" | {_fmt(n['settling_time_robust'] / 1000, 1)} | "
+                         + " | ".join(seeds) + " |")
     return lines
 
 
 def _beyond(table: dict, cfg: ReportConfig) -> list[str]:
     lines = ["", "## Beyond the paper's normalisation", "",
               "The paper divides each curve by its own worst value, which rewards a run that collapses "
-              "early. Here also: the raw final return (mean +- std over seeds), the final tip distance, "
-              "the return divided by |zero-action return| on the same reference (-1 = no better than "
-              "doing nothing, 0 = perfect), the share of action components beyond the saturation "
-              "bound (beyond +-5 std of the data, the paper's penalty) and beyond the actuator's own "
-              "limits (clipped by the plant), the share of evaluation episodes the task ended "
-              "itself (the octopus: touching the food; over the window / at the last evaluation) and "
-              "the critic's overestimation (mean Q minus realised discounted return), all over the "
-              f"last {cfg.final_steps} steps.", "",
+              "early. Here also: the raw final return (mean +- sample std over seeds), the final tip "
+              "distance, the return divided by |zero-action return| on the same reference (-1 = no "
+              "better than doing nothing, 0 = perfect), the share of action components beyond the "
+              "saturation bound (beyond +-5 std of the data, the paper's penalty) and beyond the "
+              "actuator's own limits (clipped by the plant), the share of evaluation episodes the "
+              "task ended itself (the octopus: touching the food; over the window / at the last "
+              "evaluation) and the critic's overestimation (mean Q minus realised discounted "
+              f"return), all over the last {cfg.final_steps} steps.", "",
               "| env | obs | ERD | algo | raw R | tip distance [m] | R / abs(R_zero) | beyond +-5 "
               "| beyond limits | ended by the task | overestimation |",
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for key, algos in table.items():
         for algo, n in algos["algos"].items():
             lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | "
-                         f"{n['raw_final_return']:.1f} +- {n['raw_final_return_std']:.1f} | "
+                         f"{raw_cell(n)} | "
                          f"{_fmt(n['final_distance'], 3)} | {n['zero_normalised_return']:.3f} | "
                          f"{n['saturation_share']:.3f} | {_fmt(n['limit_share'], 3)} | "
                          f"{_fmt(n['terminated_share'])} / {_fmt(n['final_terminated_share'])} | "
@@ -95,17 +110,76 @@ def _paired_section(table: dict, zero: dict, cfg: ReportConfig) -> list[str]:
               "seed in each evaluation (the curve's value is their mean return): "
               + ", ".join(f"{env} {e}" for env, (_, e) in zero.items()) + ".", "",
               "## Paired comparison: ML-DDPG minus DDPG, seed by seed on the same ERD", "",
-              f"Mean difference and {cfg.bootstrap_samples}-sample bootstrap 95% interval over seeds "
-              "(positive return = ML-DDPG better; negative distance = ML-DDPG closer).", "",
-              "| env | obs | ERD | pairs | raw final return | normalised R_f | final tip distance |",
+              "Mean of the per-seed differences and its interval (positive return = ML-DDPG better; "
+              "negative distance = ML-DDPG closer). Every learner seed of a setting learns from "
+              "the same ERD, so no interval here carries the variation from one data set to "
+              "another. metrics.json keeps the percentile bootstrap beside each interval.", "",
+              "| env | obs | ERD | n, interval | raw final return | normalised R_f | final tip distance |",
               "| --- | --- | --- | --- | --- | --- | --- |"]
+    flips = []
     for key, algos in table.items():
         p = algos.get("paired")
         if p is None:
             continue
         c = interval_cell
-        lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {p['n_pairs']} | "
+        lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {method_cell(p['raw_final_return'])} | "
                      f"{c(p['raw_final_return'])} | {c(p['final_return'])} | {c(p['final_distance'])} |")
+        if p["final_return"]["sign_differs"]:
+            flips.append(f"{key[0]} {key[1]} {size_label(key[2])} (per seed "
+                         f"{p['final_return']['mean']:+.3f}, seed-averaged curves "
+                         f"{p['final_return']['of_seed_averaged_curves']:+.3f})")
+    if flips:
+        lines += ["", "The mean of the per-seed R_f differences and the difference of Table II's R_f "
+                  "(on the seed-averaged curves) have opposite signs at " + "; ".join(flips) + ": "
+                  "each seed's curve is normalised by its own worst value, the averaged curve by "
+                  "the average's, so the two weight the seeds differently."]
+    return lines
+
+
+def headline(cells: dict) -> dict:
+    """The paper's Sec. IV-A percentages from Table II-like cells {(size, algo): (tau_rise, tau_s,
+    R_f)} of one obs, as docs/method.md infers them: ratios of the means over the ERD sizes,
+    final performance mean R_f(DDPG) / mean R_f(ML-DDPG) - 1 (R_f < 0: positive = ML-DDPG
+    better), rise and settling mean(ML-DDPG) / mean(DDPG) - 1 (negative = ML-DDPG faster), in %."""
+    mean = lambda algo, i: float(np.mean([cells[(s, algo)][i] for s in PAPER_SIZES]))  # noqa: E731
+    return {"final_performance": 100 * (mean("ddpg", 2) / mean("mlddpg", 2) - 1),
+            "rise": 100 * (mean("mlddpg", 0) / mean("ddpg", 0) - 1),
+            "settling": 100 * (mean("mlddpg", 1) / mean("ddpg", 1) - 1)}
+
+
+def headlines(table: dict) -> dict:
+    """Per arm obs with all three of the paper's ERD sizes and both algorithms: the headline
+    percentages of ours, of the paper's Table II through the same formula, and as the paper
+    states them."""
+    out = {}
+    for obs, stated in PAPER_HEADLINE.items():
+        keys = [("arm2", obs, s) for s in PAPER_SIZES]
+        if not all(k in table and {"ddpg", "mlddpg"} <= set(table[k]["algos"]) for k in keys):
+            continue
+        ours = {(k[2], a): tuple(table[k]["algos"][a][m] for m in ("rise_time", "settling_time",
+                                                                    "final_return"))
+                for k in keys for a in ("ddpg", "mlddpg")}
+        paper = {(k[2], a): PAPER_TABLE2[k][a] for k in keys for a in ("ddpg", "mlddpg")}
+        out[obs] = {"ours": headline(ours), "paper_table": headline(paper),
+                    "paper_stated": dict(zip(("final_performance", "rise", "settling"), stated))}
+    return out
+
+
+def _headline_section(heads: dict) -> list[str]:
+    if not heads:
+        return []
+    lines = ["", "## The paper's headline percentages (Sec. IV-A)", "",
+             "ML-DDPG against DDPG on the 2-link arm as ratios of the means over the three ERD "
+             "sizes: final performance mean R_f(DDPG) / mean R_f(ML-DDPG) - 1 (positive = ML-DDPG "
+             "better), rise and settling time mean(ML-DDPG) / mean(DDPG) - 1 (negative = ML-DDPG "
+             "faster); ours from Table II's cells, the paper's Table II through the same formula, and "
+             "the percentages the paper states.", "",
+             "| obs | number | ours | the paper's Table II | the paper states |",
+             "| --- | --- | --- | --- | --- |"]
+    for obs, h in heads.items():
+        for name in ("final_performance", "rise", "settling"):
+            lines.append(f"| {obs} | {name.replace('_', ' ')} | {h['ours'][name]:+.1f}% | "
+                         f"{h['paper_table'][name]:+.1f}% | {h['paper_stated'][name]:+.1f}% |")
     return lines
 
 
@@ -148,8 +222,10 @@ def _probe_section(probes: dict) -> list[str]:
 def _markdown(table: dict, zero: dict, probes: dict, evals: dict, figures: list[str],
               cfg: ReportConfig, limits: dict, bound: float, losses: dict, online: list[str]) -> str:
     lines = (_table2(table, cfg) + _beyond(table, cfg) + _paired_section(table, zero, cfg)
-             + _limits_section(limits, bound) + _evals_section(evals) + _probe_section(probes)
-             + objectives_section.section(table, probes, losses, cfg))
+             + _headline_section(headlines(table)) + _limits_section(limits, bound)
+             + _evals_section(evals) + _probe_section(probes)
+             + objectives_section.section(table, probes, losses, cfg)
+             + objectives_section.pretraining_section(losses))
     lines += ["", "## Figures", ""] + [f"![{f}]({f})" for f in figures] + online + [""]
     return "\n".join(lines)
 
@@ -242,7 +318,7 @@ def _metrics(table: dict, zero: dict, probes: dict) -> dict:
     for key, entry in table.items():
         node = metrics.setdefault(key[0], {}).setdefault(key[1], {}).setdefault(str(key[2]), {})
         for algo, n in entry["algos"].items():
-            node[algo] = {k: v for k, v in n.items() if k not in ("per_seed", "seeds")}
+            node[algo] = dict(n)
             if (key, algo) in probes:
                 node[algo]["probe"] = probes[(key, algo)]
         if entry["paired"] is not None:
@@ -283,6 +359,8 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     online_lines, online_metrics = _online([r for r in everything if r.mode != "offline"], zero,
                                            cfg, out)
     metrics = _metrics(table, zero, probes) | {"saturation_limits": limits}
+    if heads := headlines(table):
+        metrics["headline_percentages"] = heads
     if online_metrics:
         metrics["online"] = online_metrics
     write_text(out / "metrics.json", json.dumps(metrics, indent=2) + "\n")

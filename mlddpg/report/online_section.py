@@ -5,7 +5,7 @@ An online run (`mlddpg train --online`) collects while it learns; a replay run (
 --replay RUN`) learns offline, seed k on the data that RUN's seed k collected, with RUN's action
 scaling. Pairing a replay with its online run separates what the data give from what learning
 while collecting gives. The numbers are those of the offline table (``report.stats.run_numbers``, the
-paper's Appendix metrics beside ours) and the intervals the same seed bootstrap.
+paper's Appendix metrics beside ours) and the intervals the same t-intervals over seeds.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from pathlib import Path
 from mlddpg.common.errors import DataError
 from mlddpg.config.algorithms import label
 from mlddpg.config.params import ReportConfig
-from mlddpg.report.stats import interval_cell, number_cell, paired, run_numbers
+from mlddpg.report.stats import interval_cell, method_cell, number_cell, paired, raw_cell, run_numbers
 from mlddpg.runs.folders import RunData
 
 # (baseline, compared): the mean of compared minus baseline, seed by seed
@@ -101,20 +101,21 @@ def section(tab: dict, cfg: ReportConfig, figures: list[str]) -> list[str]:
             lines.append(f"| {key[0]} | {key[1]} | {_describe(name)}{notes[key]} | {n['n_seeds']} | "
                          f"{n['data_per_seed']:,} | {fmt(n['rise_time'] / 1000, 1)} | "
                          f"{fmt(n['settling_time'] / 1000, 1)} | {fmt(n['final_return'])} | "
-                         f"{n['raw_final_return']:.1f} +- {n['raw_final_return_std']:.1f} | "
+                         f"{raw_cell(n)} | "
                          f"{fmt(n['final_distance'], 3)} | {n['overestimation']:.1f} |")
-    lines += ["", f"Paired by seed: mean difference and {cfg.bootstrap_samples}-sample bootstrap "
-              "95% interval (positive return = the first named better; negative distance = "
-              "closer).", "",
-              "| env | obs | comparison | pairs | raw final return | normalised R_f | final tip distance |",
+    lines += ["", "Paired by seed: mean difference and its 95% t-interval over seeds, n and method "
+              "beside it, the values below n = 3 (positive return = the first named better; "
+              "negative distance = closer); raw R is mean +- sample std.", "",
+              "| env | obs | comparison | n, interval | raw final return | normalised R_f | "
+              "final tip distance |",
               "| --- | --- | --- | --- | --- | --- | --- |"]
     c = interval_cell
     for key, entry in tab.items():
         for what, p in entry["paired"].items():
             b, a = what.split(" - ")
             lines.append(f"| {key[0]} | {key[1]} | {_describe(b)} minus {_describe(a)}{notes[key]} | "
-                         f"{p['n_pairs']} | {c(p['raw_final_return'])} | {c(p['final_return'])} | "
-                         f"{c(p['final_distance'])} |")
+                         f"{method_cell(p['raw_final_return'])} | {c(p['raw_final_return'])} | "
+                         f"{c(p['final_return'])} | {c(p['final_distance'])} |")
     return lines + [""] + [f"![{f}]({f})" for f in figures]
 
 
@@ -145,6 +146,6 @@ def metrics(tab: dict) -> dict:
         if labels[key]:
             node = node.setdefault(labels[key], {})
         for name, n in entry["numbers"].items():
-            node[name] = {k: v for k, v in n.items() if k not in ("per_seed", "seeds")}
+            node[name] = dict(n)
         node["paired"] = entry["paired"]
     return out

@@ -1,5 +1,10 @@
-"""The report's numbers per run and the paired ML-DDPG minus DDPG comparison with bootstrap
-intervals (the paper's metrics of its Appendix via ``report.metrics``; the rest is ours)."""
+"""The report's numbers per run, the paired ML-DDPG minus DDPG comparison and the intervals of
+both (the paper's metrics of its Appendix via ``report.metrics``; the rest is ours).
+
+Every interval is a 95% t-interval on per-seed values or per-seed paired differences
+(``interval``), printed with n and its method; below n = 3 the report shows the values
+instead. The percentile bootstrap of earlier reports is kept beside it in metrics.json only:
+at n = 5 it covers about 85% and at n = 3 about 75% (docs/method.md#statistics)."""
 
 from __future__ import annotations
 
@@ -12,26 +17,110 @@ from mlddpg.config.params import ReportConfig
 from mlddpg.report.metrics import curve_metrics, final_window
 from mlddpg.runs.folders import RunData
 
+MIN_N = 3                      # below it the report shows the values, not an interval
+LEVEL = 0.95
+T_INTERVAL = "t-interval"
+PERCENTILE = "percentile bootstrap"
+VALUES = "values (n < 3)"
+# Coverage of a nominal 95% interval for the mean of n normal values (docs/method.md#statistics;
+# tests/test_stats.py checks them by simulation): the t-interval's is 95% at every n; the
+# percentile bootstrap's is that of mean +- 1.96 s sqrt((n - 1) / n) / sqrt(n), i.e. 2 P(T_{n-1} <
+# 1.96 sqrt((n - 1) / n)) - 1, before the bootstrap's own discreteness.
+
 
 def number_cell(v: float | None, digits: int = 2) -> str:
     """A table cell: the value, or "-" where there is none (None, NaN)."""
     return "-" if v is None or not np.isfinite(v) else f"{v:.{digits}f}"
 
 
-def interval_cell(m: dict | None) -> str:
-    """A table cell of ``paired``'s {mean, ci_low, ci_high}: "+m [+lo, +hi]", or "-"."""
-    if not m or not np.isfinite(m["mean"]):
+def interval_cell(m: dict | None, scale: float = 1.0, digits: int | None = None,
+                  signed: bool | None = None) -> str:
+    """A table cell of ``interval``'s dict: "+m [+lo, +hi]", the values themselves below
+    n = 3 ("+a, +b"), or "-"; ``scale`` divides every number (1000: thousands of steps);
+    ``digits`` fixed decimals (default 3 significant digits); ``signed`` a leading "+"
+    (default: with significant digits, a difference)."""
+    if not m or m.get("mean") is None or not np.isfinite(m["mean"]):
         return "-"
-    return f"{m['mean']:+.3g} [{m['ci_low']:+.3g}, {m['ci_high']:+.3g}]"
+    sign = "+" if (digits is None if signed is None else signed) else ""
+    spec = f"{sign}.3g" if digits is None else f"{sign}.{digits}f"
+    f = lambda v: format(v / scale, spec)  # noqa: E731
+    if m.get("ci_low") is None:
+        return ", ".join(f(v) for v in m.get("values", [m["mean"]]))
+    return f"{f(m['mean'])} [{f(m['ci_low'])}, {f(m['ci_high'])}]"
 
 
-def mean_interval(values, rng: np.random.Generator, samples: int = 10000) -> tuple[float, float, float]:
-    """Mean over seeds and its 95% percentile bootstrap interval."""
-    return paired_bootstrap(np.asarray(values, dtype=np.float64), rng, samples)
+def method_cell(m: dict | None) -> str:
+    """n and the interval's method beside an interval cell: "5, t-interval"."""
+    return "-" if not m else f"{m['n']}, {m['method']}"
+
+
+def spread_cell(values, digits: int = 1) -> str:
+    """Mean +- sample standard deviation (ddof 1) of per-seed values; the mean alone for one."""
+    x = np.asarray(values, dtype=np.float64)
+    if len(x) < 2:
+        return f"{x.mean():.{digits}f}"
+    return f"{x.mean():.{digits}f} +- {x.std(ddof=1):.{digits}f}"
+
+
+def sample_std(values) -> float | None:
+    """Sample standard deviation (ddof 1); None for fewer than two values."""
+    x = np.asarray(values, dtype=np.float64)
+    return float(x.std(ddof=1)) if len(x) > 1 else None
+
+
+def t_coverage(t: float, df: int) -> float:
+    """P(|T| < t) for Student's t with integer ``df`` degrees of freedom, in closed form
+    (with theta = atan(t / sqrt(df)): odd df, (2/pi)(theta + sin theta sum_k c_k cos^(2k+1)
+    theta); even df, sin theta sum_k d_k cos^(2k) theta; Abramowitz & Stegun 26.7.3-4)."""
+    if df < 1:
+        raise ValueError(f"df must be >= 1, got {df}")
+    theta = np.arctan(t / np.sqrt(df))
+    c, s = np.cos(theta), np.sin(theta)
+    if df % 2:
+        term, total = c, 0.0
+        for k in range(1, (df - 1) // 2 + 1):
+            total += term
+            term *= c * c * (2 * k) / (2 * k + 1)
+        return float(2 / np.pi * (theta + s * total)) if df > 1 else float(2 / np.pi * theta)
+    term, total = 1.0, 0.0
+    for k in range(1, df // 2 + 1):
+        total += term
+        term *= c * c * (2 * k - 1) / (2 * k)
+    return float(s * total)
+
+
+def t_quantile(level: float, df: int) -> float:
+    """The t with P(|T| < t) = ``level`` (two-sided), by bisection on ``t_coverage``."""
+    lo, hi = 0.0, 1.0
+    while t_coverage(hi, df) < level:
+        hi *= 2
+    for _ in range(200):
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if t_coverage(mid, df) < level else (lo, mid)
+    return (lo + hi) / 2
+
+
+def interval(values, rng: np.random.Generator | None = None, samples: int = 10000,
+             level: float = LEVEL) -> dict:
+    """The mean of per-seed values (or per-seed paired differences) with its two-sided
+    ``level`` t-interval, mean +- t_{n-1} s / sqrt(n) (s with ddof 1), from n = 3 on; below
+    it the values themselves (``ci_low`` and ``ci_high`` None). With ``rng``, the percentile
+    bootstrap beside it (``bootstrap``), for comparison only: it covers less (MIN_N's note)."""
+    x = np.asarray(values, dtype=np.float64)
+    n = len(x)
+    out: dict = {"mean": float(x.mean()) if n else None, "n": n, "values": x.tolist(),
+                 "method": T_INTERVAL if n >= MIN_N else VALUES, "ci_low": None, "ci_high": None}
+    if n >= MIN_N:
+        half = t_quantile(level, n - 1) * float(x.std(ddof=1)) / np.sqrt(n)
+        out["ci_low"], out["ci_high"] = out["mean"] - half, out["mean"] + half
+        if rng is not None:
+            _, lo, hi = paired_bootstrap(x, rng, samples, level)
+            out["bootstrap"] = {"method": PERCENTILE, "ci_low": lo, "ci_high": hi}
+    return out
 
 
 def paired_bootstrap(diff: np.ndarray, rng: np.random.Generator, samples: int = 10000,
-                     level: float = 0.95) -> tuple[float, float, float]:
+                     level: float = LEVEL) -> tuple[float, float, float]:
     """Mean of per-seed differences and its percentile bootstrap interval (resampling seeds)."""
     d = np.asarray(diff, dtype=np.float64)
     means = d[rng.integers(0, len(d), size=(samples, len(d)))].mean(axis=1)
@@ -40,15 +129,20 @@ def paired_bootstrap(diff: np.ndarray, rng: np.random.Generator, samples: int = 
     return float(d.mean()), float(lo), float(hi)
 
 
-def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
-    """Table II cells of one setting x algorithm plus the per-seed finals they rest on.
+PER_SEED = ("rise_time", "settling_time", "settling_time_robust", "final_return")
 
-    Paper metrics (the paper's Appendix) on the seed-averaged curve; beside them the raw final
-    return, final tip distance, the return normalised by the zero-action return (-1 = as bad as
-    doing nothing, 0 = perfect), the shares of actions beyond the saturation bound and beyond
-    the actuator's limits, the share of evaluation episodes that ended on the task's terms
-    (the octopus's touch; over the window and at the last evaluation), and overestimation
-    (mean Q minus realised discounted return) over the same final window.
+
+def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
+    """Table II cells of one setting x algorithm plus the per-seed values they rest on.
+
+    Paper metrics (the paper's Appendix) on the seed-averaged curve; beside them the same
+    metrics per seed (``seed_<name>``: their mean with ``interval``), the raw final return
+    (mean and sample std over seeds), the final tip distance, the return normalised by the
+    zero-action return (-1 = as bad as doing nothing, 0 = perfect), the shares of actions
+    beyond the saturation bound and beyond the actuator's limits, the share of evaluation
+    episodes that ended on the task's terms (the octopus's touch; over the window and at the
+    last evaluation), and overestimation (mean Q minus realised discounted return) over the
+    same final window.
     """
     ret, n_final = run.curve["return"], final_window(cfg.final_steps, run.eval_interval)
     try:
@@ -61,9 +155,9 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
     over = final("mean_q") - final("discounted_return")
     return {
         "n_seeds": len(run.seeds), "seeds": run.seeds,
-        "rise_time": m.rise_time, "settling_time": m.settling_time, "final_return": m.final_return,
-        "settling_time_robust": m.settling_time_robust,
-        "raw_final_return": float(raw.mean()), "raw_final_return_std": float(raw.std()),
+        **m.as_dict(),
+        **{f"seed_{k}": interval([p[k] for p in per_seed]) for k in PER_SEED},
+        "raw_final_return": float(raw.mean()), "raw_final_return_std": sample_std(raw),
         "zero_normalised_return": float(raw.mean() / abs(zero_return)),
         "final_distance": float(final("final_distance").mean()),
         "saturation_share": float(final("saturation_share").mean()),
@@ -77,9 +171,20 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
     }
 
 
+def raw_cell(n: dict) -> str:
+    """The raw final return's cell: mean +- sample std over seeds (the mean alone for one)."""
+    return spread_cell(n["per_seed"]["raw_final_return"])
+
+
+PAIRED_NUMBERS = ("raw_final_return", "final_return", "final_distance")
+
+
 def paired(numbers: dict, cfg: ReportConfig, key: tuple, pair: tuple[str, str] = PAIRED) -> dict | None:
     """``pair[1]`` minus ``pair[0]`` (default ML-DDPG minus DDPG) on the same ERD, seed by seed
-    (seeds both ran)."""
+    (seeds both ran): each number's ``interval`` of the per-seed differences, the percentile
+    bootstrap beside it. For R_f also the difference of the two seed-averaged curves' R_f
+    (Table II's cells), and whether its sign differs from the per-seed mean's: each seed's
+    curve is normalised by its own worst value, the averaged curve by the average's."""
     if not all(a in numbers for a in pair):
         return None
     d, m = numbers[pair[0]], numbers[pair[1]]
@@ -87,11 +192,13 @@ def paired(numbers: dict, cfg: ReportConfig, key: tuple, pair: tuple[str, str] =
     if not common:
         return None
     out: dict = {"n_pairs": len(common)}
-    for i, name in enumerate(("raw_final_return", "final_return", "final_distance")):
+    tag = "" if pair == PAIRED else f"/{pair[1]}-{pair[0]}"
+    for i, name in enumerate(PAIRED_NUMBERS):
         diff = np.array([m["per_seed"][name][m["seeds"].index(s)] - d["per_seed"][name][d["seeds"].index(s)]
                          for s in common])
-        tag = "" if pair == PAIRED else f"/{pair[1]}-{pair[0]}"
         rng = numpy_rng(cfg.seed, f"bootstrap/{'/'.join(map(str, key))}/{i}{tag}")
-        mean, lo, hi = paired_bootstrap(diff, rng, cfg.bootstrap_samples)
-        out[name] = {"mean": mean, "ci_low": lo, "ci_high": hi}
+        out[name] = interval(diff, rng, cfg.bootstrap_samples)
+    of_means = m["final_return"] - d["final_return"]
+    out["final_return"]["of_seed_averaged_curves"] = of_means
+    out["final_return"]["sign_differs"] = bool(np.sign(of_means) * np.sign(out["final_return"]["mean"]) < 0)
     return out

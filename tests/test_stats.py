@@ -1,0 +1,78 @@
+"""The report's statistics: Student t in closed form, the t-interval's and the percentile
+bootstrap's coverage at the seed counts the report meets, the small-n rule, the paper's headline
+percentages, and the R_f sign check."""
+
+import numpy as np
+import pytest
+
+from mlddpg.config.params import ReportConfig
+from mlddpg.report import stats
+from mlddpg.report.document import PAPER_TABLE2, headline
+
+
+@pytest.mark.parametrize("df, t975", [(1, 12.7062047), (2, 4.30265273), (4, 2.77644511),
+                                      (9, 2.26215716), (29, 2.04522964)])
+def test_t_quantile_matches_the_tables(df, t975):
+    assert stats.t_quantile(0.95, df) == pytest.approx(t975, rel=1e-7)
+
+
+def _coverage(n: int, trials: int, boot: bool) -> float:
+    """Share of ``trials`` normal samples of size n whose 95% interval holds the true mean 0."""
+    rng = np.random.default_rng(n)
+    x = rng.standard_normal((trials, n))
+    if not boot:
+        half = stats.t_quantile(0.95, n - 1) * x.std(axis=1, ddof=1) / np.sqrt(n)
+        return float((np.abs(x.mean(axis=1)) < half).mean())
+    idx = rng.integers(0, n, size=(trials, 2000, n))
+    means = np.take_along_axis(x[:, None, :].repeat(2000, 1), idx, 2).mean(axis=2)
+    lo, hi = np.quantile(means, [0.025, 0.975], axis=1)
+    return float(((lo < 0) & (0 < hi)).mean())
+
+
+@pytest.mark.parametrize("n", [3, 5])
+def test_t_interval_covers_95_percent_and_the_percentile_bootstrap_does_not(n):
+    """The coverage docs/method.md states: the t-interval 95% at every n; the percentile
+    bootstrap about 85% at n = 5 and about 75% at n = 3."""
+    assert _coverage(n, 40_000, boot=False) == pytest.approx(0.95, abs=0.005)
+    assert _coverage(n, 2_000, boot=True) == pytest.approx({3: 0.75, 5: 0.85}[n], abs=0.03)
+
+
+def test_interval_small_n_shows_values_and_the_t_interval_from_three():
+    one = stats.interval([2.0])
+    assert one["ci_low"] is None and one["values"] == [2.0] and one["method"] == stats.VALUES
+    assert stats.interval_cell(stats.interval([1.0, 3.0])) == "+1, +3"
+    m = stats.interval([1.0, 2.0, 6.0], np.random.default_rng(0), 2000)
+    half = 4.30265273 * np.std([1, 2, 6], ddof=1) / np.sqrt(3)
+    assert m["n"] == 3 and m["method"] == "t-interval" and m["mean"] == pytest.approx(3.0)
+    assert (m["ci_low"], m["ci_high"]) == pytest.approx((3 - half, 3 + half))
+    # the percentile bootstrap kept beside it is the narrower one
+    assert m["ci_low"] < m["bootstrap"]["ci_low"] < m["bootstrap"]["ci_high"] < m["ci_high"]
+    assert stats.method_cell(m) == "3, t-interval"
+    assert stats.spread_cell([1.0, 3.0]) == "2.0 +- 1.4" and stats.sample_std([5.0]) is None
+
+
+def test_the_papers_headline_percentages_from_its_own_table():
+    """The ratios of Table II's means over the three ERD sizes (docs/method.md): the paper's
+    rounded table gives +38.3 / -28.7 / -36.1 and +8.2 / +28.0 / +39.3 against the stated
+    +37.8 / -29 / -36.2 and +8.1 / +28.7 / +39."""
+    expect = {"unrelated": (38.3, -28.7, -36.1), "redundant": (8.2, 28.0, 39.3)}
+    for obs, (f, r, s) in expect.items():
+        cells = {(size, a): PAPER_TABLE2[("arm2", obs, size)][a]
+                 for size in (15000, 30000, 90000) for a in ("ddpg", "mlddpg")}
+        h = headline(cells)
+        assert (h["final_performance"], h["rise"], h["settling"]) == pytest.approx((f, r, s), abs=0.06)
+
+
+def test_paired_flags_a_sign_flip_between_per_seed_and_seed_averaged_r_f():
+    """Per seed ML-DDPG is behind (-0.05 on average) while the seed-averaged curves' R_f says
+    ahead (+0.02): the report must say so."""
+    def numbers(finals, r_f):
+        return {"seeds": [0, 1, 2], "final_return": r_f,
+                "per_seed": {"raw_final_return": [0.0] * 3, "final_return": finals,
+                             "final_distance": [0.0] * 3}}
+    cfg = ReportConfig(bootstrap_samples=200)
+    p = stats.paired({"ddpg": numbers([-0.10, -0.20, -0.30], -0.17),
+                      "mlddpg": numbers([-0.15, -0.25, -0.35], -0.15)}, cfg, ("arm2", "x", 1))
+    assert p["final_return"]["mean"] == pytest.approx(-0.05)
+    assert p["final_return"]["of_seed_averaged_curves"] == pytest.approx(0.02)
+    assert p["final_return"]["sign_differs"] and p["n_pairs"] == 3
