@@ -42,41 +42,47 @@ gym:                           # every Gymnasium env (mlddpg/config/plant_consta
   eval_seed: 20160912          # episode e resets with eval_seed + e
   max_episode_steps: 0         # 0: the env's own time limit
 
-arm2:                          # 2-link arm, docs/benchmarks.md#the-2-link-arm
+arm2:                          # 2-link arm, docs/benchmarks.md#the-2-link-arm; [found] = de Bruin's
+                               # tddebruin/dlforce-memexp-torch, deeprl-torch/lib/sb_test.lua
   link_length: [1.0, 1.0]      # [ours] m
   link_mass: [0.5, 0.5]        # [ours] kg
   gear: [24.5, 12.25]          # [ours] N m per unit input, u in [-1, 1]: the limit at 5 std of
                                # the exploration with its torque std as before (4.9 / 2.45 N m;
-                               # was 15 / 7.5 at 3 std, docs/results/fidelity.md)
+                               # was 15 / 7.5 at 3 std), set after a 3-seed learning check
+                               # (docs/results/fidelity.md)
   damping: [1.0, 0.5]          # [ours] N m s (back-EMF and friction)
   gravity: 9.81                # [paper/inferred] vertical plane
-  control_dt: 0.02             # [found] 50 Hz
+  control_dt: 0.02             # [found] 50 Hz (sb_test.lua SAMPLE_RATE)
   physics_dt: 0.002            # [ours] 10 sub-steps, implicitfast
-  episode_seconds: 20.0        # [found] 1000 control steps
-  reference_period: 3.0        # [found] training reference redrawn every 3 s
-  reference_angle_range: 0.5   # [found] reference pose U[-0.5, 0.5] rad per joint
+  episode_seconds: 20.0        # [found] 1000 control steps (sb_test.lua EPISODE_LENGTH)
+  reference_period: 3.0        # [found] training reference redrawn every 3 s (sb_test.lua
+                               # REF_REFRESH_INTERVAL; its test as written fires every 1 s)
+  reference_angle_range: 0.5   # [found] reference pose U[-0.5, 0.5] rad per joint (sb_test.lua)
   eval_reference_seed: 20160912  # [ours] the fixed evaluation reference sequence
   initial_angle_range: 0.0     # [ours] data episodes start at rest at theta = 0
   velocity_weight: 0.05        # [ours] w in r = -(D + w ||thetadot||)
   n_noise: 12                  # [paper] white-noise inputs of o_unrelated
   angle_frames: 6              # [paper] theta_t .. theta_{t-5} in o_redundant
   action_frames: 5             # [paper] a_{t-1} .. a_{t-5} in o_redundant
-  ou:                          # [found/ours] exploration: x <- x - theta x + sigma N(0, 1)
-    theta: 0.6
-    std_fraction: 0.2          # [paper] Sec. III-D: the limit at 5 std (std 0.2; was 0.33)
+  ou:                          # [ours] exploration: x <- x - theta x + sigma N(0, 1) per control step
+    theta: 0.6                 # [found] value (sb_test.lua's OU, there updated at 1 kHz)
+    std_fraction: 0.2          # [inferred] our reading of Sec. III-D: the limit at 5 std (std 0.2; was 0.33)
 
-octopus:                       # octopus arm, docs/benchmarks.md#the-octopus-arm (found constants: envs/octopus.py)
-  food: [10.0, -1.0]           # [ours] fixed per run, not in the state
+octopus:                       # octopus arm, docs/benchmarks.md#the-octopus-arm ([found] constants: envs/octopus.py,
+                               # from btanner/rl-competition 2008/private/environments/OctopusArm/src/Octopus/
+                               # and mrugacz95/octopus-arm-rl tests_hard/test_0.000.xml)
+  food: [10.0, -1.0]           # [ours] fixed per run, not in the state (the paper: randomly
+                               # placed; its Table I state has no room for the food's position)
   episode_actions: 100         # [ours] data episodes (end earlier on touch)
-  eval_actions: 50             # [paper/ours] from the straight arm at rest
-  random_actions: 20           # [paper] generalisation test: 2 s of random excitation first
-  control_dt: 0.1              # [inferred] seconds per action
+  eval_actions: 50             # [ours] from the straight arm at rest (the paper describes the arm's evaluation only)
+  random_actions: 20           # generalisation test: [paper] 2 s of random excitation first, [ours] 20 actions
+  control_dt: 0.1              # [ours] seconds per action, chosen so that the paper's 1.5 s is 15 actions
   n_noise: 96                  # [paper] white-noise inputs of o_unrelated (192 = 96 + 96)
   frames: 4                    # [ours] o_redundant: 4 frames of 50 ...
   action_frames: 3             # [ours] ... plus the 3 last actions: 4 x 50 + 3 x 36 = 308
   ou:                          # [ours] OU around 0.5 on each activation, clipped to [0, 1]
     theta: 0.05
-    std_fraction: 0.2          # [paper] Sec. III-D: std 0.1, [0, 1] at 5 std (was sigma 0.15,
+    std_fraction: 0.2          # [inferred] Sec. III-D: std 0.1, [0, 1] at 5 std (was sigma 0.15,
                                # std 0.48 before the clip: the range at ~1 std)
     start: stationary          # [ours] each episode's OU drawn from its stationary distribution
                                # (from the centre, the 90K data's std was ~5% below 0.1)

@@ -32,6 +32,9 @@ from mlddpg.envs.task import ConfiguredExploration
 ASSET = "octopus.xml"
 
 # --- the simulator's constants (docs/benchmarks.md#the-octopus-arm, tagged "found"), in one place -------
+# Sources (each row of docs/benchmarks.md names its file): btanner/rl-competition,
+# 2008/private/environments/OctopusArm/src/Octopus/ and private/environments/OctopusArm/src/Octopus/;
+# the values of the muscle, drag and surface constants: mrugacz95/octopus-arm-rl, tests_hard/test_0.000.xml.
 N_PAIRS = 13                       # node pairs; pair 0 is the fixed base
 N_COMP = N_PAIRS - 1               # compartments
 MUSCLES = ("dorsal", "transversal", "ventral")   # action order within a compartment
