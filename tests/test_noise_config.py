@@ -161,5 +161,13 @@ def test_plants_recorded_before_the_range_rule_still_load():
     assert octo["ou"]["std_fraction"] == pytest.approx(0.15 / np.sqrt(0.0975) / 0.5)
     gym = upgrade_recorded(GymConfig, {"id": "Pendulum-v1", "ou_theta": 0.6, "ou_std_fraction": 0.2})
     assert gym == {"id": "Pendulum-v1", "ou": {"theta": 0.6, "std_fraction": 0.2}}
+    # a record without ou.start started at the centre: the arm's default (left out of records)
+    # still matches it, the octopus's stationary start does not
+    arm_old = to_dict(Arm2Config()) | {"ou": {"theta": 0.6, "std_fraction": 0.2}}
+    assert not plant_differences(Params(), "arm2", arm_old)
+    octo_old = to_dict(OctopusConfig()) | {"ou": {"theta": 0.05, "std_fraction": 0.2}}
+    assert plant_differences(Params(), "octopus", octo_old) == [
+        "octopus.ou: data {'theta': 0.05, 'std_fraction': 0.2}, params "
+        "{'theta': 0.05, 'std_fraction': 0.2, 'start': 'stationary'}"]
     with pytest.raises(DataError, match="not the centre"):
         upgrade_recorded(OctopusConfig, {"ou": {"theta": 0.05, "sigma": 0.15, "mu": 0.3}})

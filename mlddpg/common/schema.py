@@ -75,10 +75,16 @@ def build(cls: type, raw: dict, where: str = "params") -> Any:
         raise ConfigError(f"{where}: {exc}") from None
 
 
+OMIT_DEFAULT = "omit_default"  # field metadata: leave the field out of records while at its default
+
+
 def to_dict(obj: Any) -> Any:
-    """A dataclass (tree) as plain YAML/JSON-able values."""
+    """A dataclass (tree) as plain YAML/JSON-able values. A field whose metadata has
+    ``OMIT_DEFAULT`` is left out while it holds its default (a field added later: records
+    written before it existed and records at its default read the same)."""
     if dataclasses.is_dataclass(obj):
-        return {f.name: to_dict(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+        return {f.name: to_dict(getattr(obj, f.name)) for f in dataclasses.fields(obj)
+                if not (f.metadata.get(OMIT_DEFAULT) and getattr(obj, f.name) == f.default)}
     if isinstance(obj, tuple):
         return [to_dict(v) for v in obj]
     return obj

@@ -8,7 +8,7 @@ from typing import ClassVar
 
 from mlddpg.common.errors import ConfigError, DataError
 from mlddpg.common.noise import START_MODES, sigma_for_std
-from mlddpg.common.schema import positive
+from mlddpg.common.schema import OMIT_DEFAULT, positive
 
 
 @dataclass(frozen=True)
@@ -22,7 +22,7 @@ class OUConfig:
 
     theta: float
     std_fraction: float = 0.2
-    start: str = "centre"
+    start: str = field(default="centre", metadata={OMIT_DEFAULT: True})
 
     def __post_init__(self) -> None:
         if not 0 < self.theta <= 1:
@@ -35,7 +35,9 @@ class OUConfig:
 def upgrade_recorded(cls: type, raw: dict) -> dict:
     """A plant's constants as ERDs, runs and policies recorded them before the exploration was
     derived from the action range (ou: theta, sigma, mu; gym: ou_theta, ou_std_fraction), in
-    today's keys: the same process, its stationary std as a fraction of the half range."""
+    today's keys: the same process, its stationary std as a fraction of the half range. (A
+    record without ``ou.start`` started each episode at the centre, the field's default, which
+    records leave out: ``common.schema.OMIT_DEFAULT``.)"""
     raw = dict(raw)
     if "ou_theta" in raw or "ou_std_fraction" in raw:
         raw["ou"] = {"theta": raw.pop("ou_theta", 0.6), "std_fraction": raw.pop("ou_std_fraction", 0.2)}

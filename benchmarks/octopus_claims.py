@@ -1,0 +1,72 @@
+"""The paper's octopus claims (its Sec. IV-B) measured on finished runs and their `mlddpg eval`.
+
+    python benchmarks/octopus_claims.py [--runs data/runs] [--evals data/eval]
+
+The paper says both algorithms learn within about 2,000 learning steps, reach the food in about
+1.5 s, and still reach it after 2 s of random excitation. Per octopus run and seed this prints:
+the first learning step whose greedy evaluation touched the food, the share of the last 10
+evaluations that touched it, the actions the final policy needed to touch it (the seconds
+follow from the [ours] 0.1 s per action, so they are not an independent check), the same after
+the random excitation (`mlddpg eval`'s generalisation test), and how far the final policy's
+commands go beyond the saturation bound (share of action components beyond +-5 std of the
+data and the largest |command| in std units).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from mlddpg.runs.folders import load_runs
+
+FINAL_EVALS = 10
+
+
+def _first_touch(steps: np.ndarray, ended: np.ndarray) -> str:
+    hits = np.flatnonzero(ended > 0)
+    return f"{int(steps[hits[0]]):,}" if len(hits) else "never"
+
+
+def _episode(e: dict | None, warmup: int = 0) -> str:
+    """"n actions" to the touch (after ``warmup`` random ones), or "no" when it never touched."""
+    if e is None:
+        return "-"
+    return f"{e['steps'] - warmup} actions" if e["terminated"] else "no touch"
+
+
+def rows(runs_dir: str, evals_dir: Path) -> list[str]:
+    lines = ["| run | seed | first touch at step | last 10 evaluations touching | final policy "
+             "| after 2 s random | beyond +-5 std | max abs command [std] |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for r in load_runs(runs_dir):
+        if r.key[0] != "octopus":
+            continue
+        f = evals_dir / r.path.name / "eval.json"
+        ev = json.loads(f.read_text()) if f.is_file() else None
+        for i, seed in enumerate(r.seeds):
+            final = next((s for s in ev["seeds"] if s["seed"] == seed), None) if ev else None
+            gen = ev.get("generalisation") if ev else None
+            warm = gen["random_actions"] if gen else 0
+            after = next((s for s in gen["seeds"] if s["seed"] == seed), None) if gen else None
+            ended = r.curve["terminated_share"][i]
+            sat = "-" if final is None else f"{final['saturation_share']:.2f}"
+            top = "-" if final is None else f"{final['max_abs_action']:.1f}"
+            lines.append(f"| {r.path.name} | {seed} | {_first_touch(r.steps, ended)} | "
+                         f"{(ended[-FINAL_EVALS:] > 0).mean():.1f} | {_episode(final)} | "
+                         f"{_episode(after, warm)} | {sat} | {top} |")
+    return lines
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", default="data/runs")
+    ap.add_argument("--evals", default="data/eval", type=Path)
+    args = ap.parse_args()
+    print("\n".join(rows(args.runs, args.evals)))
+
+
+if __name__ == "__main__":
+    main()
