@@ -98,7 +98,7 @@ def _ci(p: dict | None, key: str) -> str:
 
 def tables(results: dict) -> list[str]:
     lines = ["| experiment | setting | algo | tau_rise | tau_s | tau_s robust | R_f | raw R | "
-             "R / abs(R_zero) | tip distance | beyond limits | beyond +-5 | ended by task |",
+             "gain over zero action | tip distance | beyond limits | beyond +-5 | ended by task |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     paired = ["| experiment | setting | pairs | ML-DDPG - DDPG raw R | R_f | tip distance |",
               "| --- | --- | --- | --- | --- | --- |"]
@@ -120,7 +120,7 @@ def tables(results: dict) -> list[str]:
                             f"{_cell(m, 'settling_time_robust', 1000)} | "
                             f"{_cell(m, 'final_return', digits=2)} | "
                             f"{m['raw_final_return']:.1f} +- {_std(m)} | "
-                            f"{_cell(m, 'zero_normalised_return', digits=3)} | "
+                            f"{_cell(m, 'gain_over_zero_action', digits=3)} | "
                             f"{_cell(m, 'final_distance', digits=3)} | "
                             f"{_cell(m, 'limit_share', digits=3)} | "
                             f"{_cell(m, 'saturation_share', digits=3)} | "

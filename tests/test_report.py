@@ -69,7 +69,7 @@ def test_report_reproduces_hand_computed_cells(tmp_path, params_file):
     # at the last evaluation 1 of 2 seeds
     assert d["terminated_share"] == pytest.approx(0.1) and d["final_terminated_share"] == 0.5
     zero = zero_action_return("arm2", Params())
-    assert ml["zero_normalised_return"] == pytest.approx(-2 / abs(zero))
+    assert ml["gain_over_zero_action"] == pytest.approx((-2 - zero) / abs(zero))
     assert d["final_distance"] == pytest.approx(0.15) and d["overestimation"] == pytest.approx(3.0)
     p = m["paired"]
     # raw finals: ML-DDPG (-1, -3) vs DDPG (-2, -4): +1 for both seeds; two pairs are below

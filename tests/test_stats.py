@@ -76,3 +76,12 @@ def test_paired_flags_a_sign_flip_between_per_seed_and_seed_averaged_r_f():
     assert p["final_return"]["mean"] == pytest.approx(-0.05)
     assert p["final_return"]["of_seed_averaged_curves"] == pytest.approx(0.02)
     assert p["final_return"]["sign_differs"] and p["n_pairs"] == 3
+
+
+def test_gain_over_zero_action_reads_the_same_for_either_sign_of_reward():
+    """Hopper-like positive rewards: a policy below doing nothing is negative, as on the arm."""
+    assert stats.gain_over_zero_action(100.0, 300.0) == pytest.approx(-2 / 3)   # worse than nothing
+    assert stats.gain_over_zero_action(600.0, 300.0) == pytest.approx(1.0)      # twice nothing
+    assert stats.gain_over_zero_action(-150.0, -600.0) == pytest.approx(0.75)   # arm: 1 = perfect
+    assert stats.gain_over_zero_action(-900.0, -600.0) == pytest.approx(-0.5)
+    assert stats.gain_over_zero_action(5.0, 0.0) is None

@@ -21,6 +21,9 @@ def report(
                                                          "report.evals")),
     probe: bool | None = typer.Option(None, "--probe/--no-probe",
                                       help=default("representation probe", "report.probe")),
+    final_steps: int | None = typer.Option(None, help=default("c, the final window in learning "
+                                                              "steps (the paper's Appendix)",
+                                                              "report.final_steps")),
     params: Path = ParamsOpt,
 ) -> None:
     """Table II beside the paper, paired comparison, Fig. 3, the probe: report.md + PNG + JSON."""
@@ -28,6 +31,6 @@ def report(
 
     p = load_params(params)
     c = override(p.report, runs=runs, out=None if out is None else str(out),
-                 evals=None if evals is None else str(evals), probe=probe)
+                 evals=None if evals is None else str(evals), probe=probe, final_steps=final_steps)
     build_report(c.runs, c.out, p, c, probe=c.probe)
     err.print(f"wrote {c.out}/report.md, metrics.json and figures")

@@ -10,6 +10,7 @@ Everything here reads finished runs (``runs.folders``) and writes ``report.md``,
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -83,21 +84,23 @@ def _beyond(table: dict, cfg: ReportConfig) -> list[str]:
     lines = ["", "## Beyond the paper's normalisation", "",
               "The paper divides each curve by its own worst value, which rewards a run that collapses "
               "early. Here also: the raw final return (mean +- sample std over seeds), the final tip "
-              "distance, the return divided by |zero-action return| on the same reference (-1 = no "
-              "better than doing nothing, 0 = perfect), the share of action components beyond the "
+              "distance, the gain over doing nothing, (R - R_zero) / |R_zero| with R_zero the "
+              "zero-action return on the same reference (0 = no better than doing nothing, "
+              "positive = better, for any sign of reward; on the arm 1 = perfect), the share of "
+              "action components beyond the "
               "saturation bound (beyond +-5 std of the data, the paper's penalty) and beyond the "
               "actuator's own limits (clipped by the plant), the share of evaluation episodes the "
               "task ended itself (the octopus: touching the food; over the window / at the last "
               "evaluation) and the critic's overestimation (mean Q minus realised discounted "
               f"return), all over the last {cfg.final_steps} steps.", "",
-              "| env | obs | ERD | algo | raw R | tip distance [m] | R / abs(R_zero) | beyond +-5 "
+              "| env | obs | ERD | algo | raw R | tip distance [m] | gain over zero action | beyond +-5 "
               "| beyond limits | ended by the task | overestimation |",
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for key, algos in table.items():
         for algo, n in algos["algos"].items():
             lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | "
                          f"{raw_cell(n)} | "
-                         f"{_fmt(n['final_distance'], 3)} | {n['zero_normalised_return']:.3f} | "
+                         f"{_fmt(n['final_distance'], 3)} | {_fmt(n['gain_over_zero_action'], 3)} | "
                          f"{n['saturation_share']:.3f} | {_fmt(n['limit_share'], 3)} | "
                          f"{_fmt(n['terminated_share'])} / {_fmt(n['final_terminated_share'])} | "
                          f"{n['overestimation']:.1f} |")
@@ -183,8 +186,12 @@ def _headline_section(heads: dict) -> list[str]:
     return lines
 
 
-def _evals_section(evals: dict) -> list[str]:
+def _evals_section(evals: dict, runs: list[RunData]) -> list[str]:
+    missing = [r.path.name for r in sorted(runs, key=_order) if (r.key, r.algo) not in evals]
     lines: list[str] = []
+    if missing:
+        lines += ["", "No final evaluation (`mlddpg eval RUN`, or report.evals) for: "
+                  + ", ".join(missing) + "."]
     if not evals:
         return lines
     lines += ["", "## Final policies (`mlddpg eval`)", "",
@@ -219,14 +226,29 @@ def _probe_section(probes: dict) -> list[str]:
     return lines
 
 
-def _markdown(table: dict, zero: dict, probes: dict, evals: dict, figures: list[str],
-              cfg: ReportConfig, limits: dict, bound: float, losses: dict, online: list[str]) -> str:
-    lines = (_table2(table, cfg) + _beyond(table, cfg) + _paired_section(table, zero, cfg)
-             + _headline_section(headlines(table)) + _limits_section(limits, bound)
-             + _evals_section(evals) + _probe_section(probes)
-             + objectives_section.section(table, probes, losses, cfg)
-             + objectives_section.pretraining_section(losses))
-    lines += ["", "## Figures", ""] + [f"![{f}]({f})" for f in figures] + online + [""]
+@dataclass(frozen=True)
+class Parts:
+    """What report.md is written from (``build_report`` gathers it)."""
+
+    runs: list[RunData]
+    table: dict
+    zero: dict
+    probes: dict
+    evals: dict
+    figures: list[str]
+    limits: dict
+    bound: float
+    losses: dict
+    online: list[str]
+
+
+def _markdown(x: Parts, cfg: ReportConfig) -> str:
+    lines = (_table2(x.table, cfg) + _beyond(x.table, cfg) + _paired_section(x.table, x.zero, cfg)
+             + _headline_section(headlines(x.table)) + _limits_section(x.limits, x.bound)
+             + _evals_section(x.evals, x.runs) + _probe_section(x.probes)
+             + objectives_section.section(x.table, x.probes, x.losses, cfg)
+             + objectives_section.pretraining_section(x.losses))
+    lines += ["", "## Figures", ""] + [f"![{f}]({f})" for f in x.figures] + x.online + [""]
     return "\n".join(lines)
 
 
@@ -366,6 +388,6 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     write_text(out / "metrics.json", json.dumps(metrics, indent=2) + "\n")
     evals = load_evals(cfg.evals, [r.path for r in runs])
     losses = objectives_section.held_out_losses(runs)
-    write_text(out / "report.md", _markdown(table, zero, probes, evals, figures, cfg, limits, bound,
-                                            losses, online_lines))
+    parts = Parts(runs, table, zero, probes, evals, figures, limits, bound, losses, online_lines)
+    write_text(out / "report.md", _markdown(parts, cfg))
     return metrics

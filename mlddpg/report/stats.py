@@ -129,6 +129,13 @@ def paired_bootstrap(diff: np.ndarray, rng: np.random.Generator, samples: int = 
     return float(d.mean()), float(lo), float(hi)
 
 
+def gain_over_zero_action(ret: float, zero: float) -> float | None:
+    """(R - R_zero) / |R_zero|: 0 = no better than doing nothing, > 0 better, < 0 worse, for
+    any sign of reward (for rewards <= 0 with 0 at the goal, as on the arm, 1 = perfect);
+    None where R_zero is 0."""
+    return None if zero == 0 else (ret - zero) / abs(zero)
+
+
 PER_SEED = ("rise_time", "settling_time", "settling_time_robust", "final_return")
 
 
@@ -137,8 +144,8 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
 
     Paper metrics (the paper's Appendix) on the seed-averaged curve; beside them the same
     metrics per seed (``seed_<name>``: their mean with ``interval``), the raw final return
-    (mean and sample std over seeds), the final tip distance, the return normalised by the
-    zero-action return (-1 = as bad as doing nothing, 0 = perfect), the shares of actions
+    (mean and sample std over seeds), the final tip distance, the gain over doing nothing
+    (``gain_over_zero_action``), the shares of actions
     beyond the saturation bound and beyond the actuator's limits, the share of evaluation
     episodes that ended on the task's terms (the octopus's touch; over the window and at the
     last evaluation), and overestimation (mean Q minus realised discounted return) over the
@@ -149,7 +156,8 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
         m = curve_metrics(ret, run.eval_interval, cfg.final_steps, cfg.settle_eps)
         per_seed = [curve_metrics(r, run.eval_interval, cfg.final_steps, cfg.settle_eps) for r in ret]
     except ValueError as exc:
-        raise DataError(f"{run.path}: {exc} (report.final_steps = {cfg.final_steps})") from None
+        raise DataError(f"{run.path}: {exc}: a shorter final window is `mlddpg report "
+                        f"--final-steps N` (report.final_steps, now {cfg.final_steps})") from None
     final = lambda col: run.curve[col][:, -n_final:].mean(axis=1)  # noqa: E731
     raw = final("return")
     over = final("mean_q") - final("discounted_return")
@@ -158,7 +166,7 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
         **m.as_dict(),
         **{f"seed_{k}": interval([p[k] for p in per_seed]) for k in PER_SEED},
         "raw_final_return": float(raw.mean()), "raw_final_return_std": sample_std(raw),
-        "zero_normalised_return": float(raw.mean() / abs(zero_return)),
+        "gain_over_zero_action": gain_over_zero_action(float(raw.mean()), zero_return),
         "final_distance": float(final("final_distance").mean()),
         "saturation_share": float(final("saturation_share").mean()),
         "limit_share": float(final("limit_share").mean()),

@@ -77,13 +77,18 @@ def load_runs(runs_dir: str | Path) -> list[RunData]:
 
 
 def load_evals(evals_dir: str | Path, runs: list[Path]) -> dict[tuple, dict]:
-    """`mlddpg eval` results (``*/eval.json``) of the given run folders, keyed like the table:
-    ((env, obs, size), algo). An evaluation of any other run is not theirs and is left out."""
+    """`mlddpg eval` results of the given run folders, keyed like the table: ((env, obs, size),
+    algo). Each run's comes from ``evals_dir/*/eval.json`` (the pipeline's), else from the run
+    folder's own eval.json (`mlddpg eval RUN` writes there by default). An evaluation of any
+    other run is not theirs and is left out."""
     root, out = Path(evals_dir), {}
     mine = {Path(r).resolve() for r in runs}
-    for path in sorted(root.glob("*/eval.json")) if root.is_dir() else []:
+    found = sorted(root.glob("*/eval.json")) if root.is_dir() else []
+    found += [Path(r) / "eval.json" for r in runs if (Path(r) / "eval.json").is_file()]
+    for path in found:
         e = read_run_json(path, ("run", "env", "obs_type", "size", "algo", "seeds"))
-        if Path(e["run"]).resolve() not in mine:
+        if Path(e["run"]).resolve() not in mine and path.parent.resolve() not in mine:
             continue
-        out[((e["env"], e["obs_type"], int(e["size"])), run_algo(e["algo"], e.get("objective")))] = e
+        key = (e["env"], e["obs_type"], int(e["size"]))
+        out.setdefault((key, run_algo(e["algo"], e.get("objective"))), e)
     return out
