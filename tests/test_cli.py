@@ -109,6 +109,27 @@ def test_pretrain_and_train_cli(arm_erd_file, tmp_path, params_file):
         assert msg in r.stderr and len(r.stderr.strip().splitlines()) == 1, (bad, r.stderr)
 
 
+def test_train_takes_the_objective_from_the_model(arm_erd_file, tmp_path, params_file):
+    """`train --model M` learns on the objective M records; an agreeing --objective is
+    accepted, a disagreeing one is one line, exit 2."""
+    model = tmp_path / "m-reward.pt"
+    r = runner.invoke(app, ["pretrain", "--data", str(arm_erd_file), "--obs", "unrelated",
+                            "--size", "2000", "--seeds", "0", "--steps", "10", "--objective",
+                            "reward", "--out", str(model), "--params", str(params_file)])
+    assert r.exit_code == 0, r.output
+    args = ["train", "--algo", "mlddpg", "--obs", "unrelated", "--data", str(arm_erd_file),
+            "--size", "2000", "--model", str(model), "--seeds", "0", "--steps", "10",
+            "--eval-interval", "10", "--params", str(params_file)]
+    r = runner.invoke(app, args + ["--out", str(tmp_path / "a")])
+    assert r.exit_code == 0, r.output
+    assert json_load(tmp_path / "a" / "run.json")["objective"] == "reward"
+    r = runner.invoke(app, args + ["--objective", "reward", "--out", str(tmp_path / "b")])
+    assert r.exit_code == 0, r.output
+    r = runner.invoke(app, args + ["--objective", "predictive", "--out", str(tmp_path / "c")])
+    assert r.exit_code == 2 and "pre-trained with objective reward" in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "c").exists()
+
+
 def json_load(path):
     import json
 

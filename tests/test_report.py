@@ -149,6 +149,31 @@ def test_report_bad_input_exit_2_nothing_lost(tmp_path, case, params_file):
     assert msg in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.stderr
     assert (out / "report.md").read_text() == "earlier report"
     assert sorted(p.name for p in out.iterdir()) == ["report.md"]
+    if case == "short":  # the line names the flag, and the flag makes the same runs report
+        assert "--final-steps N" in r.stderr
+        r = runner.invoke(app, ["report", "--runs", str(runs), "--out", str(out), "--no-probe",
+                                "--final-steps", "200", "--params", str(params_file)])
+        assert r.exit_code == 0, r.output
+        assert "c = 200 steps" in (out / "report.md").read_text()
+
+
+def test_report_reads_a_run_folders_own_eval_and_names_runs_without_one(tmp_path, params_file):
+    """`mlddpg eval RUN` writes RUN/eval.json; the report uses it where --evals has none, and
+    names the runs it shows without a final evaluation."""
+    runs = tmp_path / "runs"
+    ml = _write_run(runs, "mlddpg", STEP_MLDDPG)
+    _write_run(runs, "ddpg", STEP_DDPG)
+    ev = {"run": str(ml), "env": "arm2", "obs_type": "unrelated", "size": 30000, "algo": "mlddpg",
+          "seeds": [{"seed": 0, "return": -150.0, "final_distance": 0.05},
+                    {"seed": 1, "return": -170.0, "final_distance": 0.07}]}
+    (ml / "eval.json").write_text(json.dumps(ev))
+    out = tmp_path / "report"
+    r = runner.invoke(app, ["report", "--runs", str(runs), "--out", str(out), "--no-probe",
+                            "--evals", str(tmp_path / "none"), "--params", str(params_file)])
+    assert r.exit_code == 0, r.output
+    md = (out / "report.md").read_text()
+    assert "| arm2 | unrelated | 30K | ML-DDPG | 2 | -160.0 (-170.0, -150.0) | 0.060 |" in md
+    assert "No final evaluation (`mlddpg eval RUN`, or report.evals) for: arm2-unrelated-30000-ddpg." in md
 
 
 def _layer_reading(index, obs_dim: int, bias: float) -> StateLayer:

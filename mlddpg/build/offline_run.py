@@ -19,6 +19,7 @@ from mlddpg.data.erd import ERD
 from mlddpg.data.replay import Transitions
 from mlddpg.envs.make import plant_config, plant_differences, with_plant
 from mlddpg.evaluate.during_training import CurveEvaluator, NoEvaluation
+from mlddpg.learn import pretrain
 from mlddpg.learn import state_layer as layer1
 from mlddpg.learn.trainer import Run
 from mlddpg.runs.spec import RunSpec
@@ -53,9 +54,13 @@ def plant_of(p: Params, erd_: ERD, data: Path, allow: bool) -> Params:
 
 
 def offline_run(p: Params, d: TrainDefaults, c: TrainConfig, erd_: ERD, data: Path,
-                model: Path | None, allow_plant: bool, objective: str) -> Built:
+                model: Path | None, allow_plant: bool, objective: str | None) -> Built:
     """`mlddpg train` on ``erd_`` (the prefix of ``d.size`` transitions of file ``data``): the
-    plant the ERD recorded, the layer 1 that ``d.algo`` starts from (``learn.state_layer``)."""
+    plant the ERD recorded, the layer 1 that ``d.algo`` starts from (``learn.state_layer``).
+    ``objective`` None: the one an explicit ``model`` records, else ``pretrain.objective``."""
+    if objective is None:
+        explicit = model is not None and Path(model).is_file()
+        objective = pretrain.model_objective(pretrain.load(model)) if explicit else p.pretrain.objective
     seed_list, algo = parse_seeds(d.seeds), algorithm(d.algo)
     env = erd_.meta["env"]
     run_params = plant_of(p, erd_, data, allow_plant)

@@ -37,9 +37,10 @@ def _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs, 
         if online or any(v is not None for v in (data, model, size, env, warmup)):
             raise UserError("--replay learns from an online run's data: no --online, --data, "
                             "--model, --size, --env, --warmup")
-        return online_run.replay_from(p, d, c, replay, seeds, obs, steps, objective)
+        return online_run.replay_from(p, d, c, replay, seeds, obs, steps,
+                                      objective or p.pretrain.objective)
     if online:
-        return online_run.online_from(p, d, c, env, data, warmup, objective)
+        return online_run.online_from(p, d, c, env, data, warmup, objective or p.pretrain.objective)
     data = Path(data or d.data)
     return offline_run.offline_run(p, d, c, load_prefix(data, d.size, p), data, model,
                                    plant_mismatch_ok, objective)
@@ -63,7 +64,8 @@ def train(
                                                                       "train.checkpoint_interval")),
     objective: str | None = typer.Option(None, help=default("the model's pre-training objective "
                                                             "(path templates; checked against "
-                                                            "the model)", "pretrain.objective")),
+                                                            "the model) [default with --model: "
+                                                            "the model's]", "pretrain.objective")),
     out: Path | None = typer.Option(None, help=default("run folder", "train_defaults.out")),
     resume: bool = typer.Option(False, help="continue from the run folder's checkpoint"),
     force: bool = typer.Option(False, help="start over in a run folder that holds a checkpoint"),
@@ -95,7 +97,7 @@ def train(
     d = override(p.train_defaults, algo=algo, obs=obs, size=size, seeds=seeds)
     c = override(p.train, steps=steps, eval_interval=eval_interval,
                  checkpoint_interval=checkpoint_interval, tau=tau)
-    objective = checked_objective(objective) or p.pretrain.objective
+    objective = checked_objective(objective)  # None: --model's, else pretrain.objective
     b = _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs,
                steps, objective, plant_mismatch_ok)
     if not b.evaluation:

@@ -183,6 +183,12 @@ def load(path: str | Path) -> dict:
     return blob
 
 
+def model_objective(blob: dict) -> str:
+    """The objective a loaded model file was pre-trained with (files before objectives: the
+    paper's L_m)."""
+    return blob.get("objective", "predictive")
+
+
 def state_layer(blob: dict, seeds: Sequence[int], net: NetworkConfig,
                 source: str = "model") -> dict[str, torch.Tensor]:
     """Layer-1 state dict (weights, bias and batch norm) of the given seeds from a model file."""

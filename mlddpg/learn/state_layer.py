@@ -41,7 +41,7 @@ def _pretrained(req: Layer1Request) -> dict[str, torch.Tensor]:
     blob = pretrain.load(req.model)
     if blob["obs_type"] != req.obs or blob["obs_dim"] != req.data.obs(req.obs)[0].shape[1]:
         raise UserError(f"{req.model}: model was pre-trained on {blob['obs_type']}, not {req.obs}")
-    have = blob.get("objective", "predictive")  # model files before objectives: the paper's L_m
+    have = pretrain.model_objective(blob)
     if have != req.objective:
         raise UserError(f"{req.model}: model was pre-trained with objective {have}, not "
                         f"{req.objective} (--objective)")
