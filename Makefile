@@ -6,7 +6,9 @@ PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 HASH   := $(shell sha256sum pyproject.toml | cut -c1-16)
-STAMP  := $(VENV)/.installed-$(HASH)
+# One stamp per install: the pipeline's extra for `make repro`, the dev tools for `make test`.
+STAMP  := $(VENV)/.installed-dev-$(HASH)
+PIPELINE_STAMP := $(VENV)/.installed-pipeline-$(HASH)
 export DVC_NO_ANALYTICS := 1
 export DVC_SITE_CACHE_DIR ?= $(CURDIR)/.dvc/site-cache
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
@@ -28,14 +30,22 @@ PAPER_SET := -S 'grid.size=[15000,30000,90000]' -S grid.seeds=0-4 -S collect.siz
 
 install: $(STAMP)
 
+# [dev] (the test tools, Ray, the docs) for `make test` and the studies.
 $(STAMP): pyproject.toml
 	@if ! $(PY) -c "import sys" >/dev/null 2>&1; then rm -rf $(VENV) && $(PYTHON) -m venv $(VENV); fi
 	$(PY) -m pip install -q -e ".[dev]"
-	@rm -f $(VENV)/.installed-*
+	@rm -f $(VENV)/.installed-dev-* $(VENV)/.installed-pipeline-*
+	@touch $@ $(PIPELINE_STAMP)
+
+# [pipeline] (the package and DVC) for `make repro`; a [dev] install already holds it.
+$(PIPELINE_STAMP): pyproject.toml
+	@if ! $(PY) -c "import sys" >/dev/null 2>&1; then rm -rf $(VENV) && $(PYTHON) -m venv $(VENV); fi
+	$(PY) -m pip install -q -e ".[pipeline]"
+	@rm -f $(VENV)/.installed-pipeline-*
 	@touch $@
 
 # The whole pipeline on params.yaml (the quick default); cached stages are skipped.
-repro: $(STAMP)
+repro: $(PIPELINE_STAMP)
 	dvc repro
 
 # The paper's protocol as a DVC experiment. dvc exp run writes its values into params.yaml and

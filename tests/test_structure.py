@@ -76,3 +76,23 @@ def test_no_module_over_400_lines():
     long = [f"{p.relative_to(PKG.parent)} ({n} lines)" for p in PKG.rglob("*.py")
             if (n := len(p.read_text().splitlines())) > 400]
     assert not long, long
+
+
+def test_make_repro_installs_the_pipeline_and_make_test_the_dev_tools(tmp_path):
+    """`make repro` on a fresh clone installs [pipeline] only (DVC, not Ray and pytest); `make
+    test` installs [dev] even after `make repro` (its own stamp)."""
+    import shutil
+    import subprocess
+
+    root = Path(__file__).resolve().parents[1]
+    for name in ("Makefile", "pyproject.toml"):
+        shutil.copy(root / name, tmp_path / name)
+    dry = lambda target: subprocess.run(["make", "-n", target], cwd=tmp_path, capture_output=True,  # noqa: E731
+                                        text=True, check=True).stdout
+    repro, test = dry("repro"), dry("test")
+    assert '-e ".[pipeline]"' in repro and ".[dev]" not in repro
+    assert '-e ".[dev]"' in test
+    (tmp_path / ".venv").mkdir()
+    stamp = next(line for line in repro.splitlines() if "touch" in line).split()[-1]
+    (tmp_path / stamp).touch()           # as after a `make repro`
+    assert '-e ".[dev]"' in dry("test") and "pip install" not in dry("repro")

@@ -1,6 +1,6 @@
 # mlddpg parameters. [paper] = stated in the paper, [ours] = our choice (docs/benchmarks.md),
 # [quick] = the quick default of `dvc repro` / `make repro` (minutes on 2 cores); the paper's
-# protocol overrides exactly these (README: `make paper`, or params/paper.yaml's values).
+# protocol overrides exactly these (README: `make paper`).
 grid:                          # the 2-link arm's grid in dvc.yaml (seeds batched inside a stage)
   obs:
   - unrelated
