@@ -130,6 +130,33 @@ def test_train_takes_the_objective_from_the_model(arm_erd_file, tmp_path, params
     assert len(r.stderr.strip().splitlines()) == 1 and not (tmp_path / "c").exists()
 
 
+def test_threads_flag_and_omp_num_threads(arm_erd_file, tmp_path, params_file, monkeypatch):
+    """4 seeds take 2 threads by the engine's rule; OMP_NUM_THREADS=1 in the shell replaces the
+    rule, --threads replaces both; pretrain and eval take --threads; run.json records the count."""
+    args = ["train", "--algo", "ddpg", "--obs", "unrelated", "--data", str(arm_erd_file), "--size",
+            "2000", "--seeds", "0-3", "--steps", "10", "--eval-interval", "10", "--params",
+            str(params_file)]
+    monkeypatch.delenv("OMP_NUM_THREADS", raising=False)
+    used = {}
+    for name, extra, env in [("rule", [], None), ("shell", [], "1"), ("flag", ["--threads", "2"], "1")]:
+        if env is not None:
+            monkeypatch.setenv("OMP_NUM_THREADS", env)
+        r = runner.invoke(app, args + extra + ["--out", str(tmp_path / name)])
+        assert r.exit_code == 0, r.output
+        used[name] = json_load(tmp_path / name / "run.json")["engine"]["threads"]
+    assert used == {"rule": 2, "shell": 1, "flag": 2}
+    monkeypatch.setenv("OMP_NUM_THREADS", "many")
+    r = runner.invoke(app, args + ["--out", str(tmp_path / "bad")])
+    assert r.exit_code == 2 and "OMP_NUM_THREADS='many'" in r.stderr
+    r = runner.invoke(app, ["eval", str(tmp_path / "rule"), "--threads", "0", "--no-record",
+                            "--params", str(params_file)])
+    assert r.exit_code == 2 and "--threads must be >= 1" in r.stderr
+    r = runner.invoke(app, ["pretrain", "--data", str(arm_erd_file), "--size", "2000", "--seeds", "0",
+                            "--steps", "5", "--threads", "1", "--out", str(tmp_path / "m.pt"),
+                            "--params", str(params_file)])
+    assert r.exit_code == 0, r.output
+
+
 def json_load(path):
     import json
 

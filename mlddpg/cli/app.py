@@ -111,6 +111,28 @@ def seeds_opt(section: str):
                                            f"{section}.seeds"))
 
 
+def threads_opt(section: str, automatic: bool = False):
+    what = "torch threads" + (" (0: the engine's rule; OMP_NUM_THREADS, when set, replaces the "
+                              "rule)" if automatic else "")
+    return typer.Option(None, help=default(what, f"{section}.threads"))
+
+
+def threads_for(flag: int | None, configured: int, automatic: bool = False) -> int | None:
+    """The thread count a command overrides its params with: ``--threads`` where given; for a
+    setting whose 0 means the automatic rule (``train.threads``), OMP_NUM_THREADS from the shell
+    where it is set; else None (the params file's)."""
+    if flag is not None:
+        if flag < (0 if automatic else 1):
+            raise UserError(f"--threads must be >= {0 if automatic else 1}, got {flag}")
+        return flag
+    shell = os.environ.get("OMP_NUM_THREADS", "").strip()
+    if not (automatic and configured == 0 and shell):
+        return None
+    if not shell.isdigit() or int(shell) < 1:
+        raise UserError(f"OMP_NUM_THREADS={shell!r} is not a positive thread count")
+    return int(shell)
+
+
 def checked_obs(obs: str | None) -> str | None:
     from mlddpg.config.observation_types import check
 

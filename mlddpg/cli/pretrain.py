@@ -18,6 +18,8 @@ from mlddpg.cli.app import (
     override,
     seeds_opt,
     template,
+    threads_for,
+    threads_opt,
     user_errors,
 )
 from mlddpg.cli.help import default
@@ -37,6 +39,7 @@ def pretrain(
                                                             "pretrain.objective")),
     out: Path | None = typer.Option(None, help=default("output model .pt (loss curve beside it)",
                                                        "pretrain_defaults.out")),
+    threads: int | None = threads_opt("pretrain"),
     params: Path = ParamsOpt,
 ) -> None:
     """Pre-train the model network with L_m (ML-DDPG step 1)."""
@@ -50,7 +53,8 @@ def pretrain(
 
     p = load_params(params)
     d = override(p.pretrain_defaults, obs=checked_obs(obs), size=size, seeds=seeds)
-    c = override(p.pretrain, steps=steps, objective=checked_objective(objective))
+    c = override(p.pretrain, steps=steps, objective=checked_objective(objective),
+                 threads=threads_for(threads, p.pretrain.threads))
     parse_seeds(d.seeds)  # bad seeds fail before the ERD loads
     data = Path(data or d.data)
     whole = load_prefix(data, None, p)

@@ -18,6 +18,8 @@ from mlddpg.cli.app import (
     override,
     seeds_opt,
     template,
+    threads_for,
+    threads_opt,
     user_errors,
 )
 from mlddpg.cli.help import default
@@ -80,6 +82,7 @@ def train(
     replay: Path | None = typer.Option(None, help=REPLAY_HELP),
     allow_code_change: bool = typer.Option(False, help="--resume a checkpoint written by other "
                                            "learning code (the run then mixes two versions)"),
+    threads: int | None = threads_opt("train", automatic=True),
     params: Path = ParamsOpt,
 ) -> None:
     """Train DDPG or ML-DDPG (one loop) on a fixed ERD, or --online while collecting."""
@@ -96,7 +99,8 @@ def train(
     obs = checked_obs(obs)
     d = override(p.train_defaults, algo=algo, obs=obs, size=size, seeds=seeds)
     c = override(p.train, steps=steps, eval_interval=eval_interval,
-                 checkpoint_interval=checkpoint_interval, tau=tau)
+                 checkpoint_interval=checkpoint_interval, tau=tau,
+                 threads=threads_for(threads, p.train.threads, automatic=True))
     objective = checked_objective(objective)  # None: --model's, else pretrain.objective
     b = _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs,
                steps, objective, plant_mismatch_ok)

@@ -205,7 +205,10 @@ def run_in(work: Path, stage_calls: list[list[str]], inputs: dict[str, bytes],
         path = work / rel
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_bytes(blob)
-    env = os.environ | {"PYTHONPATH": pythonpath, PARENT_ENV: str(os.getpid())}
+    # Ray sets OMP_NUM_THREADS per task; the stages take their thread counts from the params,
+    # as under `dvc repro`, so the sweep and the pipeline compute the same bits
+    env = {k: v for k, v in os.environ.items() if k != "OMP_NUM_THREADS"}
+    env |= {"PYTHONPATH": pythonpath, PARENT_ENV: str(os.getpid())}
     resumed = []
     for call in stage_calls:
         call = _resumable(call, work)
