@@ -26,7 +26,7 @@ def _band(ax, r: RunData, name: str, alpha: float = 0.25, **style) -> None:
     """One run's learning curve: the mean over seeds and a +- sample std band (none for one seed)."""
     ret, x = r.curve["return"], r.steps / 1000
     mean = ret.mean(0)
-    std = ret.std(0, ddof=1) if len(ret) > 1 else np.zeros_like(mean)
+    std = ret.std(0, ddof=1) if len(ret) > 1 else 0.0 * mean
     line, = ax.plot(x, mean, label=name, **style)
     ax.fill_between(x, mean - std, mean + std, color=line.get_color(), alpha=alpha, lw=0)
 
