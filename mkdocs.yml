@@ -43,13 +43,17 @@ nav:
           - Gymnasium study: results/gym/report.md
           - Online study: results/online/report.md
           - Online, other plants: results/online/plants/report.md
-      - The previous run:
+      - The previous run (96a8cec):
           - Summary: results/previous/README.md
           - Report: results/previous/report.md
           - Stage times: results/previous/stage_times.md
-          - Controls: results/previous/controls/report-30000/report.md
-          - Controls at tau 1e-2: results/previous/controls/tau-report-30000/report.md
-          - Representation study: results/previous/representation/report.md
+      - The run before it (631bf5d):
+          - Summary: results/previous-631bf5d/README.md
+          - Report: results/previous-631bf5d/report.md
+          - Stage times: results/previous-631bf5d/stage_times.md
+          - Controls: results/previous-631bf5d/controls/report-30000/report.md
+          - Controls at tau 1e-2: results/previous-631bf5d/controls/tau-report-30000/report.md
+          - Representation study: results/previous-631bf5d/representation/report.md
   - Your own task: your-task.md
   - Objectives: objectives.md
   - Online: online.md

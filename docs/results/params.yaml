@@ -1,55 +1,32 @@
 # mlddpg parameters. [paper] = stated in the paper, [ours] = our choice (docs/benchmarks.md),
 # [quick] = the quick default of `dvc repro` / `make repro` (minutes on 2 cores); the paper's
-# protocol overrides exactly these (README: `make paper`, or params/paper.yaml's values).
+# protocol overrides exactly these (`make paper`; `make paper-set` prints its -S values).
 grid:                          # the 2-link arm's grid in dvc.yaml (seeds batched inside a stage)
-  obs:
-  - unrelated
-  - redundant
-  size:                        # [quick] paper: [15000, 30000, 90000] (prefixes of one ERD)
-  - 15000
-  - 30000
-  - 90000
-  algo:
-  - ddpg
-  - mlddpg
-  seeds: 0-4                   # [quick] paper: 0-4
+  obs: [unrelated, redundant]
+  size: [15000, 30000, 90000]         # [quick] paper: [15000, 30000, 90000] (prefixes of one ERD)
+  algo: [ddpg, mlddpg]
+  seeds: "0-4"                 # [quick] paper: 0-4
 
 controls:                      # the reproduction's controls on the arm (dvc.yaml control-*)
-  size:                        # [quick] none; paper protocol: [30000]
-  - 30000
+  size: [30000]                     # [quick] none; paper protocol: [30000]
   tau: 0.01                    # the sensitivity run's tau, both algorithms
 
 representation:                # the representation study (dvc.yaml repr-*): layer-1 objectives
-  objectives:                  # [quick] paper protocol: [reconstruction, inverse, reward, next-observation]
-  - reconstruction
-  - inverse
-  - reward
-  - next-observation
-  obs:                         # [quick] paper protocol: [unrelated, redundant]
-  - unrelated
-  - redundant
+  objectives: [reconstruction] # [quick] paper protocol: [reconstruction, inverse, reward, next-observation]
+  obs: [unrelated]             # [quick] paper protocol: [unrelated, redundant]
   size: 30000                  # one ERD prefix (in grid.size: DDPG and ML-DDPG come from the grid)
 
 octopus_grid:                  # the octopus's grid (the paper's Sec. IV: one ERD size)
-  obs:
-  - unrelated
-  - redundant
-  size:                        # [quick] paper: [90000] (prefix of the collected ERD)
-  - 90000
-  algo:
-  - ddpg
-  - mlddpg
-  seeds: 0-2                   # [quick] paper: 0-2
-  steps: 30000                 # [quick] paper: 30000 learning steps
-  collect_size: 90000          # [quick] paper: 90000 (about 2 minutes here)
+  obs: [unrelated, redundant]
+  size: [90000]                 # [quick] paper: [90000] (prefix of the collected ERD)
+  algo: [ddpg, mlddpg]
+  seeds: "0-2"                 # [quick] paper: 0-2
+  steps: 30000                  # [quick] paper: 30000 learning steps
+  collect_size: 90000           # [quick] paper: 90000 (about 2 minutes here)
 
-benchmarks:                    # extra benchmarks through the same stages (README "Your own task")
-- name: pendulum
-  env: Pendulum-v1
-  size: 3000
-  seeds: 0-1
-  steps: 1000
-gym:                           # every Gymnasium env (mlddpg/plant_params.py GymConfig)
+benchmarks: []                 # the paper protocol runs none
+
+gym:                           # every Gymnasium env (mlddpg/config/plant_constants.py GymConfig)
   noise_per_dim: 2             # o_unrelated: 2 noise inputs per observation dimension (the arm's 12:6)
   frames: 4                    # o_redundant: the last 4 observations ...
   action_frames: 3             # ... and the last 3 actions, zero-padded at an episode's start
@@ -61,20 +38,12 @@ gym:                           # every Gymnasium env (mlddpg/plant_params.py Gym
   max_episode_steps: 0         # 0: the env's own time limit
 
 arm2:                          # 2-link arm, docs/benchmarks.md#the-2-link-arm
-  link_length:                 # [ours] m
-  - 1.0
-  - 1.0
-  link_mass:                   # [ours] kg
-  - 0.5
-  - 0.5
-  gear:                        # [ours] N m per unit input, u in [-1, 1]: the limit at 5 std of
+  link_length: [1.0, 1.0]      # [ours] m
+  link_mass: [0.5, 0.5]        # [ours] kg
+  gear: [24.5, 12.25]          # [ours] N m per unit input, u in [-1, 1]: the limit at 5 std of
                                # the exploration with its torque std as before (4.9 / 2.45 N m;
                                # was 15 / 7.5 at 3 std, docs/results/fidelity.md)
-  - 24.5
-  - 12.25
-  damping:                     # [ours] N m s (back-EMF and friction)
-  - 1.0
-  - 0.5
+  damping: [1.0, 0.5]          # [ours] N m s (back-EMF and friction)
   gravity: 9.81                # [paper/inferred] vertical plane
   control_dt: 0.02             # [found] 50 Hz
   physics_dt: 0.002            # [ours] 10 sub-steps, implicitfast
@@ -92,9 +61,7 @@ arm2:                          # 2-link arm, docs/benchmarks.md#the-2-link-arm
     std_fraction: 0.2          # [paper] Sec. III-D: the limit at 5 std (std 0.2; was 0.33)
 
 octopus:                       # octopus arm, docs/benchmarks.md#the-octopus-arm (found constants: envs/octopus.py)
-  food:                        # [ours] fixed per run, not in the state
-  - 10.0
-  - -1.0
+  food: [10.0, -1.0]           # [ours] fixed per run, not in the state
   episode_actions: 100         # [ours] data episodes (end earlier on touch)
   eval_actions: 50             # [paper/ours] from the straight arm at rest
   random_actions: 20           # [paper] generalisation test: 2 s of random excitation first
@@ -106,12 +73,14 @@ octopus:                       # octopus arm, docs/benchmarks.md#the-octopus-arm
     theta: 0.05
     std_fraction: 0.2          # [paper] Sec. III-D: std 0.1, [0, 1] at 5 std (was sigma 0.15,
                                # std 0.48 before the clip: the range at ~1 std)
+    start: stationary          # [ours] each episode's OU drawn from its stationary distribution
+                               # (from the centre, the 90K data's std was ~5% below 0.1)
 
 collect:
   env: arm2
   size: 90000                  # [quick] paper: 90000, the largest ERD; 15K and 30K are prefixes
   seed: 0
-  out: data/erd/{env}-s{seed}.npz
+  out: "data/erd/{env}-s{seed}.npz"
 
 network:                       # docs/method.md
   hidden: 100                  # [paper] units in every hidden layer
@@ -124,8 +93,8 @@ pretrain:                      # model network, loss L_m (docs/method.md)
   data: data/erd/arm2-s0.npz
   obs: unrelated
   size: 30000
-  seeds: 0-4
-  out: data/models/{env}-{obs}-{size}{objective}.pt     # {objective}: "" for predictive
+  seeds: "0-4"
+  out: "data/models/{env}-{obs}-{size}{objective}.pt"   # {objective}: "" for predictive
   steps: 5000                  # [quick] paper protocol: 5000 [ours] M
   batch_size: 64               # [ours]
   lr: 0.001                    # [paper] alpha_m
@@ -140,15 +109,15 @@ train:                         # DDPG / ML-DDPG (the paper's method and Sec. IV;
   data: data/erd/arm2-s0.npz
   obs: unrelated
   size: 30000
-  seeds: 0-4
-  model: data/models/{env}-{obs}-{size}{objective}.pt
-  out: data/runs/{env}-{obs}-{size}-{algo}{objective}
-  steps: 40000                 # [quick] paper: 40000
+  seeds: "0-4"
+  model: "data/models/{env}-{obs}-{size}{objective}.pt"
+  out: "data/runs/{env}-{obs}-{size}-{algo}{objective}"
+  steps: 40000                  # [quick] paper: 40000
   batch_size: 64               # [ours]
   actor_lr: 0.0001             # [paper]
   critic_lr: 0.001             # [paper]
   gamma: 0.99                  # [paper]
-  tau: 0.001                   # [quick] paper: 0.001 (too slow for 3000 steps)
+  tau: 0.001                    # [quick] paper: 0.001 (too slow for 3000 steps)
   critic_l2: 0.002             # [paper]
   saturation_weight: 50.0      # [paper] lambda_a
   saturation_bound: 5.0        # [paper]
@@ -158,6 +127,23 @@ train:                         # DDPG / ML-DDPG (the paper's method and Sec. IV;
   engine: auto                 # auto: compiled from 10,000 learning steps on; eager | compiled
   eval_workers: 1              # 1: a second process on the other core shares the evaluations
                                # with the trainer (bit-identical curves; `make paper` uses it)
+
+online:                        # `mlddpg train --online` (README "Learning online")
+  warmup: 1000                 # [ours] OU exploration steps per seed before learning (no --data)
+  noise_fraction: 0.0          # [ours] exploration std / half the action range; 0: the plant's ou.std_fraction
+  model_steps: 1               # [ours] model-loss updates per learning step (ML-DDPG)
+  model_sync: 1000             # [ours] learning steps between copies of the model's layer 1
+
+online_grid:                   # the pipeline's online runs (dvc.yaml online-*): `mlddpg train --online`
+                               # per run x obs x algo, then offline learning on each seed's
+                               # collected data (`--replay`); the report pairs them by seed
+  obs: [unrelated]             # [quick] docs/results: [unrelated, redundant]
+  algo: [ddpg, mlddpg]
+  runs:
+    - name: arm2               # file-safe name of its outputs (data/online/runs/arm2-...)
+      env: arm2                # a registered plant (arm2, octopus) or a Gymnasium id
+      seeds: "0-1"             # [quick] docs/results: 0-4
+      steps: 2000              # [quick] docs/results: 40000 (with train.tau 0.001)
 
 eval:                          # `mlddpg eval RUN_DIR`
   record: true                 # write the Rerun .rrd (dvc.yaml declares it: keep true there)
