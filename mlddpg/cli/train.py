@@ -48,6 +48,19 @@ def _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs, 
                                    plant_mismatch_ok, objective)
 
 
+def _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interval, tau, threads):
+    """The run's defaults and train settings: params with the flags given on top."""
+    if algo is not None and algo not in ALGORITHMS:
+        raise UserError(f"unknown --algo {algo!r}; choose one of {', '.join(ALGORITHMS)}")
+    if min(v for v in (steps, eval_interval, checkpoint_interval, 1) if v is not None) <= 0:
+        raise UserError("--steps, --eval-interval and --checkpoint-interval must be > 0")
+    d = override(p.train_defaults, algo=algo, obs=obs, size=size, seeds=seeds)
+    c = override(p.train, steps=steps, eval_interval=eval_interval,
+                 checkpoint_interval=checkpoint_interval, tau=tau,
+                 threads=threads_for(threads, p.train.threads, automatic=True))
+    return d, c
+
+
 @app.command()
 @user_errors
 def train(
@@ -92,15 +105,8 @@ def train(
     from mlddpg.pipeline.import_graph import code_identity
 
     p = load_params(params)
-    if algo is not None and algo not in ALGORITHMS:
-        raise UserError(f"unknown --algo {algo!r}; choose one of {', '.join(ALGORITHMS)}")
-    if min(v for v in (steps, eval_interval, checkpoint_interval, 1) if v is not None) <= 0:
-        raise UserError("--steps, --eval-interval and --checkpoint-interval must be > 0")
     obs = checked_obs(obs)
-    d = override(p.train_defaults, algo=algo, obs=obs, size=size, seeds=seeds)
-    c = override(p.train, steps=steps, eval_interval=eval_interval,
-                 checkpoint_interval=checkpoint_interval, tau=tau,
-                 threads=threads_for(threads, p.train.threads, automatic=True))
+    d, c = _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interval, tau, threads)
     objective = checked_objective(objective)  # None: --model's, else pretrain.objective
     b = _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs,
                steps, objective, plant_mismatch_ok)
