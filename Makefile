@@ -46,7 +46,7 @@ $(PIPELINE_STAMP): pyproject.toml
 
 # The whole pipeline on params.yaml (the quick default); cached stages are skipped.
 repro: $(PIPELINE_STAMP)
-	dvc repro
+	env -u OMP_NUM_THREADS dvc repro
 
 # The paper's protocol as a DVC experiment. dvc exp run writes its values into params.yaml and
 # dvc.lock; both go back to the quick default afterwards (also after a failure or Ctrl-C), so
@@ -58,7 +58,7 @@ paper: $(STAMP)
 	@cp params.yaml data/.params.quick.yaml && cp dvc.lock data/.dvc.lock.quick
 	@trap 'cp params.yaml data/.paper-params.yaml; cp dvc.lock data/.paper-dvc.lock; \
 	  cp data/.params.quick.yaml params.yaml; cp data/.dvc.lock.quick dvc.lock' EXIT; \
-	  dvc exp run $(PAPER_SET) 2>&1 | $(PY) benchmarks/stage_times.py --stamp data/paper-run.log
+	  env -u OMP_NUM_THREADS dvc exp run $(PAPER_SET) 2>&1 | $(PY) benchmarks/stage_times.py --stamp data/paper-run.log
 	$(PY) benchmarks/stage_times.py --table data/paper-run.log
 
 # The -S values of the paper's protocol (benchmarks/fidelity.sh reads them from here).

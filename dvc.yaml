@@ -1105,6 +1105,7 @@ stages:
       - data/controls/runs
       - data/controls/tau
       - data/erd
+      - data/models
     params:
       - arm2
       - octopus
@@ -1254,6 +1255,7 @@ stages:
       - data/online/replay
       - data/eval
       - data/erd
+      - data/models
       - mlddpg/__init__.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py

@@ -92,8 +92,7 @@ def _cell(m: dict, key: str, scale: float = 1.0, digits: int = 1) -> str:
 def _ci(p: dict | None, key: str) -> str:
     if p is None:
         return "-"
-    c = p[key]
-    return f"{c['mean']:+.3g} [{c['ci_low']:+.3g}, {c['ci_high']:+.3g}]"
+    return interval_cell(p[key])
 
 
 def tables(results: dict) -> list[str]:

@@ -15,12 +15,11 @@ data and the largest |command| in std units).
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 import numpy as np
 
-from mlddpg.runs.folders import load_runs
+from mlddpg.runs.folders import load_evals, load_runs
 
 FINAL_EVALS = 10
 
@@ -41,11 +40,10 @@ def rows(runs_dir: str, evals_dir: Path) -> list[str]:
     lines = ["| run | seed | first touch at step | last 10 evaluations touching | final policy "
              "| after 2 s random | beyond +-5 std | max abs command [std] |",
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for r in load_runs(runs_dir):
-        if r.key[0] != "octopus":
-            continue
-        f = evals_dir / r.path.name / "eval.json"
-        ev = json.loads(f.read_text()) if f.is_file() else None
+    runs = [r for r in load_runs(runs_dir) if r.key[0] == "octopus"]
+    evals = load_evals(evals_dir, [r.path for r in runs])  # the report's rule: the run's own
+    for r in runs:
+        ev = evals.get((r.key, r.algo))
         for i, seed in enumerate(r.seeds):
             final = next((s for s in ev["seeds"] if s["seed"] == seed), None) if ev else None
             gen = ev.get("generalisation") if ev else None

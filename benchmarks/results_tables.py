@@ -72,7 +72,7 @@ def per_seed(now: dict) -> list[str]:
 
 
 def paired(now: dict, before: dict) -> list[str]:
-    lines = ["| env | obs | ERD | n, interval | raw R | (previous, percentile bootstrap) | R_f "
+    lines = ["| env | obs | ERD | n, interval | raw R | (previous, its own method) | R_f "
              "| R_f of the seed-averaged curves | tip distance |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for env, obs, size, node in _settings(now):
@@ -80,9 +80,7 @@ def paired(now: dict, before: dict) -> list[str]:
         if p is None:
             continue
         old = before.get(env, {}).get(obs, {}).get(str(size), {}).get("paired", {})
-        prev = old.get("raw_final_return")
-        prev_cell = "-" if prev is None else (f"{prev['mean']:+.0f} [{prev['ci_low']:+.0f}, "
-                                              f"{prev['ci_high']:+.0f}]")
+        prev_cell = interval_cell(old.get("raw_final_return"), digits=0, signed=True)
         flip = " (sign differs)" if p["final_return"].get("sign_differs") else ""
         lines.append(f"| {env} | {obs} | {size // 1000}K | {method_cell(p['raw_final_return'])} | "
                      f"{interval_cell(p['raw_final_return'], digits=0, signed=True)} | {prev_cell} | "
@@ -97,8 +95,9 @@ def headline(now: dict) -> list[str]:
              "| --- | --- | --- | --- | --- |"]
     for obs, h in now.get("headline_percentages", {}).items():
         for name in ("final_performance", "rise", "settling"):
-            lines.append(f"| o_{obs} | {name.replace('_', ' ')} | {h['ours'][name]:+.1f}% | "
-                         f"{h['paper_table'][name]:+.1f}% | {h['paper_stated'][name]:+.1f}% |")
+            cells = ["-" if h[k][name] is None else f"{h[k][name]:+.1f}%"
+                     for k in ("ours", "paper_table", "paper_stated")]
+            lines.append(f"| o_{obs} | {name.replace('_', ' ')} | " + " | ".join(cells) + " |")
     return lines
 
 

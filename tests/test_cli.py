@@ -145,6 +145,16 @@ def test_threads_flag_and_omp_num_threads(arm_erd_file, tmp_path, params_file, m
         assert r.exit_code == 0, r.output
         used[name] = json_load(tmp_path / name / "run.json")["engine"]["threads"]
     assert used == {"rule": 2, "shell": 1, "flag": 2}
+    # the thread count is how, not what: a checkpoint's run is the same under another count
+    from mlddpg.learn.checkpoint import same_run
+    ident = json_load(tmp_path / "rule" / "run.json")
+    ident = {"run": {"seeds": [0, 1]}, "train": {"steps": 10, "threads": 0}, "plant": ident["plant"]}
+    assert same_run(ident, ident | {"train": {"steps": 10, "threads": 1}})
+    assert not same_run(ident, ident | {"train": {"steps": 20, "threads": 0}})
+    # --force starts over: an earlier `mlddpg eval` of the folder goes with the old run
+    (tmp_path / "rule" / "eval.json").write_text("{}")
+    r = runner.invoke(app, args + ["--force", "--out", str(tmp_path / "rule")])
+    assert r.exit_code == 0 and not (tmp_path / "rule" / "eval.json").exists()
     monkeypatch.setenv("OMP_NUM_THREADS", "many")
     r = runner.invoke(app, args + ["--out", str(tmp_path / "bad")])
     assert r.exit_code == 2 and "OMP_NUM_THREADS='many'" in r.stderr

@@ -78,6 +78,12 @@ def test_paired_flags_a_sign_flip_between_per_seed_and_seed_averaged_r_f():
     assert p["final_return"]["sign_differs"] and p["n_pairs"] == 3
 
 
+def test_headline_has_no_percentage_where_a_mean_is_zero():
+    cells = {(s, a): (0.0, 1.0, -0.2) for s in (15000, 30000, 90000) for a in ("ddpg", "mlddpg")}
+    h = headline(cells)
+    assert h["rise"] is None and h["settling"] == pytest.approx(0.0) and h["final_performance"] == 0.0
+
+
 def test_gain_over_zero_action_reads_the_same_for_either_sign_of_reward():
     """Hopper-like positive rewards: a policy below doing nothing is negative, as on the arm."""
     assert stats.gain_over_zero_action(100.0, 300.0) == pytest.approx(-2 / 3)   # worse than nothing

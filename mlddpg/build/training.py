@@ -14,7 +14,8 @@ from mlddpg.common.folder_lock import hold
 from mlddpg.learn import checkpoint as checkpoints
 from mlddpg.learn import trainer
 
-RUN_FILES = ("policy.pt", "run.json", "curve.csv", checkpoints.NEWEST, checkpoints.PREVIOUS)
+RUN_FILES = ("policy.pt", "run.json", "curve.csv", checkpoints.NEWEST, checkpoints.PREVIOUS,
+             "eval.json", "eval.rrd", "fig4.png", "representation.png")  # `mlddpg eval RUN`'s too
 
 
 def prepare_run_folder(out: Path, resume: bool, force: bool) -> None:

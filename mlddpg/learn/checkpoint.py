@@ -41,6 +41,17 @@ def save(out: Path, blob: dict) -> None:
     save_torch(blob | {"checksum": checksum(blob)}, out / NEWEST, keep_previous=out / PREVIOUS)
 
 
+RESUME_FREE = ("threads", "eval_workers")  # train settings a resume may change: how, not what
+
+
+def same_run(stored: dict | None, identity: dict) -> bool:
+    """Whether a checkpoint's identity is this run's, leaving out the train settings that
+    change how, not what, it computes (a resume reuses the checkpoint's engine and threads)."""
+    def what(d: dict) -> dict:
+        return d | {"train": {k: v for k, v in d.get("train", {}).items() if k not in RESUME_FREE}}
+    return stored is not None and what(stored) == what(identity)
+
+
 def _read(path: Path, identity: dict) -> dict:
     if not path.is_file():
         raise Damaged(f"{path}: missing")
@@ -52,7 +63,7 @@ def _read(path: Path, identity: dict) -> dict:
     stored = ck.pop("checksum", None)  # checkpoints written before checksums have none
     if stored is not None and stored != checksum(ck):
         raise Damaged(f"{path}: content does not match its checksum (damaged)")
-    if ck.get("identity") != identity:
+    if not same_run(ck.get("identity"), identity):
         raise DataError(f"{path}: checkpoint belongs to a different run configuration")
     return ck
 

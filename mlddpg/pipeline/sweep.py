@@ -206,7 +206,8 @@ def run_in(work: Path, stage_calls: list[list[str]], inputs: dict[str, bytes],
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_bytes(blob)
     # Ray sets OMP_NUM_THREADS per task; the stages take their thread counts from the params,
-    # as under `dvc repro`, so the sweep and the pipeline compute the same bits
+    # as under `make repro` (which unsets it too), so the sweep and the pipeline compute the
+    # same bits
     env = {k: v for k, v in os.environ.items() if k != "OMP_NUM_THREADS"}
     env |= {"PYTHONPATH": pythonpath, PARENT_ENV: str(os.getpid())}
     resumed = []

@@ -145,9 +145,10 @@ def headline(cells: dict) -> dict:
     final performance mean R_f(DDPG) / mean R_f(ML-DDPG) - 1 (R_f < 0: positive = ML-DDPG
     better), rise and settling mean(ML-DDPG) / mean(DDPG) - 1 (negative = ML-DDPG faster), in %."""
     mean = lambda algo, i: float(np.mean([cells[(s, algo)][i] for s in PAPER_SIZES]))  # noqa: E731
-    return {"final_performance": 100 * (mean("ddpg", 2) / mean("mlddpg", 2) - 1),
-            "rise": 100 * (mean("mlddpg", 0) / mean("ddpg", 0) - 1),
-            "settling": 100 * (mean("mlddpg", 1) / mean("ddpg", 1) - 1)}
+    pct = lambda a, b: None if b == 0 else 100 * (a / b - 1)  # noqa: E731
+    return {"final_performance": pct(mean("ddpg", 2), mean("mlddpg", 2)),
+            "rise": pct(mean("mlddpg", 0), mean("ddpg", 0)),
+            "settling": pct(mean("mlddpg", 1), mean("ddpg", 1))}
 
 
 def headlines(table: dict) -> dict:
@@ -168,6 +169,10 @@ def headlines(table: dict) -> dict:
     return out
 
 
+def _pct(v: float | None) -> str:
+    return "-" if v is None else f"{v:+.1f}%"
+
+
 def _headline_section(heads: dict) -> list[str]:
     if not heads:
         return []
@@ -181,8 +186,8 @@ def _headline_section(heads: dict) -> list[str]:
              "| --- | --- | --- | --- | --- |"]
     for obs, h in heads.items():
         for name in ("final_performance", "rise", "settling"):
-            lines.append(f"| {obs} | {name.replace('_', ' ')} | {h['ours'][name]:+.1f}% | "
-                         f"{h['paper_table'][name]:+.1f}% | {h['paper_stated'][name]:+.1f}% |")
+            cells = [_pct(h[k][name]) for k in ("ours", "paper_table", "paper_stated")]
+            lines.append(f"| {obs} | {name.replace('_', ' ')} | " + " | ".join(cells) + " |")
     return lines
 
 
