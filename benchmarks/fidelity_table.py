@@ -26,7 +26,7 @@ from mlddpg.data.collect import collect
 from mlddpg.envs.make import with_plant
 from mlddpg.report.document import build_report
 from mlddpg.report.metrics import final_window
-from mlddpg.report.stats import interval, interval_cell
+from mlddpg.report.stats import interval, interval_cell, raw_cell
 from mlddpg.runs.folders import load_runs
 
 OCTOPUS_BEFORE = {"ou": {"theta": 0.05, "std_fraction": 0.9608}}  # sigma 0.15: std 0.48
@@ -118,7 +118,7 @@ def tables(results: dict) -> list[str]:
                             f"{_cell(m, 'settling_time', 1000)} | "
                             f"{_cell(m, 'settling_time_robust', 1000)} | "
                             f"{_cell(m, 'final_return', digits=2)} | "
-                            f"{m['raw_final_return']:.1f} +- {_std(m)} | "
+                            f"{raw_cell(m)} | "
                             f"{_cell(m, 'gain_over_zero_action', digits=3)} | "
                             f"{_cell(m, 'final_distance', digits=3)} | "
                             f"{_cell(m, 'limit_share', digits=3)} | "
@@ -180,11 +180,6 @@ def per_run(exp: Path) -> dict:
                                     * 1000 / steps,
                                     "q_over_g": float(np.mean(q / g))}
     return out
-
-
-def _std(m: dict) -> str:
-    """The sample std over seeds (ddof 1), "-" for one seed."""
-    return "-" if m.get("raw_final_return_std") is None else f"{m['raw_final_return_std']:.1f}"
 
 
 BASE = {"arm2": "arm-defaults", "octopus": "octo-defaults"}  # each plant's defaults experiment

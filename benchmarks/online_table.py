@@ -14,19 +14,15 @@ import json
 import sys
 
 from mlddpg.config.algorithms import label
+from mlddpg.report.stats import raw_cell
 
 NAMES = {"online": "online", "replay": "offline on the online data"}
-
-
-def _std(n: dict) -> str:
-    """The sample std over seeds (ddof 1), "-" for one seed."""
-    return "-" if n.get("raw_final_return_std") is None else f"{n['raw_final_return_std']:.1f}"
 
 
 def _row(obs: str, data: str, algo: str, n: dict) -> str:
     t = lambda v: "-" if v is None else f"{v / 1000:.1f}"  # noqa: E731
     return (f"| o_{obs} | {data} | {label(algo)} | {n['n_seeds']} | "
-            f"{n['raw_final_return']:.1f} +- {_std(n)} | {n['final_return']:.3f} | "
+            f"{raw_cell(n)} | {n['final_return']:.3f} | "
             f"{t(n['rise_time'])} | {t(n['settling_time'])} | {n['final_distance']:.3f} | "
             f"{n['overestimation']:.1f} |")
 

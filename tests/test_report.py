@@ -88,7 +88,9 @@ def test_report_reproduces_hand_computed_cells(tmp_path, params_file):
     assert "| arm2 | unrelated | 30K | DDPG | 2 | 0.0 / 3 | 0.5 / 8.6 | -0.30 / -0.24 |" in md
     # below 3 pairs the paired cell lists the two differences, with n and "values" beside them
     assert "| arm2 | unrelated | 30K | 2, values (n < 3) | +1, +1 |" in md
-    assert "| 2, t-interval |" not in md and "ci_low" in (out / "metrics.json").read_text()
+    assert "| 2, t-interval |" not in md
+    assert json.loads((out / "metrics.json").read_text())["arm2"]["unrelated"]["30000"]["paired"][
+        "raw_final_return"]["method"] == "values (n < 3)"
     png = (out / "figures" / "fig3-arm2.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
 

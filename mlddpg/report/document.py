@@ -245,11 +245,12 @@ class Parts:
     bound: float
     losses: dict
     online: list[str]
+    heads: dict
 
 
 def _markdown(x: Parts, cfg: ReportConfig) -> str:
     lines = (_table2(x.table, cfg) + _beyond(x.table, cfg) + _paired_section(x.table, x.zero, cfg)
-             + _headline_section(headlines(x.table)) + _limits_section(x.limits, x.bound)
+             + _headline_section(x.heads) + _limits_section(x.limits, x.bound)
              + _evals_section(x.evals, x.runs) + _probe_section(x.probes)
              + objectives_section.section(x.table, x.probes, x.losses, cfg)
              + objectives_section.pretraining_section(x.losses))
@@ -393,6 +394,7 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     write_text(out / "metrics.json", json.dumps(metrics, indent=2) + "\n")
     evals = load_evals(cfg.evals, [r.path for r in runs])
     losses = objectives_section.held_out_losses(runs)
-    parts = Parts(runs, table, zero, probes, evals, figures, limits, bound, losses, online_lines)
+    parts = Parts(runs, table, zero, probes, evals, figures, limits, bound, losses, online_lines,
+                  heads)
     write_text(out / "report.md", _markdown(parts, cfg))
     return metrics

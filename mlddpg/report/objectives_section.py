@@ -22,6 +22,7 @@ from mlddpg.report.stats import (
     number_cell,
     paired,
     raw_cell,
+    sample_std,
 )
 from mlddpg.runs.folders import RunData
 
@@ -62,11 +63,11 @@ def pretraining_section(losses: dict) -> list[str]:
              "| env | obs | ERD | algo | seeds | held-out loss per seed | mean +- std | std / mean |",
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for (key, algo), v in losses.items():
-        x = np.asarray(v)
-        sd = x.std(ddof=1) if len(x) > 1 else float("nan")
-        cv = f"{sd / x.mean():.1%}" if len(x) > 1 and x.mean() > 0 else "-"
+        x, sd = np.asarray(v), sample_std(v)
+        spread = f"{x.mean():.4g}" + ("" if sd is None else f" +- {sd:.2g}")
+        cv = f"{sd / x.mean():.1%}" if sd is not None and x.mean() > 0 else "-"
         lines.append(f"| {key[0]} | {key[1]} | {key[2]} | {label(algo)} | {len(x)} | "
-                     + ", ".join(f"{e:.4g}" for e in x) + f" | {x.mean():.4g} +- {sd:.2g} | {cv} |")
+                     + ", ".join(f"{e:.4g}" for e in x) + f" | {spread} | {cv} |")
     return lines
 
 

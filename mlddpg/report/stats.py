@@ -54,12 +54,14 @@ def method_cell(m: dict | None) -> str:
     return "-" if not m else f"{m['n']}, {m['method']}"
 
 
+def mean_std_cell(mean: float, std: float | None, digits: int = 1) -> str:
+    """"mean +- std", the mean alone where there is no std (one seed)."""
+    return f"{mean:.{digits}f}" if std is None else f"{mean:.{digits}f} +- {std:.{digits}f}"
+
+
 def spread_cell(values, digits: int = 1) -> str:
     """Mean +- sample standard deviation (ddof 1) of per-seed values; the mean alone for one."""
-    x = np.asarray(values, dtype=np.float64)
-    if len(x) < 2:
-        return f"{x.mean():.{digits}f}"
-    return f"{x.mean():.{digits}f} +- {x.std(ddof=1):.{digits}f}"
+    return mean_std_cell(float(np.mean(values)), sample_std(values), digits)
 
 
 def sample_std(values) -> float | None:
@@ -180,8 +182,9 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
 
 
 def raw_cell(n: dict) -> str:
-    """The raw final return's cell: mean +- sample std over seeds (the mean alone for one)."""
-    return spread_cell(n["per_seed"]["raw_final_return"])
+    """The raw final return's cell of ``run_numbers`` (or a metrics.json entry): mean +- sample
+    std over seeds (the mean alone for one)."""
+    return mean_std_cell(n["raw_final_return"], n.get("raw_final_return_std"))
 
 
 PAIRED_NUMBERS = ("raw_final_return", "final_return", "final_distance")
