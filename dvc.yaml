@@ -5,7 +5,9 @@
 # by mlddpg/pipeline/deps.py (a subpackage it needs whole as its folder; mlddpg/envs always whole);
 # tests/test_dvc_deps.py fails when a stage misses one. Regenerate them with
 # `python -m mlddpg.pipeline.deps --write`. Nothing is exempt.
-# .rrd recordings are outputs only: they are not byte-deterministic.
+# The eval stages write their Rerun recording to data/recordings/NAME.rrd, beside its PNG; the
+# .rrd is not a DVC output: Rerun stamps its chunks with time-based ids, so its bytes differ on
+# every write and no lock could promise them (docs/reliability.md). No stage reads that folder.
 stages:
   collect:
     matrix:
@@ -207,6 +209,7 @@ stages:
     cmd: >-
       mlddpg eval data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}
       --out data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}
+      --rrd data/recordings/${item.env}-${item.obs}-${item.size}-${item.algo}.rrd
     deps:
       - data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
       - mlddpg/__init__.py
@@ -232,13 +235,12 @@ stages:
     params:
       - ${item.env}
       - eval
-    outs:
-      - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/eval.rrd
     metrics:
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/eval.json
     plots:
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/fig4.png
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/representation.png
+      - data/recordings/${item.env}-${item.obs}-${item.size}-${item.algo}.png
 
   # The octopus arm (docs/benchmarks.md#the-octopus-arm): its own grid (one ERD size), steps and seeds.
   octopus-collect:
@@ -441,6 +443,7 @@ stages:
     cmd: >-
       mlddpg eval data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}
       --out data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}
+      --rrd data/recordings/${item.env}-${item.obs}-${item.size}-${item.algo}.rrd
     deps:
       - data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
       - mlddpg/__init__.py
@@ -466,13 +469,12 @@ stages:
     params:
       - ${item.env}
       - eval
-    outs:
-      - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/eval.rrd
     metrics:
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/eval.json
     plots:
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/fig4.png
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/representation.png
+      - data/recordings/${item.env}-${item.obs}-${item.size}-${item.algo}.png
 
   # Extra benchmarks (params.yaml ``benchmarks``): any Gymnasium id with Box actions, or
   # minari:DATASET_ID, through the same stages as the arm (both observation types, both
@@ -691,6 +693,7 @@ stages:
     cmd: >-
       mlddpg eval data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}
       --out data/eval/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}
+      --rrd data/recordings/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}.rrd
     deps:
       - data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/policy.pt
       - mlddpg/__init__.py
@@ -716,13 +719,12 @@ stages:
     params:
       - gym
       - eval
-    outs:
-      - data/eval/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/eval.rrd
     metrics:
       - data/eval/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/eval.json
     plots:
       - data/eval/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/fig4.png
       - data/eval/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/representation.png
+      - data/recordings/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}.png
 
   # The representation study (params.yaml ``representation``): ML-DDPG on a layer 1
   # pre-trained with each other objective (mlddpg/learn/objectives.py), and the random frozen layer,
@@ -890,6 +892,7 @@ stages:
     cmd: >-
       mlddpg eval data/representation/runs/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}
       --out data/representation/eval/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}
+      --rrd data/recordings/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}.rrd
     deps:
       - data/representation/runs/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}/policy.pt
       - mlddpg/__init__.py
@@ -915,13 +918,12 @@ stages:
     params:
       - arm2
       - eval
-    outs:
-      - data/representation/eval/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}/eval.rrd
     metrics:
       - data/representation/eval/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}/eval.json
     plots:
       - data/representation/eval/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}/fig4.png
       - data/representation/eval/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}/representation.png
+      - data/recordings/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}.png
 
   repr-report:
     cmd: >-

@@ -90,12 +90,13 @@ def _arm_transitions():
     return Transitions.from_erd(collect.collect(Params(), "arm2", 30_000, seed=0), "redundant")  # 24, 2
 
 
-def _child(*args: str) -> float:
+def _child(*args: str, env: dict | None = None) -> float:
     """One configuration (``bench.py _learn|_online ...``) in a fresh process started on every
     core (OpenMP binds its threads to the mask it starts with); its last printed number."""
     import subprocess
 
     out = subprocess.run([sys.executable, __file__, *args], capture_output=True, text=True, check=True,
+                         env=None if env is None else os.environ | env,
                          preexec_fn=lambda: os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count())))
     return float(out.stdout.strip().splitlines()[-1])
 
@@ -105,10 +106,10 @@ def _child_rate(k: int, compiled: bool) -> float:
     return _child("_learn", str(k), str(int(compiled)))
 
 
-def _learn_child(k: int, compiled: bool) -> None:
+def _learn_child(k: int, compiled: bool, threads: int = 0) -> None:
     from mlddpg.learn import engine
 
-    threads = engine.choose(Params().train, k).threads
+    threads = threads or engine.choose(Params().train, k).threads
     steps = max(40, 4000 // k)
     print(_ours_rate(_arm_transitions(), k, threads, steps, 7, compiled))
 
@@ -340,13 +341,62 @@ def _pin() -> None:
 
 
 
+SPIN = "import time\nwhile True:\n    time.perf_counter()\n"  # one core's worth of someone else's job
+
+# (name, threads, environment): the default engine's two threads, the same with OpenMP's passive
+# wait policy (idle threads sleep instead of spinning), and one thread
+BUSY_CASES = (("2 threads (the K = 10 rule)", 2, {}),
+              ("2 threads, OMP_WAIT_POLICY=PASSIVE", 2, {"OMP_WAIT_POLICY": "PASSIVE"}),
+              ("1 thread", 1, {}))
+
+
+def _busy_rate(threads: int, env: dict, busy: bool) -> float:
+    """The compiled learning step at K = 10 (the quick default's engine), with or without a
+    second process spinning on the machine (not pinned: the scheduler places it, as it would
+    another user's job)."""
+    import subprocess
+
+    spin = subprocess.Popen([sys.executable, "-c", SPIN],
+                            preexec_fn=lambda: os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count()))) \
+        if busy else None
+    try:
+        return _child("_learn", "10", "1", str(threads), env=env)
+    finally:
+        if spin is not None:
+            spin.kill()
+            spin.wait()
+
+
+def bench_busy(rounds: int = 2) -> None:
+    """The default engine on a busy machine (one core taken by a spinning process) against one
+    thread: K = 10 compiled, every case quiet and busy, ``rounds`` interleaved rounds, medians.
+    The rule may cost at most 1.5x against one thread there."""
+    seen: dict = {(name, busy): [] for name, _, _ in BUSY_CASES for busy in (False, True)}
+    for _ in range(rounds):
+        for name, threads, env in BUSY_CASES:
+            for busy in (False, True):
+                seen[(name, busy)].append(_busy_rate(threads, env, busy))
+    med = {key: statistics.median(v) for key, v in seen.items()}
+    print(f"== learning updates on a busy machine (K = 10, compiled; {os.cpu_count()} cores, one "
+          "taken by a spinning process) ==")
+    one_busy = med[("1 thread", True)]
+    for name, _, _ in BUSY_CASES:
+        q, b = med[(name, False)], med[(name, True)]
+        print(f"{name:36s}: quiet {q:7,.0f}  busy {b:7,.0f} seed-updates/s  (busy rounds: "
+              f"{_rounds(seen[(name, True)])}); busy vs 1 thread busy: {b / one_busy:.2f}x")
+    default = med[(BUSY_CASES[0][0], True)]
+    verdict = "met" if one_busy / default <= 1.5 else "NOT met"
+    print(f"target: the default loses at most 1.5x against 1 thread when busy: {verdict} "
+          f"(1 thread / default = {one_busy / default:.2f})")
+
+
 SECTIONS = {"collect": bench_collect, "octopus": bench_octopus, "learn": bench_learn,
-            "evaluate": bench_evaluate, "online": bench_online}
+            "evaluate": bench_evaluate, "online": bench_online, "busy": bench_busy}
 
 
 def main() -> None:
     if sys.argv[1:2] == ["_learn"]:
-        return _learn_child(int(sys.argv[2]), bool(int(sys.argv[3])))
+        return _learn_child(int(sys.argv[2]), bool(int(sys.argv[3])), *map(int, sys.argv[4:5]))
     if sys.argv[1:2] == ["_online"]:
         return _online_child(int(sys.argv[2]), sys.argv[3])
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)

@@ -123,6 +123,41 @@ def test_an_interrupt_checkpoints_the_current_step_and_resumes_exactly(arm_erd_f
         assert (tmp_path / "cut" / name).read_bytes() == (uninterrupted / name).read_bytes()
 
 
+def test_ctrl_c_before_the_first_periodic_checkpoint_says_what_it_kept(arm_erd_file, params, tmp_path):
+    """No checkpoint is due (the interval is longer than the run): Ctrl-C still keeps one at
+    the current step and its line names that step, or, before the first step, says so."""
+    out = tmp_path / "cut"
+    args = _train(arm_erd_file, params, out, steps=200_000, every=200_000)
+    proc = _cli(args)
+    time.sleep(8)
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=120)
+    line = stderr.strip().splitlines()[-1]
+    assert proc.returncode == 130 and "Traceback" not in stderr, stderr
+    if (out / "checkpoint.pt").exists():
+        step = torch.load(out / "checkpoint.pt", weights_only=True)["step"]
+        assert f"checkpoint at step {step}: --resume continues" in line and 0 < step < 200_000, stderr
+    else:
+        assert "checkpoint" not in line and "no file was left half-written" in line, stderr
+
+
+def test_the_same_run_twice_gives_the_same_bits_its_timings_apart(arm_erd_file, params, uninterrupted,
+                                                                  tmp_path):
+    """What a stage hashes (run.json, checkpoint.pt, policy.pt, curve.csv) is bit-identical for
+    the same seed in another folder; the session's wall time and evaluation counts live in
+    timing.json, which .dvcignore keeps out of DVC's hashes."""
+    again = tmp_path / "elsewhere" / "again"
+    r = runner.invoke(app, _train(arm_erd_file, params, again, steps=LONG, every=EVERY))
+    assert r.exit_code == 0, r.output
+    for name in ("run.json", "checkpoint.pt", "policy.pt", "curve.csv"):
+        assert (again / name).read_bytes() == (uninterrupted / name).read_bytes(), name
+    assert "wall_seconds" not in (again / "run.json").read_text()
+    timing = __import__("json").loads((again / "timing.json").read_text())
+    assert timing["wall_seconds_last_session"] > 0
+    ignored = (Path(__file__).parents[1] / ".dvcignore").read_text().splitlines()
+    assert "timing.json" in ignored
+
+
 def _limit_file_size(limit: int):
     def preexec():
         signal.signal(signal.SIGXFSZ, signal.SIG_IGN)   # write() then fails with EFBIG

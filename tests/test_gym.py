@@ -114,8 +114,8 @@ def test_minari_round_trip(tmp_path, params, monkeypatch):
          "--params", params])
     _ok(["export", "--minari", "mlddpg/pendulum-ou-v0", "--data", str(tmp_path / "p.npz"),
          "--params", params])
-    _ok(["collect", "--minari", "mlddpg/pendulum-ou-v0", "--eval-env", "Pendulum-v1", "--out",
-         str(tmp_path / "back.npz"), "--params", params])
+    _ok(["collect", "--minari", "mlddpg/pendulum-ou-v0", "--out", str(tmp_path / "back.npz"),
+         "--params", params])  # the export recorded its env: no --eval-env
     a, b = erd.load(tmp_path / "p.npz"), erd.load(tmp_path / "back.npz")
     np.testing.assert_array_equal(a.arrays["reward"], b.arrays["reward"])
     np.testing.assert_allclose(a.arrays["state"], b.arrays["state"], rtol=1e-6)
@@ -127,3 +127,36 @@ def test_minari_round_trip(tmp_path, params, monkeypatch):
     ds = minari.load_dataset("mlddpg/pendulum-back-v0")
     rewards = np.concatenate([ep.rewards for ep in ds.iterate_episodes()])
     np.testing.assert_array_equal(rewards, a.arrays["reward"])
+    assert ds.spec.env_spec.id == "Pendulum-v1"
+
+
+@pytest.mark.slow
+def test_an_exported_arm_erd_comes_back_as_the_arm(tmp_path, params, monkeypatch):
+    """export -> collect --minari is the identity on an arm ERD (o_unrelated's noise draws and
+    o_redundant's histories included); the re-import evaluates on the arm without --eval-env,
+    Minari rebuilds the arm with the ERD's constants, and nothing prints a warning."""
+    import minari
+
+    monkeypatch.setenv("MINARI_DATASETS_PATH", str(tmp_path / "minari"))
+    (tmp_path / "minari").mkdir()
+    (tmp_path / "arm.yaml").write_text("arm2: {gear: [20.0, 10.0]}\n")
+    arm = ["--params", str(tmp_path / "arm.yaml")]
+    _ok(["collect", "--env", "arm2", "--size", "2000", "--out", str(tmp_path / "a.npz"), *arm])
+    r = _ok(["export", "--minari", "me/arm-ou-v0", "--obs", "unrelated", "--data",
+             str(tmp_path / "a.npz"), "--author", "a tester", *arm])
+    r2 = _ok(["collect", "--minari", "me/arm-ou-v0", "--out", str(tmp_path / "b.npz"), "--params", params])
+    assert "warn" not in (r.output + r2.output).lower(), r.output + r2.output
+    a, b = erd.load(tmp_path / "a.npz"), erd.load(tmp_path / "b.npz")
+    assert sorted(a.arrays) == sorted(b.arrays)
+    for k in a.arrays:
+        assert a.arrays[k].dtype == b.arrays[k].dtype and np.array_equal(a.arrays[k], b.arrays[k]), k
+    assert b.meta["env"] == "arm2" and b.meta["env_params"] == a.meta["env_params"]
+    assert b.meta["source"] == {"minari": "me/arm-ou-v0"}
+    ds = minari.load_dataset("me/arm-ou-v0")
+    env = ds.recover_environment()
+    assert env.unwrapped.cfg.gear == (20.0, 10.0) and env.observation_space.shape == (18,)
+    _ok(["train", "--algo", "ddpg", "--data", str(tmp_path / "b.npz"), "--obs", "redundant",
+         "--size", "2000", "--seeds", "0", "--steps", "100", "--eval-interval", "50",
+         "--out", str(tmp_path / "run"), *arm])
+    curve = (tmp_path / "run" / "curve.csv").read_text().splitlines()
+    assert len(curve) == 3, curve  # the header and two evaluations on the arm

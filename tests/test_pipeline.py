@@ -58,8 +58,12 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
     gen = json.loads((repo / f"data/eval/{octo}-mlddpg/eval.json").read_text())["generalisation"]
     assert gen["random_actions"] == 20 and gen["seeds"][0]["steps"] <= 70
     assert "| arm2 | unrelated | 1K | ML-DDPG | 2 |" in (repo / "data/report/report.md").read_text()
-    assert (repo / "data/eval/arm2-unrelated-1000-mlddpg/eval.rrd").stat().st_size > 0
-    assert (repo / "dvc.lock").exists()
+    # the recording and its PNG in data/recordings, which no stage reads; the .rrd is no DVC
+    # output (its bytes differ on every write), so dvc.lock names none
+    assert (repo / "data/recordings/arm2-unrelated-1000-mlddpg.rrd").stat().st_size > 0
+    assert (repo / "data/recordings/arm2-unrelated-1000-mlddpg.png").read_bytes()[:4] == b"\x89PNG"
+    lock = (repo / "dvc.lock").read_text()
+    assert ".rrd" not in lock and "timing.json" not in lock
 
     # Python's and numba's caches beside the code (numba writes one when the octopus first
     # runs from a checkout) are no code change: nothing reruns
@@ -89,3 +93,28 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
     # params list for both algorithms of the matrix)
     rep = (repo / "data/representation/report/report.md").read_text()
     assert "| arm2 | unrelated | 1000 | ML-DDPG (reward) |" in rep and "discriminates" in rep
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(shutil.which("dvc", path=str(BIN)) is None, reason="dvc is in the dev extra")
+def test_the_lock_check_names_each_hash_that_differs(tiny_repro):
+    """benchmarks/check_lock.py's comparison on the tiny pipeline's own lock: nothing against
+    itself; a changed output hash, a dependency only one side has and changed params each named."""
+    import copy
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "check_lock", Path(__file__).parents[1] / "benchmarks" / "check_lock.py")
+    check = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(check)
+    lock = yaml.safe_load((tiny_repro.path / "dvc.lock").read_text())
+    assert check.compare(lock, lock) == []
+    other = copy.deepcopy(lock)
+    stage = next(s for s, body in other["stages"].items() if body.get("outs"))
+    out = other["stages"][stage]["outs"][0]
+    out["md5"] = "0" * 32
+    other["stages"][stage]["deps"].append({"path": "data/leftover", "md5": "1" * 32})
+    other["stages"][stage]["params"] = {"params.yaml": {"train.steps": -1}}
+    assert check.compare(lock, other) == [
+        f"{stage}: dep data/leftover: not in the committed lock",
+        f"{stage}: out {out['path']}: hash differs", f"{stage}: params differ"]

@@ -242,6 +242,58 @@ def test_eval_recording_round_trip(trained_run, tmp_path, params_file):
     np.testing.assert_allclose([s["return"] for s in result["seeds"]], curve, rtol=1e-6)
     assert result["zero_action_return"] == pytest.approx(zero_action_return("arm2", Params()))
     assert (tmp_path / "fig4.png").read_bytes()[:4] == b"\x89PNG"
+    # the recording's time series as a PNG beside it: one row per entity the recording plots
+    png = (rrd.parent / "episode.png").read_bytes()
+    width, height = int.from_bytes(png[16:20], "big"), int.from_bytes(png[20:24], "big")
+    entities = ("joints/angle", "joints/velocity", "tip/x", "tip/y", "action", "control",
+                "reward", "learned_state")
+    assert png[:4] == b"\x89PNG" and (width, height) == (7 * 110, round(len(entities) * 1.8 * 110))
+    assert result["recording_png"] == str(rrd.parent / "episode.png")
+
+
+def _free_port() -> int:
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_view_serves_the_recording_over_http_and_stops_on_ctrl_c(trained_run, tmp_path, params_file):
+    import signal
+    import subprocess
+    import sys
+    import time
+    import urllib.request
+
+    r = runner.invoke(app, ["eval", str(trained_run), "--out", str(tmp_path), "--params", str(params_file)])
+    assert r.exit_code == 0, r.output
+    web, grpc = _free_port(), _free_port()
+    proc = subprocess.Popen([sys.executable, "-m", "mlddpg", "view", str(tmp_path / "eval.rrd"),
+                             "--port", str(web), "--grpc-port", str(grpc)],
+                            stderr=subprocess.PIPE, text=True)
+    try:
+        page, t0 = None, time.time()
+        while page is None and time.time() - t0 < 60 and proc.poll() is None:
+            try:
+                page = urllib.request.urlopen(f"http://127.0.0.1:{web}/", timeout=2).read().decode()
+            except OSError:
+                time.sleep(0.2)
+        assert page is not None and "Rerun" in page, proc.poll()
+        proc.send_signal(signal.SIGINT)
+        _, stderr = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0, stderr
+    assert f"http://localhost:{web}/?url=rerun%2Bhttp%3A%2F%2Flocalhost%3A{grpc}%2Fproxy" in stderr
+    assert f"ssh -L {web}:localhost:{web} -L {grpc}:localhost:{grpc}" in stderr
+    with __import__("socket").socket() as s:  # a taken port: one line, exit 2
+        s.bind(("127.0.0.1", 0))
+        s.listen()
+        taken = s.getsockname()[1]
+        r = runner.invoke(app, ["view", str(tmp_path / "eval.rrd"), "--port", str(taken)])
+    assert r.exit_code == 2 and f"cannot listen on 127.0.0.1:{taken}" in r.stderr, r.output
 
 
 def test_eval_bad_recording_path_exit_2(trained_run, tmp_path, params_file):

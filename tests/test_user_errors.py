@@ -163,6 +163,7 @@ def test_ctrl_c_exits_130_keeps_the_checkpoint_and_resumes_exactly(arm_erd_file,
     (["export", "--minari", "me/x-v0", "--data", "{junk}"], 2, "unreadable ERD"),
     (["export", "--minari", "me/x-v0", "--data", "{erd}", "--obs", "pixels"], 2, "unknown --obs"),
     (["collect", "--minari", "nobody/nothing-v0"], 2, "not found locally"),
+    (["export", "--minari", "armdata", "--data", "{erd}"], 2, "needs (namespace/)name-vN"),
 ])
 def test_every_command_worst_inputs(arm_erd_file, tmp_path, args, code, match):
     (tmp_path / "junk.npz").write_bytes(b"PK\x03\x04 not really")

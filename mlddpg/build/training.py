@@ -13,9 +13,10 @@ from mlddpg.common.errors import UserError
 from mlddpg.common.folder_lock import hold
 from mlddpg.learn import checkpoint as checkpoints
 from mlddpg.learn import trainer
+from mlddpg.runs.spec import TIMING
 
-RUN_FILES = ("policy.pt", "run.json", "curve.csv", checkpoints.NEWEST, checkpoints.PREVIOUS,
-             "eval.json", "eval.rrd", "fig4.png", "representation.png")  # `mlddpg eval RUN`'s too
+RUN_FILES = ("policy.pt", "run.json", TIMING, "curve.csv", checkpoints.NEWEST, checkpoints.PREVIOUS,
+             "eval.json", "eval.rrd", "eval.png", "fig4.png", "representation.png")  # `mlddpg eval RUN`'s too
 
 
 def prepare_run_folder(out: Path, resume: bool, force: bool) -> None:

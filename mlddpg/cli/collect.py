@@ -32,7 +32,7 @@ def _collect_minari(p, dataset: str, seed: int, eval_env: str | None, out: Path)
 
     data = import_dataset(dataset, p, seed, eval_env)
     erd.save(data, out)
-    note = "" if data.meta["evaluation"] else "; it names no env: training runs with evaluation off"
+    note = "" if data.meta.get("evaluation", True) else "; it names no env: training runs with evaluation off"
     err.print(f"wrote {out}: {data.size} transitions, {data.meta['episodes']} episodes of Minari "
               f"dataset {dataset} (plant {data.meta['env']}){note}")
 
@@ -80,15 +80,19 @@ def export(
     data: Path = typer.Option(..., help="ERD .npz"),
     obs: str = typer.Option("state", help="observation type the dataset holds: state | unrelated "
                             "| redundant"),
+    author: str | None = typer.Option(None, help="the dataset's author (Minari metadata)"),
+    author_email: str | None = typer.Option(None, help="the author's contact (Minari metadata)"),
     params: Path = ParamsOpt,
 ) -> None:
-    """Write an ERD as a Minari dataset (under MINARI_DATASETS_PATH)."""
+    """Write an ERD as a Minari dataset (under MINARI_DATASETS_PATH) that `collect --minari`
+    imports back as the same ERD, evaluated on its own plant."""
     from mlddpg.build.inputs import load_prefix
     from mlddpg.cli.app import checked_obs
-    from mlddpg.data.minari_io import export_erd
+    from mlddpg.data.minari_io import check_id, export_erd
 
     p = load_params(params)
     obs = checked_obs(obs)
+    check_id(minari)
     erd_ = load_prefix(data, None, p)
-    where = export_erd(erd_, minari, obs, p)
+    where = export_erd(erd_, minari, obs, p, author, author_email)
     err.print(f"wrote Minari dataset {minari} ({erd_.size} transitions, o_{obs}) at {where}")

@@ -1,4 +1,5 @@
-"""`mlddpg eval`: each seed's final policy on the evaluation reference (eval.json, Fig. 4, .rrd)."""
+"""`mlddpg eval`: each seed's final policy on the evaluation reference (eval.json, Fig. 4, .rrd
+and its PNG); `mlddpg view`: a recording in Rerun's web viewer, for a machine without a display."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import typer
 
 from mlddpg.cli.app import ParamsOpt, app, err, load_params, override, threads_for, threads_opt, user_errors
 from mlddpg.cli.help import default
+from mlddpg.common.errors import UserError
 
 
 @app.command("eval")
@@ -32,4 +34,55 @@ def eval_(
     err.print(f"mean return {result['mean_return']:.1f} over seeds {[s['seed'] for s in result['seeds']]} "
               f"(zero action {result['zero_action_return']:.1f}); wrote {where}/eval.json, fig4.png, "
               "representation.png"
-              + (f", {result['recording']}" if "recording" in result else ""))
+              + (f", {result['recording']} and {result['recording_png']}" if "recording" in result else ""))
+
+
+def _free(bind: str, port: int, flag: str) -> None:
+    import socket
+
+    with socket.socket(socket.AF_INET6 if ":" in bind else socket.AF_INET) as s:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as the viewer binds
+        try:
+            s.bind((bind, port))
+        except OSError as exc:
+            raise UserError(f"cannot listen on {bind}:{port} ({exc.strerror}); {flag} picks "
+                            "another port") from None
+
+
+@app.command()
+@user_errors
+def view(
+    recording: Path = typer.Argument(..., help="a Rerun recording (.rrd), e.g. data/eval/RUN/eval.rrd"),
+    port: int = typer.Option(9090, help="HTTP port of the web viewer (Rerun's default)"),
+    grpc_port: int = typer.Option(9876, help="gRPC port the page reads the recording from "
+                                  "(Rerun's default)"),
+    bind: str = typer.Option("127.0.0.1", help="address to listen on (0.0.0.0: every interface)"),
+) -> None:
+    """Serve a recording in Rerun's web viewer and print its address; Ctrl-C stops it. On a
+    remote machine, forward both ports: ssh -L 9090:localhost:9090 -L 9876:localhost:9876 HOST."""
+    import os
+    import subprocess
+
+    from mlddpg.evaluate.recording import viewer_command, viewer_url
+
+    if not recording.is_file():
+        raise UserError(f"{recording}: no such recording")
+    _free(bind, port, "--port")
+    _free(bind, grpc_port, "--grpc-port")
+    host = "localhost" if bind in ("127.0.0.1", "::1", "0.0.0.0", "::") else bind
+    proc = subprocess.Popen(viewer_command(recording, port, grpc_port, bind),
+                            env=os.environ | {"RUST_LOG": "warn"}, stdin=subprocess.DEVNULL)
+    err.print(f"serving {recording}: open {viewer_url(host, port, grpc_port)}\n"
+              f"  from another machine: ssh -L {port}:localhost:{port} -L {grpc_port}:localhost:"
+              f"{grpc_port} HOST, then the same address; Ctrl-C stops it", highlight=False, soft_wrap=True)
+    try:
+        code = proc.wait()
+    except KeyboardInterrupt:  # Ctrl-C (or SIGTERM): how a server is meant to stop
+        code = 0
+        err.print("stopped the viewer")
+    finally:
+        if proc.poll() is None:
+            proc.terminate()
+            proc.wait(timeout=10)
+    if code != 0:
+        raise UserError(f"the Rerun viewer stopped with exit code {code}")

@@ -1,9 +1,15 @@
 """Minari datasets in and out: a local dataset becomes an ERD with all three observation types,
-and an ERD becomes a Minari dataset.
+and an ERD becomes a Minari dataset that comes back as the same ERD.
 
 Datasets are found where Minari looks (``MINARI_DATASETS_PATH``, else ``~/.minari``);
 fetching one is `minari download`'s job. The observation noise of o_unrelated is drawn once,
 at import, from the import's seed, so both algorithms and every prefix see the same inputs.
+
+An export records what a re-import needs: the env spec of the plant's registered Gymnasium id
+(or of the Gymnasium id the ERD came from) with the plant's constants, the ERD's own metadata
+(``RECORD`` in the dataset's metadata.json) and, in each episode's infos, every observation
+type and the internal states. Such a dataset imports back as the ERD it was and evaluates
+on its plant without ``--eval-env``.
 """
 
 from __future__ import annotations
@@ -11,11 +17,12 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
+import warnings
 from pathlib import Path
 
 import numpy as np
 
-from mlddpg.common.errors import DataError
+from mlddpg.common.errors import DataError, UserError
 from mlddpg.common.schema import to_dict
 from mlddpg.common.seeding import collection_streams
 from mlddpg.config.observation_types import OBS_TYPES
@@ -67,9 +74,28 @@ def _episode_rows(ep, builders: dict, rngs: dict) -> dict[str, np.ndarray]:
     return rows
 
 
+def check_id(dataset_id: str) -> str:
+    """Minari's rule for a dataset id, (namespace/)name-vN, checked before anything is written."""
+    from minari.dataset.minari_dataset import parse_dataset_id
+
+    try:
+        version = parse_dataset_id(dataset_id)[2]
+    except (TypeError, ValueError):
+        version = None
+    if version is None:
+        raise UserError(f"Minari dataset id {dataset_id!r}: Minari needs (namespace/)name-vN, "
+                        f"for example me/{dataset_id.rsplit('/', 1)[-1] or 'data'}-v0")
+    return dataset_id
+
+
 def import_dataset(dataset_id: str, params: Params, seed: int = 0, eval_env: str | None = None) -> ERD:
-    """The whole dataset as an ERD; its env (or ``eval_env``) is the ERD's plant, for evaluation."""
+    """The whole dataset as an ERD. A dataset that ``export_erd`` wrote comes back as the ERD it
+    was (its plant, constants and every observation type); any other gets its env (or
+    ``eval_env``) as the ERD's plant, for evaluation, and observations built here."""
     ds = _load(dataset_id)
+    record = ds.storage.metadata.get(RECORD)
+    if record is not None:
+        return _import_own(ds, dataset_id, record, eval_env)
     n, p, _, _ = _spaces(ds, dataset_id)
     env = eval_env or (ds.env_spec.id if ds.env_spec is not None else None)
     cfg = params.gym.__class__(**(to_dict(params.gym) | {"id": env or f"minari:{dataset_id}"}))
@@ -80,57 +106,127 @@ def import_dataset(dataset_id: str, params: Params, seed: int = 0, eval_env: str
         rows = _episode_rows(ep, builders, rngs)
         rows["episode"] = np.full(len(rows["reward"]), i, np.int32)
         parts.append(rows)
+    meta = new_meta(cfg.id, to_dict(cfg), seed, {k: b.dim for k, b in builders.items()}, n, p,
+                    max((len(r["reward"]) for r in parts), default=0), evaluation=env is not None,
+                    source={"minari": dataset_id})
+    return _assemble(dataset_id, parts, meta)
+
+
+def _assemble(dataset_id: str, parts: list[dict], meta: dict) -> ERD:
     if not parts:
         raise DataError(f"Minari dataset {dataset_id!r} holds no episodes")
-    meta = new_meta(cfg.id, to_dict(cfg), seed, {k: b.dim for k, b in builders.items()}, n, p,
-                    max(len(r["reward"]) for r in parts), evaluation=env is not None,
-                    source={"minari": dataset_id})
     arrays = {k: np.concatenate([r[k] for r in parts]).astype(dtype)
               for k, (dtype, _) in array_fields(meta).items()}
     check_arrays(f"Minari dataset {dataset_id!r}", arrays)
     return finish(arrays, meta, len(parts))
 
 
+# Per-step arrays an export keeps in each episode's infos (T + 1 rows: o_0 .. o_T), so that a
+# re-import gets the ERD's own observations, noise draws included, and its internal states.
+CARRIED = tuple(f"obs_{k}" for k in OBS_TYPES) + ("state",)
+FINISHED = ("size", "episodes", "action_mean", "action_std", "source")  # ``finish`` recomputes
+
+
+def _import_own(ds, dataset_id: str, record: dict, eval_env: str | None) -> ERD:
+    if eval_env is not None and eval_env != record["env"]:
+        raise UserError(f"Minari dataset {dataset_id!r} holds an ERD of {record['env']} (its "
+                        f"record says so); --eval-env {eval_env} does not apply")
+    parts = []
+    for i, ep in enumerate(ds.iterate_episodes()):
+        act = np.asarray(ep.actions, np.float64)
+        rows = {"action": act, "reward": np.asarray(ep.rewards, np.float64),
+                "terminated": np.asarray(ep.terminations, bool),
+                "truncated": np.asarray(ep.truncations, bool),
+                "step": np.arange(len(act), dtype=np.int32),
+                "episode": np.full(len(act), i, np.int32)}
+        for key in CARRIED:
+            seq = np.asarray(ep.infos[key])
+            rows[key], rows[f"next_{key}"] = seq[:-1], seq[1:]
+        parts.append(rows)
+    meta = {k: v for k, v in record.items() if k not in FINISHED} | {"source": {"minari": dataset_id}}
+    return _assemble(dataset_id, parts, meta)
+
+
+def _sequence(o: np.ndarray, o2: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """One episode's o_0 .. o_T from its rows of (o, o')."""
+    return np.concatenate((o[idx], o2[idx[-1:]]))
+
+
 def _buffers(data: ERD, obs_type: str) -> list:
     from minari.data_collector import EpisodeBuffer
 
-    o, o2 = data.obs(obs_type)
-    out, a = [], data.arrays
+    a = data.arrays
+    out = []
     for e in np.unique(a["episode"]):
         idx = np.flatnonzero(a["episode"] == e)
-        out.append(EpisodeBuffer(id=int(e), observations=np.concatenate((o[idx], o2[idx[-1:]])),
+        infos = {key: _sequence(a[key], a[f"next_{key}"], idx) for key in CARRIED}
+        out.append(EpisodeBuffer(id=int(e), observations=_sequence(*data.obs(obs_type), idx),
                                  actions=a["action"][idx], rewards=a["reward"][idx].tolist(),
                                  terminations=a["terminated"][idx].tolist(),
-                                 truncations=a["truncated"][idx].tolist()))
+                                 truncations=a["truncated"][idx].tolist(), infos=infos))
     return out
 
 
-def export_dataset(data: ERD, dataset_id: str, obs_type: str = "state", low=None, high=None) -> Path:
+RECORD = "mlddpg_erd"  # the key of the ERD's metadata in the dataset's metadata.json
+
+
+def _env_specs(meta: dict, obs_type: str):
+    """(env spec, evaluation env spec) of the plant or Gymnasium env the ERD came from, or
+    (None, None) where it names none. A plant's spec carries its constants, so Minari's
+    ``recover_environment()`` builds the same plant."""
+    import dataclasses
+
+    import gymnasium as gym
+
+    import mlddpg.envs.make  # noqa: F401 (registers the plants' Gymnasium ids)
+    from mlddpg.config.plants import PLANTS, plant
+
+    name = meta["env"]
+    if not meta.get("evaluation", True):
+        return None, None
+    try:
+        spec = gym.spec(plant(name).gym_id)
+    except gym.error.Error:
+        return None, None
+    if name not in PLANTS:
+        return spec, spec
+    kw = {"obs_type": obs_type, "params": meta["env_params"]}
+    return tuple(dataclasses.replace(spec, kwargs=kw | {"reference": r}) for r in ("train", "eval"))
+
+
+def _describe(data: ERD, obs_type: str) -> str:
+    m = data.meta
+    return (f"An mlddpg ERD of {m['env']}: {data.size} transitions in {m['episodes']} episodes "
+            f"(seed {m['seed']}), observations o_{obs_type}; every episode's infos hold "
+            f"{', '.join(CARRIED)}, and metadata key {RECORD!r} the ERD's record.")
+
+
+def export_dataset(data: ERD, dataset_id: str, obs_type: str = "state", low=None, high=None,
+                   author: str | None = None, author_email: str | None = None) -> Path:
     """Write ``data`` seen through ``obs_type`` as Minari dataset ``dataset_id``; the folder
     appears complete or not at all (built in a temporary root, then moved)."""
     import gymnasium as gym
     import minari
     from minari.storage.datasets_root_dir import get_dataset_path
 
+    check_id(dataset_id)
     root = get_dataset_path()
     n = data.obs(obs_type)[0].shape[1]
-    act_space = gym.spaces.Box(np.asarray(low, np.float32), np.asarray(high, np.float32))
-    obs_space = gym.spaces.Box(-np.inf, np.inf, (n,), np.float32)
+    env, eval_env = _env_specs(data.meta, obs_type)
     tmp = Path(tempfile.mkdtemp(prefix=".mlddpg-export-", dir=root))
     old = os.environ.get("MINARI_DATASETS_PATH")
     try:
         os.environ["MINARI_DATASETS_PATH"] = str(tmp)
-        minari.create_dataset_from_buffers(dataset_id, _buffers(data, obs_type), env=None,
-                                           action_space=act_space, observation_space=obs_space,
-                                           algorithm_name="mlddpg ERD (OU exploration)",
-                                           data_format="hdf5")
-        built = get_dataset_path(dataset_id)
-        final = root / built.relative_to(tmp)
-        if final.exists():
-            raise DataError(f"Minari dataset {dataset_id!r} exists already at {final}")
-        final.parent.mkdir(parents=True, exist_ok=True)
-        os.replace(built, final)
-        return final
+        with warnings.catch_warnings():  # Minari's advice on the fields left empty on purpose
+            warnings.filterwarnings("ignore", category=UserWarning, module=r"minari\.")
+            ds = minari.create_dataset_from_buffers(
+                dataset_id, _buffers(data, obs_type), env=env, eval_env=eval_env,
+                action_space=gym.spaces.Box(np.asarray(low, np.float32), np.asarray(high, np.float32)),
+                observation_space=gym.spaces.Box(-np.inf, np.inf, (n,), np.float32),
+                algorithm_name="mlddpg ERD (OU exploration)", author=author, author_email=author_email,
+                description=_describe(data, obs_type), data_format="hdf5")
+        ds.storage.update_metadata({RECORD: data.meta})
+        return _move(tmp, root, dataset_id)
     finally:
         if old is None:
             os.environ.pop("MINARI_DATASETS_PATH", None)
@@ -139,15 +235,29 @@ def export_dataset(data: ERD, dataset_id: str, obs_type: str = "state", low=None
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def export_erd(data: ERD, dataset_id: str, obs_type: str, p: Params) -> Path:
+def _move(tmp: Path, root: Path, dataset_id: str) -> Path:
+    from minari.storage.datasets_root_dir import get_dataset_path
+
+    built = get_dataset_path(dataset_id)
+    final = root / built.relative_to(tmp)
+    if final.exists():
+        raise DataError(f"Minari dataset {dataset_id!r} exists already at {final}")
+    final.parent.mkdir(parents=True, exist_ok=True)
+    os.replace(built, final)
+    return final
+
+
+def export_erd(data: ERD, dataset_id: str, obs_type: str, p: Params, author: str | None = None,
+               author_email: str | None = None) -> Path:
     """`mlddpg export`: ``data`` as Minari dataset ``dataset_id``, its action space the plant's
     actuator range where the ERD names an env (its data's range otherwise)."""
     from mlddpg.envs.make import make_task, with_plant
 
+    check_id(dataset_id)
     env, dim = data.meta["env"], data.meta["action_dim"]
     task = make_task(env, with_plant(p, env, data.meta["env_params"]), "train") \
         if data.meta.get("evaluation", True) else None
     low = task.action_low if task is not None else data.arrays["action"].min(0)
     high = task.action_high if task is not None else data.arrays["action"].max(0)
     return export_dataset(data, dataset_id, obs_type, np.broadcast_to(low, (dim,)),
-                          np.broadcast_to(high, (dim,)))
+                          np.broadcast_to(high, (dim,)), author, author_email)

@@ -14,7 +14,7 @@ import numpy as np
 
 from mlddpg.common.errors import ConfigError, SimulationError
 from mlddpg.config.plant_constants import Arm2Config
-from mlddpg.envs.as_gym import TaskEnv, check_obs_type
+from mlddpg.envs.as_gym import TaskEnv, check_obs_type, constants
 from mlddpg.envs.batch import SeedBatch
 from mlddpg.envs.observations import (
     Parts,
@@ -311,12 +311,13 @@ def make_builders(cfg: Arm2Config) -> dict:
 
 
 class TwoLinkArm(TaskEnv):
-    """Gymnasium env ``mlddpg/TwoLinkArm-v0``: obs_type in {"unrelated", "redundant"},
-    reference in {"train", "eval"}; info carries the internal state, the tip and its distance."""
+    """Gymnasium env ``mlddpg/TwoLinkArm-v0``: obs_type in {"unrelated", "redundant", "state"},
+    reference in {"train", "eval"}, params the plant's constants (an ``Arm2Config`` or its
+    mapping); info carries the internal state, the tip and its distance."""
 
     def __init__(self, obs_type: str = "unrelated", reference: str = "train",
-                 params: Arm2Config | None = None):
-        self.cfg = params if params is not None else Arm2Config()
+                 params: Arm2Config | dict | None = None):
+        self.cfg = constants(Arm2Config, params)
         self.obs_type = check_obs_type(obs_type)
         super().__init__(TwoLinkArmTask(self.cfg, reference), make_builders(self.cfg)[obs_type])
 

@@ -10,12 +10,25 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 
+from mlddpg.common.schema import build
 from mlddpg.config.observation_types import check
+from mlddpg.config.plant_constants import upgrade_recorded
 
 
 def check_obs_type(obs_type: str) -> str:
     check(obs_type, "obs_type")
     return obs_type
+
+
+def constants(cls: type, params):
+    """A plant's constants from an env's ``params`` argument: None (the defaults), an instance
+    of ``cls``, or a mapping as records hold it (what an exported Minari dataset's env spec
+    passes, so ``recover_environment()`` builds the plant the data came from)."""
+    if params is None:
+        return cls()
+    if isinstance(params, cls):
+        return params
+    return build(cls, upgrade_recorded(cls, dict(params)), "params")
 
 
 class TaskEnv(gym.Env):

@@ -20,7 +20,7 @@ import numpy as np
 
 from mlddpg.common.errors import ConfigError, SimulationError
 from mlddpg.config.plant_constants import OctopusConfig
-from mlddpg.envs.as_gym import TaskEnv, check_obs_type
+from mlddpg.envs.as_gym import TaskEnv, check_obs_type, constants
 from mlddpg.envs.observations import (
     Parts,
     RedundantObservation,
@@ -343,13 +343,14 @@ def make_builders(cfg: OctopusConfig) -> dict:
 
 
 class OctopusArm(TaskEnv):
-    """Gymnasium env ``mlddpg/OctopusArm-v0``: obs_type in {"unrelated", "redundant"},
-    reference in {"train", "eval"}; actions in [0, 1]^36 ordered per compartment (dorsal,
-    transversal, ventral) from base to tip; info["state"] is the 96-dim internal state."""
+    """Gymnasium env ``mlddpg/OctopusArm-v0``: obs_type in {"unrelated", "redundant", "state"},
+    reference in {"train", "eval"}, params the constants (an ``OctopusConfig`` or its mapping);
+    actions in [0, 1]^36 ordered per compartment (dorsal, transversal, ventral) from base to
+    tip; info["state"] is the 96-dim internal state."""
 
     def __init__(self, obs_type: str = "unrelated", reference: str = "train",
-                 params: OctopusConfig | None = None):
-        self.cfg = params if params is not None else OctopusConfig()
+                 params: OctopusConfig | dict | None = None):
+        self.cfg = constants(OctopusConfig, params)
         self.obs_type = check_obs_type(obs_type)
         super().__init__(OctopusTask(self.cfg, reference), make_builders(self.cfg)[obs_type])
 

@@ -77,3 +77,35 @@ def representation(roll, task, seed: int, title: str, path: str | Path) -> Path:
     fig.suptitle(title, fontsize=9)
     fig.tight_layout()
     return save_png(fig, path)
+
+
+def recording_series(groups: Sequence[tuple[str, object]], task, seeds: Sequence[int], bound: float,
+                     title: str, path: str | Path) -> Path:
+    """The time series of a recording as one PNG, for a reader without a display: a row per
+    entity (``Rollout.time_series``: the plant's series, action, control, reward, learned
+    state), a column per episode group (the octopus's generalisation test beside the
+    evaluation), every seed's first episode overlaid (the learned state: the first seed's)."""
+    per = [[roll.time_series(k, task, bound) for k in range(len(seeds))] for _, roll in groups]
+    names = list(per[0][0])
+    fig, axes = plt.subplots(len(names), len(groups), figsize=(7 * len(groups), 1.8 * len(names)),
+                             sharex="col", squeeze=False)
+    dt = task.control_dt
+    for col, ((prefix, _), rows) in enumerate(zip(groups, per)):
+        for row, name in enumerate(names):
+            ax = axes[row, col]
+            for k, (seed, series) in enumerate(zip(seeds, rows)):
+                if name == "learned_state" and k > 0:
+                    break
+                labels, values, steps = series[name]
+                for j, label in enumerate(labels):
+                    ax.plot(steps * dt, values[:, j], lw=0.6 if name == "learned_state" else 0.9,
+                            color=f"C{k}", ls=("-", "--", ":", "-.")[j % 4],
+                            label=f"seed {seed} {label}" if len(labels) * len(seeds) <= 12 else None)
+            ax.set_title(f"{prefix}{name}", fontsize=8, loc="left")
+            ax.grid(alpha=0.3)
+            if ax.get_legend_handles_labels()[0]:
+                ax.legend(fontsize=6, ncol=3, loc="upper right")
+        axes[-1, col].set_xlabel("time [s]")
+    fig.suptitle(title, fontsize=9)
+    fig.tight_layout()
+    return save_png(fig, path)

@@ -1,7 +1,7 @@
 """`mlddpg eval`: each seed's final policy on the evaluation reference, recorded.
 
-It writes eval.json, Fig. 4 (``evaluate.figures``) and the Rerun recording
-(``evaluate.recording``); the plant is the one the run learned on, as its policy.pt records it.
+It writes eval.json, Fig. 4 and the recording's PNG (``evaluate.figures``) and the Rerun
+recording (``evaluate.recording``); the plant is the one the run learned on, as its policy.pt records it.
 """
 
 from __future__ import annotations
@@ -94,7 +94,8 @@ def evaluate_run(run_dir: str | Path, params: Params, out: str | Path | None = N
                  rrd: str | Path | None = None, record: bool = True) -> dict:
     """`mlddpg eval`: roll out every seed's final policy once on the evaluation reference;
     write ``eval.json`` and the Fig. 4 PNG into ``out`` (default the run folder) and the
-    Rerun recording to ``rrd`` (default ``out/eval.rrd``), holding the run folder's lock and
+    Rerun recording to ``rrd`` (default ``out/eval.rrd``) with its time series as a PNG beside
+    it (``eval.png``: read without a display), holding the run folder's lock and
     the output folder's (one writer each). Returns the JSON content."""
     run_dir = Path(run_dir)
     out = Path(out) if out is not None else run_dir
@@ -122,14 +123,16 @@ def _evaluate(run_dir: Path, params: Params, out: Path, rrd, record: bool) -> di
     if gen is not None:
         result["generalisation"] = gen[0]
         episodes.append(("generalisation/", gen[1]))
-    if record:
-        rrd = Path(rrd) if rrd is not None else out / "eval.rrd"
-        recording.write(rrd, [(p, r.first_episodes()) for p, r in episodes], evaluator.tasks[0],
-                        policy.seeds, bound,
-                        recording_id=f"mlddpg-eval-{run_dir.name}")
-        result["recording"] = str(rrd)
     name = f"{spec.env} o_{spec.obs_type} {spec.size // 1000}K {spec.algo}" + \
         (f" ({spec.objective})" if spec.objective else "")
+    if record:
+        rrd = Path(rrd) if rrd is not None else out / "eval.rrd"
+        groups = [(p, r.first_episodes()) for p, r in episodes]
+        recording.write(rrd, groups, evaluator.tasks[0], policy.seeds, bound,
+                        recording_id=f"mlddpg-eval-{run_dir.name}")
+        figures.recording_series(groups, evaluator.tasks[0], policy.seeds, bound,
+                                 f"{rrd.name}: {name}", rrd.with_suffix(".png"))
+        result["recording"], result["recording_png"] = str(rrd), str(rrd.with_suffix(".png"))
     figures.fig4(roll.first_episodes(), evaluator.tasks[0], policy.seeds, f"Fig. 4: {name}",
                  out / "fig4.png")
     figures.representation(roll.first_episodes(), evaluator.tasks[0], policy.seeds[0],

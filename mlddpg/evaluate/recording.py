@@ -78,21 +78,10 @@ def write(path: str | Path, episodes: Sequence[tuple[str, object]], task, seeds:
             n = int(roll.valid[k].sum())
             root = f"{prefix}seed_{seed}"
             s_steps, a_steps = np.arange(n + 1), np.arange(n)
-            plant = task.series(roll.state[k, : n + 1])
-            for name, (names, values) in plant.items():
-                _series(rec, f"{root}/{name}", names, values, s_steps, dt)
-            p = roll.action.shape[2]
-            act = np.concatenate((roll.action[k, :n], np.full((n, 2), [bound, -bound])), 1)
-            _series(rec, f"{root}/action", [f"a_{i + 1}" for i in range(p)] + ["+bound", "-bound"],
-                    act, a_steps, dt)
-            _series(rec, f"{root}/control", [f"u_{i + 1}" for i in range(p)], roll.control[k, :n],
-                    a_steps, dt)
-            _series(rec, f"{root}/reward", ["r"], roll.reward[k, :n], a_steps + 1, dt)
+            for name, (names, values, steps) in roll.time_series(k, task, bound).items():
+                _series(rec, f"{root}/{name}", names, values, steps, dt)
             if roll.features is not None:
-                f = roll.features[k, :n]
-                _series(rec, f"{root}/learned_state", [f"s_{i + 1}" for i in range(f.shape[1])], f,
-                        a_steps, dt)
-                xy = pca_2d(f.astype(np.float64))
+                xy = pca_2d(roll.features[k, :n].astype(np.float64))
                 rec.send_columns(f"{root}/learned_state_pca", indexes=_index(a_steps, dt),
                                  columns=rr.Points2D.columns(positions=xy).partition([1] * n))
             if not drawn:
@@ -108,3 +97,21 @@ def write(path: str | Path, episodes: Sequence[tuple[str, object]], task, seeds:
         if tmp.exists():
             tmp.unlink()
     return path
+
+
+def viewer_command(path: str | Path, web_port: int, grpc_port: int, bind: str) -> list[str]:
+    """The pinned rerun-sdk's own viewer binary serving ``path`` in its web viewer over HTTP on
+    ``web_port``; the page reads the recording from a gRPC server on ``grpc_port``. (The binary
+    itself, not ``python -m rerun_cli``: that wrapper would leave it running when stopped.)"""
+    import importlib.util
+
+    where = importlib.util.find_spec("rerun_cli").submodule_search_locations[0]
+    return [str(Path(where) / "rerun"), "--serve-web", str(path), "--bind", bind,
+            "--web-viewer-port", str(web_port), "--port", str(grpc_port)]
+
+
+def viewer_url(host: str, web_port: int, grpc_port: int) -> str:
+    """The address to open: the web viewer's page, told where its gRPC server is."""
+    from urllib.parse import quote
+
+    return f"http://{host}:{web_port}/?url=" + quote(f"rerun+http://{host}:{grpc_port}/proxy", safe="")

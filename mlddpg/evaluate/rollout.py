@@ -52,6 +52,26 @@ class Rollout:
                 for f in dataclasses.fields(self) for v in [getattr(self, f.name)]}
         return Rollout(**(pick | {"episodes": 1}))
 
+    def time_series(self, k: int, task, bound: float) -> dict[str, tuple[list[str], np.ndarray, np.ndarray]]:
+        """What a recording (and its PNG) shows of row k: entity -> (component names, values
+        (m, c), control steps (m,)). The plant's series (``task.series``) over s_0 .. s_n; the
+        actor's output beside the saturation bound +-b; the control that reached the plant;
+        the reward, at the step it arrives; the learned state s = layer 1 (o_t) where recorded."""
+        n = int(self.valid[k].sum())
+        s_steps, a_steps = np.arange(n + 1), np.arange(n)
+        out = {name: (list(names), np.asarray(values), s_steps)
+               for name, (names, values) in task.series(self.state[k, : n + 1]).items()}
+        p = self.action.shape[2]
+        out["action"] = ([f"a_{i + 1}" for i in range(p)] + ["+bound", "-bound"],
+                         np.concatenate((self.action[k, :n], np.full((n, 2), [bound, -bound])), 1),
+                         a_steps)
+        out["control"] = ([f"u_{i + 1}" for i in range(p)], self.control[k, :n], a_steps)
+        out["reward"] = (["r"], self.reward[k, :n, None], a_steps + 1)
+        if self.features is not None:
+            f = self.features[k, :n]
+            out["learned_state"] = ([f"s_{i + 1}" for i in range(f.shape[1])], f, a_steps)
+        return out
+
     def episode_summary(self, gamma: float, bound: float) -> np.ndarray:
         """(K E, 7) rows of ``Measures`` (curve.csv's columns) over the policy's steps (after
         any warm-up).

@@ -32,7 +32,7 @@ from mlddpg.learn import engine as engines
 from mlddpg.learn.ddpg import Learner, make_learner
 from mlddpg.learn.policy_file import save_policy
 from mlddpg.runs.curve import write_curve
-from mlddpg.runs.spec import RunSpec, write_run_json
+from mlddpg.runs.spec import TIMING, RunSpec, write_run_json, write_timing
 
 
 class Source(Protocol):
@@ -182,8 +182,8 @@ def train(run: Run, tr: Source, evaluator: CurveEvaluation, out: str | Path,
     save_policy(out / "policy.pt", run.spec, record, st.learner.actor, st.learner.critic,
                 tr.action_mean, tr.action_std)
     write_run_json(out / "run.json", run.spec.as_dict() | record | {
-        "status": "complete", "steps": st.step, "mlddpg_version": mlddpg.__version__,
-        "wall_seconds_last_session": time.perf_counter() - t0,
-        "evaluations_last_session": {"in_trainer": getattr(evaluator, "here", None),
-                                     "in_worker": getattr(evaluator, "sent", None)}})
+        "status": "complete", "steps": st.step, "mlddpg_version": mlddpg.__version__})
+    write_timing(out / TIMING, {"wall_seconds_last_session": time.perf_counter() - t0,
+                                "evaluations_last_session": {"in_trainer": getattr(evaluator, "here", None),
+                                                             "in_worker": getattr(evaluator, "sent", None)}})
     return out

@@ -39,6 +39,16 @@ class RunSpec:
                    d.get("model"), d.get("objective"))
 
 
+TIMING = "timing.json"  # a run folder's measurements of its last session (.dvcignore'd)
+
+
+def write_timing(path: Path, record: dict) -> None:
+    """What the last session of a run measured (wall seconds, where its evaluations ran):
+    kept out of run.json, which must be the same bits for the same seed, and out of DVC's
+    hashes (``.dvcignore``)."""
+    write_text(path, json.dumps(record, indent=2) + "\n")
+
+
 def write_run_json(path: Path, record: dict) -> None:
     write_text(path, json.dumps({"format": RUN_FORMAT, "version": RUN_VERSION} | record,
                                 indent=2) + "\n")

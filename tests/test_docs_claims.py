@@ -1,0 +1,104 @@
+"""What README.md and the user docs quote of the code's defaults: each number, default and path
+they state is checked here against params.yaml, the engine's rule or the repository, so a
+change of either side fails until the text follows (docs/results are dated records, not
+claims about today's defaults, and are left out)."""
+
+import re
+from pathlib import Path
+
+import pytest
+
+from mlddpg.config.params import load_params
+from mlddpg.learn import engine
+
+ROOT = Path(__file__).parents[1]
+README = (ROOT / "README.md").read_text()
+START = (ROOT / "docs" / "getting-started.md").read_text()
+RELIABILITY = (ROOT / "docs" / "reliability.md").read_text()
+P = load_params(ROOT / "params.yaml")
+MADE = {"benchmarks/.venv-sb3"}  # made by a Makefile target the doc names beside it
+
+
+def _one(pattern: str, text: str, where: str) -> re.Match:
+    m = re.search(pattern, text, re.S)
+    assert m is not None, f"{where} no longer states {pattern!r}: test the new wording"
+    return m
+
+
+def _k(n: int) -> str:
+    return f"{n // 1000}K"
+
+
+def _steps(n: int) -> str:
+    return f"{n:,}"
+
+
+def _template(t: str, **v) -> str:
+    return t.format(**v)
+
+
+def test_the_readme_commands_name_the_files_the_defaults_write():
+    env, c, t = P.collect.env, P.collect, P.train_defaults
+    erd = _template(c.out, env=env, seed=c.seed)
+    assert f"mlddpg collect --env {env} --out {erd}" in README
+    assert t.data == erd  # what `train` and `pretrain` read by default is what collect wrote
+    run = _template(t.out, env=env, obs="unrelated", size=t.size, algo=t.algo, objective="")
+    assert f"mlddpg eval {run} " in README
+    assert f"mlddpg view {run}/eval.rrd" in README
+    assert "data/recordings/" in README and "data/recordings/" in (ROOT / "dvc.yaml").read_text()
+
+
+def test_getting_started_states_the_train_defaults():
+    t = P.train_defaults
+    m = _one(r"`mlddpg train --obs unrelated` alone runs the params.yaml defaults \((\S+),\s+(\S+)\s+"
+             r"prefix,\s+seeds\s+(\S+),\s+([\d,]+)\s+learning steps", START, "getting-started")
+    assert m.groups() == ({"mlddpg": "ML-DDPG", "ddpg": "DDPG"}[t.algo], _k(t.size), t.seeds,
+                          _steps(P.train.steps))
+    assert f"`data/runs/{{env}}-{{obs}}-{{size}}-{{algo}}`" in START and t.out.startswith(
+        "data/runs/{env}-{obs}-{size}-{algo}")
+
+
+def test_getting_started_states_the_quick_default():
+    g, o, b = P.grid, P.octopus_grid, P.benchmarks[0]
+    m = _one(r"ERD prefixes (\S+) and (\S+) of one (\S+) ERD, DDPG and ML-DDPG, seeds (\S+)\s+batched, "
+             r"([\d,]+) learning steps with tau = ([\d.]+); the octopus on a (\S+) ERD, seeds (\S+), "
+             r"([\d,]+)\s+steps; (\S+) \(params `benchmarks`\) on a (\S+) ERD, seeds (\S+), ([\d,]+) steps",
+             START, "getting-started")
+    assert m.groups() == (_k(g.size[0]), _k(g.size[1]), _k(P.collect.size), g.seeds,
+                          _steps(P.train.steps), f"{P.train.tau:g}", _k(o.collect_size), o.seeds,
+                          _steps(o.steps), b.env, _k(b.size), b.seeds, _steps(b.steps))
+
+
+def test_the_zero_action_return_quoted_is_the_arms():
+    from mlddpg.evaluate.rollout import zero_action_return
+
+    m = _one(r"zero-action return is (-\d+)", START, "getting-started")
+    assert int(m.group(1)) == round(zero_action_return("arm2", P))
+
+
+def test_the_thread_rule_quoted_is_the_engines():
+    for text, where in ((RELIABILITY, "reliability.md"), ((ROOT / "params.yaml").read_text(), "params.yaml")):
+        m = _one(r"two threads from (\d+) seeds on|2 from (\d+) seeds on", text, where)
+        assert int(m.group(1) or m.group(2)) == engine.TWO_THREADS_FROM_SEEDS, where
+    assert P.train.threads == 0  # the rule is the default
+
+
+@pytest.mark.parametrize("doc", ["README.md", *sorted(str(p.relative_to(ROOT)) for p in
+                                                     (ROOT / "docs").glob("*.md"))])
+def test_every_repository_path_a_doc_names_exists(doc):
+    """A path in backticks or a link target that names a file of the repository (not an output
+    under data/, not a placeholder) exists: no dead `params/paper.yaml`."""
+    text = (ROOT / doc).read_text()
+    roots = ("mlddpg/", "benchmarks/", "tests/", "docs/", "params/", ".ci/")
+    named = set(re.findall(r"`([\w./-]+)`", text)) | set(re.findall(r"\]\(([\w./-]+)\)", text))
+    missing = []
+    for name in named:
+        path = name.split("::")[0].split("#")[0]
+        if not path.startswith(roots) or "{" in path or "*" in path or re.search(r"-v\d+$", path):
+            continue  # not a file, a placeholder, or a Gymnasium id such as mlddpg/TwoLinkArm-v0
+        if path in MADE:
+            continue
+        base = ROOT if doc == "README.md" or path.startswith(roots) else (ROOT / doc).parent
+        if not (base / path).exists() and not ((ROOT / doc).parent / path).exists():
+            missing.append(path)
+    assert not missing, f"{doc} names {missing}"
