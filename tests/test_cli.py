@@ -131,20 +131,20 @@ def test_train_takes_the_objective_from_the_model(arm_erd_file, tmp_path, params
 
 
 def test_threads_flag_and_omp_num_threads(arm_erd_file, tmp_path, params_file, monkeypatch):
-    """4 seeds take 2 threads by the engine's rule; OMP_NUM_THREADS=1 in the shell replaces the
-    rule, --threads replaces both; pretrain and eval take --threads; run.json records the count."""
+    """The engine's rule takes 1 thread (4 seeds too); OMP_NUM_THREADS=2 in the shell replaces
+    the rule, --threads replaces both; pretrain and eval take --threads; run.json records the count."""
     args = ["train", "--algo", "ddpg", "--obs", "unrelated", "--data", str(arm_erd_file), "--size",
             "2000", "--seeds", "0-3", "--steps", "10", "--eval-interval", "10", "--params",
             str(params_file)]
     monkeypatch.delenv("OMP_NUM_THREADS", raising=False)
     used = {}
-    for name, extra, env in [("rule", [], None), ("shell", [], "1"), ("flag", ["--threads", "2"], "1")]:
+    for name, extra, env in [("rule", [], None), ("shell", [], "2"), ("flag", ["--threads", "1"], "2")]:
         if env is not None:
             monkeypatch.setenv("OMP_NUM_THREADS", env)
         r = runner.invoke(app, args + extra + ["--out", str(tmp_path / name)])
         assert r.exit_code == 0, r.output
         used[name] = json_load(tmp_path / name / "run.json")["engine"]["threads"]
-    assert used == {"rule": 2, "shell": 1, "flag": 2}
+    assert used == {"rule": 1, "shell": 2, "flag": 1}
     # the thread count is how, not what: a checkpoint's run is the same under another count
     from mlddpg.learn.checkpoint import same_run
     ident = json_load(tmp_path / "rule" / "run.json")

@@ -54,7 +54,7 @@ def test_getting_started_states_the_train_defaults():
              r"prefix,\s+seeds\s+(\S+),\s+([\d,]+)\s+learning steps", START, "getting-started")
     assert m.groups() == ({"mlddpg": "ML-DDPG", "ddpg": "DDPG"}[t.algo], _k(t.size), t.seeds,
                           _steps(P.train.steps))
-    assert f"`data/runs/{{env}}-{{obs}}-{{size}}-{{algo}}`" in START and t.out.startswith(
+    assert "`data/runs/{env}-{obs}-{size}-{algo}`" in START and t.out.startswith(
         "data/runs/{env}-{obs}-{size}-{algo}")
 
 
@@ -77,9 +77,12 @@ def test_the_zero_action_return_quoted_is_the_arms():
 
 
 def test_the_thread_rule_quoted_is_the_engines():
-    for text, where in ((RELIABILITY, "reliability.md"), ((ROOT / "params.yaml").read_text(), "params.yaml")):
-        m = _one(r"two threads from (\d+) seeds on|2 from (\d+) seeds on", text, where)
-        assert int(m.group(1) or m.group(2)) == engine.TWO_THREADS_FROM_SEEDS, where
+    words = {1: "one", 2: "two"}
+    m = _one(r"`train.threads: 0` is the engine's rule: (\w+) thread", RELIABILITY, "reliability.md")
+    assert m.group(1) == words[engine.RULE_THREADS]
+    m = _one(r"threads: 0 +# 0: the engine's rule, (\d) thread", (ROOT / "params.yaml").read_text(),
+             "params.yaml")
+    assert int(m.group(1)) == engine.RULE_THREADS
     assert P.train.threads == 0  # the rule is the default
 
 

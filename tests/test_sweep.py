@@ -48,10 +48,11 @@ def test_folder_outputs_are_swapped_in_whole(tmp_path):
 
 
 def test_a_task_asks_for_the_threads_its_stage_uses():
-    """The training engine's rule (engine.choose) plus the evaluation worker: 5 seeds train
-    on 2 threads, 1 seed on 1; with train.eval_workers = 1 one thread plus the worker."""
+    """The training engine's threads (engine.choose) plus the evaluation worker: the rule's one
+    thread for any seed count, train.threads = 2 two; with train.eval_workers = 1 the worker's too."""
     train = "mlddpg train --seeds 0-4 --steps 40000"
-    assert sw.cpus(_stage(train), P) == 2
+    assert sw.cpus(_stage(train), P) == 1
+    assert sw.cpus(_stage(train), Params(train=P.train.__class__(threads=2))) == 2
     assert sw.cpus(_stage("mlddpg train --seeds 3 --steps 40000"), P) == 1
     worker = Params(train=P.train.__class__(eval_workers=1))
     assert sw.cpus(_stage(train), worker) == 2

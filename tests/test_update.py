@@ -133,7 +133,8 @@ def test_learner_state_round_trip(tr):
 
 def test_engine_rule_reads_only_the_configuration():
     t = P.train
-    assert engine.choose(dataclasses.replace(t, steps=40000), 5) == engine.Engine(True, 2)
+    assert engine.choose(dataclasses.replace(t, steps=40000), 5) == engine.Engine(True, 1)
+    assert engine.choose(dataclasses.replace(t, steps=40000, threads=2), 10) == engine.Engine(True, 2)
     assert engine.choose(dataclasses.replace(t, steps=3000), 3) == engine.Engine(False, 1)
     assert engine.choose(dataclasses.replace(t, steps=3000, engine="compiled", threads=1), 10) == \
         engine.Engine(True, 1)

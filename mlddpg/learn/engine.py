@@ -8,8 +8,11 @@ The rule (``train.engine: auto``, ``train.threads: 0``) reads only the run's con
 never the machine's load, so one command gives the same numbers every time; a run records the
 choice in run.json and its checkpoint, and a resume reuses it. Measured with
 ``benchmarks/bench.py learn`` (README, "Benchmarks"): compiling costs about 15-25 s once and
-pays from about 9,000 steps on at K = 10 (2.3 ms saved per step); a second thread pays from
-about 4 seeds on, unless an evaluation worker process takes the second core.
+pays from about 9,000 steps on at K = 10 (2.3 ms saved per step). The rule takes one thread:
+a second one gains 1.2x at K = 10 on a quiet 2-core machine but loses 2.6x when another
+process takes one of the cores (``benchmarks/bench.py busy``: two OpenMP threads on one free
+core wait on each other at every small kernel of the step); ``train.threads: 2`` (or
+``--threads 2``) opts in.
 """
 
 from __future__ import annotations
@@ -21,7 +24,7 @@ from mlddpg.config.params import TrainConfig
 from mlddpg.learn import ddpg
 
 COMPILE_FROM_STEPS = 10000   # auto: compile runs of at least this many learning steps
-TWO_THREADS_FROM_SEEDS = 4   # auto: two threads for at least this many seeds
+RULE_THREADS = 1             # auto: one thread for any seed count (two are opt-in)
 
 
 @dataclass(frozen=True)
@@ -40,12 +43,7 @@ class Engine:
 def choose(cfg: TrainConfig, k: int) -> Engine:
     """The engine for K seeds and ``cfg.steps`` learning steps (explicit settings win)."""
     compiled = cfg.engine == "compiled" or (cfg.engine == "auto" and cfg.steps >= COMPILE_FROM_STEPS)
-    if cfg.threads > 0:
-        return Engine(compiled, cfg.threads)
-    # an evaluation worker (train.eval_workers = 1) has the second core: two training threads
-    # beside it oversubscribe a 2-core machine (measured: several times slower)
-    two = k >= TWO_THREADS_FROM_SEEDS and cfg.eval_workers == 0
-    return Engine(compiled, 2 if two else 1)
+    return Engine(compiled, cfg.threads if cfg.threads > 0 else RULE_THREADS)
 
 
 def step_function(engine: Engine) -> Callable:
