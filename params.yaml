@@ -157,7 +157,7 @@ online_grid:                   # the pipeline's online runs (dvc.yaml online-*):
       steps: 2000              # [quick] docs/results: 40000 (with train.tau 0.001)
 
 eval:                          # `mlddpg eval RUN_DIR`
-  record: true                 # write the Rerun .rrd (dvc.yaml declares it: keep true there)
+  record: true                 # write the Rerun .rrd and its PNG (dvc.yaml declares the PNG: keep true there)
   threads: 1
 
 report:                        # `mlddpg report`

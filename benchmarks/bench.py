@@ -386,6 +386,10 @@ def bench_busy(rounds: int = 2) -> None:
         q, b = med[(name, False)], med[(name, True)]
         print(f"{name:36s}: quiet {q:7,.0f}  busy {b:7,.0f} seed-updates/s  (busy rounds: "
               f"{_rounds(seen[(name, True)])}); busy vs 1 thread busy: {b / one_busy:.2f}x")
+    two = one_busy / med[("2 threads", True)]
+    print(f"two threads when busy: {two:.2f}x slower than one; the 1.5x limit "
+          f"{'holds' if two <= 1.5 else 'fails'} for them, so they are "
+          f"{'fit' if two <= 1.5 else 'unfit'} for the default")
     threads = engine.choose(replace(Params().train, steps=10_000), 10).threads
     rule = next(name for name, n, env in BUSY_CASES if n == threads and not env)
     loss = one_busy / med[(rule, True)]

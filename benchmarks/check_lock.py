@@ -63,11 +63,12 @@ def main() -> int:
     subprocess.run(["git", "clone", "-q", str(src), str(clone)], check=True)
     head = subprocess.run(["git", "-C", str(clone), "rev-parse", "--short", "HEAD"], capture_output=True,
                           text=True, check=True).stdout.strip()
-    print(f"cloned {src} at {head} into {clone}; running `make repro` (log: {clone}/repro.log)", flush=True)
+    log_path = base / "repro.log"  # outside the clone: its git status must stay clean
+    print(f"cloned {src} at {head} into {clone}; running `make repro` (log: {log_path})", flush=True)
     t0 = time.time()
-    with open(clone / "repro.log", "w") as log:
+    with open(log_path, "w") as log:
         done = subprocess.run(["make", "repro"], cwd=clone, stdout=log, stderr=subprocess.STDOUT)
-    stages = (clone / "repro.log").read_text().count("Running stage")
+    stages = log_path.read_text().count("Running stage")
     print(f"make repro: exit {done.returncode}, {stages} stages, {time.time() - t0:.0f} s")
     committed = yaml.safe_load(subprocess.run(["git", "-C", str(clone), "show", "HEAD:dvc.lock"],
                                               capture_output=True, text=True, check=True).stdout)
@@ -83,6 +84,7 @@ def main() -> int:
     ok = done.returncode == 0 and not differs and not dirty
     if not args.keep and ok:
         shutil.rmtree(base if args.dir is None else clone, ignore_errors=True)
+        (log_path.unlink(missing_ok=True) if args.dir is not None else None)
     print("reproduced" if ok else f"NOT reproduced (the clone stays in {clone})")
     return 0 if ok else 1
 

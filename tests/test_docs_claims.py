@@ -80,6 +80,9 @@ def test_the_thread_rule_quoted_is_the_engines():
     words = {1: "one", 2: "two"}
     m = _one(r"`train.threads: 0` is the engine's rule: (\w+) thread", RELIABILITY, "reliability.md")
     assert m.group(1) == words[engine.RULE_THREADS]
+    for doc in ("speed.md", "architecture.md"):
+        m = _one(r"rule[^.]*? takes (\w+) thread|uses (\w+) thread", (ROOT / "docs" / doc).read_text(), doc)
+        assert words[engine.RULE_THREADS] in (m.group(1), m.group(2)), doc
     m = _one(r"threads: 0 +# 0: the engine's rule, (\d) thread", (ROOT / "params.yaml").read_text(),
              "params.yaml")
     assert int(m.group(1)) == engine.RULE_THREADS
@@ -89,19 +92,20 @@ def test_the_thread_rule_quoted_is_the_engines():
 @pytest.mark.parametrize("doc", ["README.md", *sorted(str(p.relative_to(ROOT)) for p in
                                                      (ROOT / "docs").glob("*.md"))])
 def test_every_repository_path_a_doc_names_exists(doc):
-    """A path in backticks or a link target that names a file of the repository (not an output
-    under data/, not a placeholder) exists: no dead `params/paper.yaml`."""
-    text = (ROOT / doc).read_text()
+    """What a doc names of the repository exists: a link target (relative to the doc), a path
+    in backticks under one of the repository's folders, and a backticked .py, .md, .yaml or .sh
+    file (found from the root, the doc's folder or the package: `learn/engine.py`). Outputs
+    under data/ and placeholders do not count. No dead `params/paper.yaml`."""
+    text, here = (ROOT / doc).read_text(), (ROOT / doc).parent
     roots = ("mlddpg/", "benchmarks/", "tests/", "docs/", "params/", ".ci/")
-    named = set(re.findall(r"`([\w./-]+)`", text)) | set(re.findall(r"\]\(([\w./-]+)\)", text))
-    missing = []
-    for name in named:
-        path = name.split("::")[0].split("#")[0]
-        if not path.startswith(roots) or "{" in path or "*" in path or re.search(r"-v\d+$", path):
-            continue  # not a file, a placeholder, or a Gymnasium id such as mlddpg/TwoLinkArm-v0
-        if path in MADE:
-            continue
-        base = ROOT if doc == "README.md" or path.startswith(roots) else (ROOT / doc).parent
-        if not (base / path).exists() and not ((ROOT / doc).parent / path).exists():
+    links = set(re.findall(r"\]\(([\w./-]+)(?:#[\w-]*)?\)", text))
+    ticked = set(re.findall(r"`([\w./-]+)`", text))
+    named = {t for t in ticked if t.startswith(roots) or re.search(r"\.(py|md|yaml|sh)$", t)}
+    missing = [link for link in links if not (here / link).exists()]
+    for path in named:
+        if path.startswith("data/") or "{" in path or "*" in path or path in MADE \
+                or re.search(r"-v\d+$", path):
+            continue  # an output, a placeholder, or a Gymnasium id such as mlddpg/TwoLinkArm-v0
+        if not any((base / path).exists() for base in (ROOT, here, ROOT / "mlddpg")):
             missing.append(path)
-    assert not missing, f"{doc} names {missing}"
+    assert not missing, f"{doc} names {sorted(missing)}"

@@ -1,6 +1,7 @@
 """Any Gymnasium env with Box actions (Pendulum-v1, Reacher-v5) and Minari datasets in and out."""
 
 import json
+import warnings
 
 import gymnasium as gym
 import numpy as np
@@ -160,3 +161,44 @@ def test_an_exported_arm_erd_comes_back_as_the_arm(tmp_path, params, monkeypatch
          "--out", str(tmp_path / "run"), *arm])
     curve = (tmp_path / "run" / "curve.csv").read_text().splitlines()
     assert len(curve) == 3, curve  # the header and two evaluations on the arm
+
+
+@pytest.mark.slow
+def test_a_reexported_dataset_without_an_env_takes_eval_env_and_a_foreign_record_is_refused(
+        tmp_path, params, monkeypatch):
+    """An ERD imported from a dataset that names no env keeps naming none through export and
+    re-import; there --eval-env gives it one. A record of another ERD format version is one
+    line, exit 2."""
+    import minari
+    from minari.data_collector import EpisodeBuffer
+
+    monkeypatch.setenv("MINARI_DATASETS_PATH", str(tmp_path / "minari"))
+    (tmp_path / "minari").mkdir()
+    rng = np.random.default_rng(0)
+    eps = [EpisodeBuffer(id=i, observations=rng.normal(size=(21, 3)).astype(np.float32),
+                         actions=rng.uniform(-2, 2, (20, 1)).astype(np.float32),
+                         rewards=rng.normal(size=20).tolist(), terminations=[False] * 20,
+                         truncations=[False] * 19 + [True]) for i in range(3)]
+    with warnings.catch_warnings():  # Minari's advice on such a dataset (no env, no eval env)
+        warnings.simplefilter("ignore", UserWarning)
+        minari.create_dataset_from_buffers("me/noenv-v0", eps, observation_space=gym.spaces.Box(
+            -np.inf, np.inf, (3,), np.float32), action_space=gym.spaces.Box(-2, 2, (1,), np.float32),
+            algorithm_name="test", author="t", author_email="t", code_permalink="t", description="t")
+    _ok(["collect", "--minari", "me/noenv-v0", "--out", str(tmp_path / "a.npz"), "--params", params])
+    assert erd.load(tmp_path / "a.npz").meta["evaluation"] is False
+    _ok(["export", "--minari", "me/noenv-back-v0", "--data", str(tmp_path / "a.npz"), "--params", params])
+    _ok(["collect", "--minari", "me/noenv-back-v0", "--out", str(tmp_path / "b.npz"), "--params", params])
+    assert erd.load(tmp_path / "b.npz").meta["evaluation"] is False
+    _ok(["collect", "--minari", "me/noenv-back-v0", "--eval-env", "Pendulum-v1", "--out",
+         str(tmp_path / "c.npz"), "--params", params])
+    c = erd.load(tmp_path / "c.npz")
+    assert c.meta["env"] == "Pendulum-v1" and c.meta["evaluation"] is True
+    a = erd.load(tmp_path / "a.npz")
+    np.testing.assert_array_equal(c.arrays["obs_unrelated"], a.arrays["obs_unrelated"])
+    meta = tmp_path / "minari" / "me" / "noenv-back-v0" / "data" / "metadata.json"
+    record = json.loads(meta.read_text())
+    record["mlddpg_erd"]["version"] = 99
+    meta.write_text(json.dumps(record))
+    r = runner.invoke(app, ["collect", "--minari", "me/noenv-back-v0", "--out", str(tmp_path / "d.npz"),
+                            "--params", params])
+    assert r.exit_code == 2 and "version 99" in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.output

@@ -62,8 +62,7 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
     # output (its bytes differ on every write), so dvc.lock names none
     assert (repo / "data/recordings/arm2-unrelated-1000-mlddpg.rrd").stat().st_size > 0
     assert (repo / "data/recordings/arm2-unrelated-1000-mlddpg.png").read_bytes()[:4] == b"\x89PNG"
-    lock = (repo / "dvc.lock").read_text()
-    assert ".rrd" not in lock and "timing.json" not in lock
+    assert ".rrd" not in (repo / "dvc.lock").read_text()
 
     # Python's and numba's caches beside the code (numba writes one when the octopus first
     # runs from a checkout) are no code change: nothing reruns
@@ -72,6 +71,11 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
     for name in ("octopus._passive-127.py311.nbi", "octopus._passive-127.py311.1.nbc",
                  "arm2.cpython-311.pyc"):
         (cache / name).write_bytes(b"cache")
+    # nor is another session's timing of a run (timing.json, .dvcignore'd), although the report
+    # stages depend on the whole data/runs folder
+    timing = repo / f"data/runs/{arm}-ddpg/timing.json"
+    assert "wall_seconds_last_session" in timing.read_text()
+    timing.write_text('{"wall_seconds_last_session": 1e9}\n')
     ran, skipped = repro(repo)
     assert ran == set() and skipped == every
 

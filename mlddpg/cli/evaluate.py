@@ -40,19 +40,20 @@ def eval_(
 def _free(bind: str, port: int, flag: str) -> None:
     import socket
 
-    with socket.socket(socket.AF_INET6 if ":" in bind else socket.AF_INET) as s:
-        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as the viewer binds
-        try:
+    try:
+        with socket.socket(socket.AF_INET6 if ":" in bind else socket.AF_INET) as s:
+            s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as the viewer binds
             s.bind((bind, port))
-        except OSError as exc:
-            raise UserError(f"cannot listen on {bind}:{port} ({exc.strerror}); {flag} picks "
-                            "another port") from None
+    except OSError as exc:
+        raise UserError(f"cannot listen on {bind}:{port} ({exc.strerror}); {flag} picks "
+                        "another port (or --bind another address)") from None
 
 
 @app.command()
 @user_errors
 def view(
-    recording: Path = typer.Argument(..., help="a Rerun recording (.rrd), e.g. data/eval/RUN/eval.rrd"),
+    recording: Path = typer.Argument(..., help="a Rerun recording (.rrd): RUN/eval.rrd, or the "
+                                     "pipeline's data/recordings/RUN.rrd"),
     port: int = typer.Option(9090, help="HTTP port of the web viewer (Rerun's default)"),
     grpc_port: int = typer.Option(9876, help="gRPC port the page reads the recording from "
                                   "(Rerun's default)"),
@@ -69,12 +70,18 @@ def view(
         raise UserError(f"{recording}: no such recording")
     _free(bind, port, "--port")
     _free(bind, grpc_port, "--grpc-port")
-    host = "localhost" if bind in ("127.0.0.1", "::1", "0.0.0.0", "::") else bind
+    import socket
+
+    # the address a browser uses: this machine's name where it listens on every interface
+    host = {"127.0.0.1": "localhost", "::1": "localhost", "0.0.0.0": socket.getfqdn(),
+            "::": socket.getfqdn()}.get(bind, bind)
     proc = subprocess.Popen(viewer_command(recording, port, grpc_port, bind),
                             env=os.environ | {"RUST_LOG": "warn"}, stdin=subprocess.DEVNULL)
-    err.print(f"serving {recording}: open {viewer_url(host, port, grpc_port)}\n"
-              f"  from another machine: ssh -L {port}:localhost:{port} -L {grpc_port}:localhost:"
-              f"{grpc_port} HOST, then the same address; Ctrl-C stops it", highlight=False, soft_wrap=True)
+    reach = (f"from another machine: ssh -L {port}:localhost:{port} -L {grpc_port}:localhost:"
+             f"{grpc_port} HOST, then the same address" if host == "localhost" else
+             f"from any machine that reaches {host} on both ports")
+    err.print(f"serving {recording}: open {viewer_url(host, port, grpc_port)}\n  {reach}; "
+              "Ctrl-C stops it", highlight=False, soft_wrap=True)
     try:
         code = proc.wait()
     except KeyboardInterrupt:  # Ctrl-C (or SIGTERM): how a server is meant to stop
@@ -83,6 +90,9 @@ def view(
     finally:
         if proc.poll() is None:
             proc.terminate()
-            proc.wait(timeout=10)
+            try:
+                proc.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
     if code != 0:
         raise UserError(f"the Rerun viewer stopped with exit code {code}")

@@ -58,13 +58,20 @@ def _spaces(ds, dataset_id: str) -> tuple[int, int, np.ndarray, np.ndarray]:
     return o.shape[0], a.shape[0], a.low.astype(np.float64), a.high.astype(np.float64)
 
 
-def _episode_rows(ep, builders: dict, rngs: dict) -> dict[str, np.ndarray]:
-    """One Minari episode as ERD rows (every observation type, o and o')."""
-    obs, act = np.asarray(ep.observations, np.float64), np.asarray(ep.actions, np.float64)
+def _step_rows(ep, i: int) -> dict[str, np.ndarray]:
+    """Episode ``i``'s actions, rewards, ends and step indices as ERD rows."""
+    act = np.asarray(ep.actions, np.float64)
     t = len(act)
-    rows = {"action": act, "reward": np.asarray(ep.rewards, np.float64),
-            "state": obs[:-1], "next_state": obs[1:], "step": np.arange(t, dtype=np.int32),
-            "terminated": np.asarray(ep.terminations, bool), "truncated": np.asarray(ep.truncations, bool)}
+    return {"action": act, "reward": np.asarray(ep.rewards, np.float64),
+            "terminated": np.asarray(ep.terminations, bool), "truncated": np.asarray(ep.truncations, bool),
+            "step": np.arange(t, dtype=np.int32), "episode": np.full(t, i, np.int32)}
+
+
+def _episode_rows(ep, i: int, builders: dict, rngs: dict) -> dict[str, np.ndarray]:
+    """A foreign Minari episode as ERD rows (every observation type, o and o', built here)."""
+    rows = _step_rows(ep, i)
+    obs, act, t = np.asarray(ep.observations, np.float64), rows["action"], len(rows["action"])
+    rows |= {"state": obs[:-1], "next_state": obs[1:]}
     for k, b in builders.items():
         seq = [b.reset(Parts(obs[0], obs[0], np.zeros(0)), rngs[k])]
         seq += [b.step(Parts(obs[i], obs[i], np.zeros(0)), act[i - 1]) for i in range(1, t + 1)]
@@ -101,11 +108,7 @@ def import_dataset(dataset_id: str, params: Params, seed: int = 0, eval_env: str
     cfg = params.gym.__class__(**(to_dict(params.gym) | {"id": env or f"minari:{dataset_id}"}))
     builders = {k: b for k, b in _builders(cfg, n, p).items() if k in OBS_TYPES}
     _, rngs, _ = collection_streams(seed, OBS_TYPES)  # the noise draws of a collection
-    parts = []
-    for i, ep in enumerate(ds.iterate_episodes()):
-        rows = _episode_rows(ep, builders, rngs)
-        rows["episode"] = np.full(len(rows["reward"]), i, np.int32)
-        parts.append(rows)
+    parts = [_episode_rows(ep, i, builders, rngs) for i, ep in enumerate(ds.iterate_episodes())]
     meta = new_meta(cfg.id, to_dict(cfg), seed, {k: b.dim for k, b in builders.items()}, n, p,
                     max((len(r["reward"]) for r in parts), default=0), evaluation=env is not None,
                     source={"minari": dataset_id})
@@ -127,18 +130,36 @@ CARRIED = tuple(f"obs_{k}" for k in OBS_TYPES) + ("state",)
 FINISHED = ("size", "episodes", "action_mean", "action_std", "source")  # ``finish`` recomputes
 
 
+def _checked_record(dataset_id: str, record: dict, eval_env: str | None) -> dict:
+    """The ERD metadata an export recorded, of this ERD format version; ``eval_env`` names an
+    env only for an ERD that names none (one imported from a dataset without an env)."""
+    from mlddpg.data.erd import FORMAT, VERSION
+
+    if (record.get("format"), record.get("version")) != (FORMAT, VERSION):
+        raise DataError(f"Minari dataset {dataset_id!r}: its {RECORD!r} record is "
+                        f"{record.get('format')!r} version {record.get('version')!r}; this mlddpg "
+                        f"reads {FORMAT!r} version {VERSION}")
+    if eval_env is None:
+        return record
+    if record.get("evaluation", True):
+        if eval_env != record["env"]:
+            raise UserError(f"Minari dataset {dataset_id!r} holds an ERD of {record['env']} (its "
+                            f"record says so); --eval-env {eval_env} does not apply")
+        return record
+    constants = record["env_params"] | ({"id": eval_env} if "id" in record["env_params"] else {})
+    return record | {"env": eval_env, "env_params": constants, "evaluation": True}
+
+
 def _import_own(ds, dataset_id: str, record: dict, eval_env: str | None) -> ERD:
-    if eval_env is not None and eval_env != record["env"]:
-        raise UserError(f"Minari dataset {dataset_id!r} holds an ERD of {record['env']} (its "
-                        f"record says so); --eval-env {eval_env} does not apply")
+    """The ERD ``export_erd`` wrote, every ``CARRIED`` array from the episodes' infos."""
+    record = _checked_record(dataset_id, record, eval_env)
     parts = []
     for i, ep in enumerate(ds.iterate_episodes()):
-        act = np.asarray(ep.actions, np.float64)
-        rows = {"action": act, "reward": np.asarray(ep.rewards, np.float64),
-                "terminated": np.asarray(ep.terminations, bool),
-                "truncated": np.asarray(ep.truncations, bool),
-                "step": np.arange(len(act), dtype=np.int32),
-                "episode": np.full(len(act), i, np.int32)}
+        rows = _step_rows(ep, i)
+        missing = [key for key in CARRIED if key not in (ep.infos or {})]
+        if missing:
+            raise DataError(f"Minari dataset {dataset_id!r}: episode {i}'s infos lack {missing}, "
+                            "which its mlddpg export wrote")
         for key in CARRIED:
             seq = np.asarray(ep.infos[key])
             rows[key], rows[f"next_{key}"] = seq[:-1], seq[1:]
@@ -253,7 +274,6 @@ def export_erd(data: ERD, dataset_id: str, obs_type: str, p: Params, author: str
     actuator range where the ERD names an env (its data's range otherwise)."""
     from mlddpg.envs.make import make_task, with_plant
 
-    check_id(dataset_id)
     env, dim = data.meta["env"], data.meta["action_dim"]
     task = make_task(env, with_plant(p, env, data.meta["env_params"]), "train") \
         if data.meta.get("evaluation", True) else None

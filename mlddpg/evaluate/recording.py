@@ -111,7 +111,9 @@ def viewer_command(path: str | Path, web_port: int, grpc_port: int, bind: str) -
 
 
 def viewer_url(host: str, web_port: int, grpc_port: int) -> str:
-    """The address to open: the web viewer's page, told where its gRPC server is."""
+    """The address to open: the web viewer's page, told where its gRPC server is (an IPv6
+    literal in brackets)."""
     from urllib.parse import quote
 
+    host = f"[{host}]" if ":" in host else host
     return f"http://{host}:{web_port}/?url=" + quote(f"rerun+http://{host}:{grpc_port}/proxy", safe="")
