@@ -41,8 +41,7 @@ class Engine:
 
 
 def choose(cfg: TrainConfig, k: int) -> Engine:
-    """The engine for K seeds and ``cfg.steps`` learning steps (explicit settings win; the
-    rule's thread count no longer depends on K)."""
+    """The engine for K seeds and ``cfg.steps`` learning steps (explicit settings win)."""
     compiled = cfg.engine == "compiled" or (cfg.engine == "auto" and cfg.steps >= COMPILE_FROM_STEPS)
     return Engine(compiled, cfg.threads if cfg.threads > 0 else RULE_THREADS)
 
