@@ -62,7 +62,10 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
     # output (its bytes differ on every write), so dvc.lock names none
     assert (repo / "data/recordings/arm2-unrelated-1000-mlddpg.rrd").stat().st_size > 0
     assert (repo / "data/recordings/arm2-unrelated-1000-mlddpg.png").read_bytes()[:4] == b"\x89PNG"
-    assert ".rrd" not in (repo / "dvc.lock").read_text()
+    lock = yaml.safe_load((repo / "dvc.lock").read_text())["stages"]
+    recorded = [o["path"] for body in lock.values() for o in body.get("outs", []) + body.get("deps", [])]
+    assert "data/recordings/arm2-unrelated-1000-mlddpg.png" in recorded
+    assert not [p for p in recorded if p.endswith(".rrd")]
 
     # Python's and numba's caches beside the code (numba writes one when the octopus first
     # runs from a checkout) are no code change: nothing reruns
