@@ -31,7 +31,7 @@ def _entries(lock: dict) -> dict[tuple[str, str, str], str]:
     for stage, body in lock.get("stages", {}).items():
         for kind in ("deps", "outs"):
             for item in body.get(kind, []):
-                out[(stage, kind, item["path"])] = item.get("md5") or item.get("hash", "")
+                out[(stage, kind, item["path"])] = item.get("md5")
     return out
 
 
@@ -83,8 +83,10 @@ def main() -> int:
     print("git status in the clone: " + ("clean" if not dirty else ", ".join(dirty)))
     ok = done.returncode == 0 and not differs and not dirty
     if not args.keep and ok:
-        shutil.rmtree(base if args.dir is None else clone, ignore_errors=True)
-        (log_path.unlink(missing_ok=True) if args.dir is not None else None)
+        shutil.rmtree(clone, ignore_errors=True)
+        log_path.unlink(missing_ok=True)
+        if args.dir is None:
+            base.rmdir()
     print("reproduced" if ok else f"NOT reproduced (the clone stays in {clone})")
     return 0 if ok else 1
 

@@ -33,16 +33,12 @@ def _steps(n: int) -> str:
     return f"{n:,}"
 
 
-def _template(t: str, **v) -> str:
-    return t.format(**v)
-
-
 def test_the_readme_commands_name_the_files_the_defaults_write():
     env, c, t = P.collect.env, P.collect, P.train_defaults
-    erd = _template(c.out, env=env, seed=c.seed)
+    erd = c.out.format(env=env, seed=c.seed)
     assert f"mlddpg collect --env {env} --out {erd}" in README
     assert t.data == erd  # what `train` and `pretrain` read by default is what collect wrote
-    run = _template(t.out, env=env, obs="unrelated", size=t.size, algo=t.algo, objective="")
+    run = t.out.format(env=env, obs="unrelated", size=t.size, algo=t.algo, objective="")
     assert f"mlddpg eval {run} " in README
     assert f"mlddpg view {run}/eval.rrd" in README
     assert "data/recordings/" in README and "data/recordings/" in (ROOT / "dvc.yaml").read_text()

@@ -2,6 +2,7 @@
 
 import json
 import os
+import socket
 from pathlib import Path
 
 import numpy as np
@@ -252,8 +253,6 @@ def test_eval_recording_round_trip(trained_run, tmp_path, params_file):
 
 
 def _free_port() -> int:
-    import socket
-
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
@@ -288,7 +287,7 @@ def test_view_serves_the_recording_over_http_and_stops_on_ctrl_c(trained_run, tm
     assert proc.returncode == 0, stderr
     assert f"http://localhost:{web}/?url=rerun%2Bhttp%3A%2F%2Flocalhost%3A{grpc}%2Fproxy" in stderr
     assert f"ssh -L {web}:localhost:{web} -L {grpc}:localhost:{grpc}" in stderr
-    with __import__("socket").socket() as s:  # a taken port: one line, exit 2
+    with socket.socket() as s:  # a taken port: one line, exit 2
         s.bind(("127.0.0.1", 0))
         s.listen()
         taken = s.getsockname()[1]

@@ -62,6 +62,7 @@ def view(
     """Serve a recording in Rerun's web viewer and print its address; Ctrl-C stops it. On a
     remote machine, forward both ports: ssh -L 9090:localhost:9090 -L 9876:localhost:9876 HOST."""
     import os
+    import socket
     import subprocess
 
     from mlddpg.evaluate.recording import viewer_command, viewer_url
@@ -70,8 +71,6 @@ def view(
         raise UserError(f"{recording}: no such recording")
     _free(bind, port, "--port")
     _free(bind, grpc_port, "--grpc-port")
-    import socket
-
     # the address a browser uses: this machine's name where it listens on every interface
     host = {"127.0.0.1": "localhost", "::1": "localhost", "0.0.0.0": socket.getfqdn(),
             "::": socket.getfqdn()}.get(bind, bind)

@@ -27,7 +27,7 @@ from mlddpg.common.schema import to_dict
 from mlddpg.common.seeding import collection_streams
 from mlddpg.config.observation_types import OBS_TYPES
 from mlddpg.config.params import Params
-from mlddpg.data.erd import ERD, array_fields, check_arrays, finish, new_meta
+from mlddpg.data.erd import ERD, FORMAT, VERSION, array_fields, check_arrays, finish, new_meta
 from mlddpg.envs.observations import Parts, RedundantObservation, StateObservation, UnrelatedObservation
 
 
@@ -74,7 +74,7 @@ def _episode_rows(ep, i: int, builders: dict, rngs: dict) -> dict[str, np.ndarra
     rows |= {"state": obs[:-1], "next_state": obs[1:]}
     for k, b in builders.items():
         seq = [b.reset(Parts(obs[0], obs[0], np.zeros(0)), rngs[k])]
-        seq += [b.step(Parts(obs[i], obs[i], np.zeros(0)), act[i - 1]) for i in range(1, t + 1)]
+        seq += [b.step(Parts(obs[j], obs[j], np.zeros(0)), act[j - 1]) for j in range(1, t + 1)]
         seq = np.asarray(seq, np.float32)
         rows[f"obs_{k}"], rows[f"next_obs_{k}"] = seq[:-1], seq[1:]
     rows["truncated"][-1] |= not rows["terminated"][-1]
@@ -127,14 +127,13 @@ def _assemble(dataset_id: str, parts: list[dict], meta: dict) -> ERD:
 # Per-step arrays an export keeps in each episode's infos (T + 1 rows: o_0 .. o_T), so that a
 # re-import gets the ERD's own observations, noise draws included, and its internal states.
 CARRIED = tuple(f"obs_{k}" for k in OBS_TYPES) + ("state",)
+RECORD = "mlddpg_erd"  # the key of the ERD's metadata in the dataset's metadata.json
 FINISHED = ("size", "episodes", "action_mean", "action_std", "source")  # ``finish`` recomputes
 
 
 def _checked_record(dataset_id: str, record: dict, eval_env: str | None) -> dict:
     """The ERD metadata an export recorded, of this ERD format version; ``eval_env`` names an
     env only for an ERD that names none (one imported from a dataset without an env)."""
-    from mlddpg.data.erd import FORMAT, VERSION
-
     if (record.get("format"), record.get("version")) != (FORMAT, VERSION):
         raise DataError(f"Minari dataset {dataset_id!r}: its {RECORD!r} record is "
                         f"{record.get('format')!r} version {record.get('version')!r}; this mlddpg "
@@ -186,9 +185,6 @@ def _buffers(data: ERD, obs_type: str) -> list:
                                  terminations=a["terminated"][idx].tolist(),
                                  truncations=a["truncated"][idx].tolist(), infos=infos))
     return out
-
-
-RECORD = "mlddpg_erd"  # the key of the ERD's metadata in the dataset's metadata.json
 
 
 def _env_specs(meta: dict, obs_type: str):
