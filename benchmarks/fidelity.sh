@@ -14,6 +14,16 @@ ARM=(ddpg@arm2-unrelated-30000 mlddpg@arm2-unrelated-30000
      eval@arm2-unrelated-30000-ddpg eval@arm2-unrelated-30000-mlddpg)
 OCTO=(octopus-mlddpg@octopus-unrelated-90000 octopus-mlddpg@octopus-redundant-90000
       octopus-eval@octopus-unrelated-90000-mlddpg octopus-eval@octopus-redundant-90000-mlddpg)
+# The learner ablations (abl-*): the arm's 30K prefix, both observation types, both algorithms,
+# 10 seeds (evaluations in the trainer's process, so two experiments can share the machine).
+ABL=(ddpg@arm2-unrelated-30000 mlddpg@arm2-unrelated-30000
+     ddpg@arm2-redundant-30000 mlddpg@arm2-redundant-30000
+     eval@arm2-unrelated-30000-ddpg eval@arm2-unrelated-30000-mlddpg
+     eval@arm2-redundant-30000-ddpg eval@arm2-redundant-30000-mlddpg)
+ABL_SET="-S grid.seeds=0-9 -S train.eval_workers=0"
+# The octopus's own ablations (octo-abl-*): both algorithms, both observation types, 3 seeds.
+OCTO_BOTH=("${OCTO[@]}" octopus-ddpg@octopus-unrelated-90000 octopus-ddpg@octopus-redundant-90000
+           octopus-eval@octopus-unrelated-90000-ddpg octopus-eval@octopus-redundant-90000-ddpg)
 
 declare -A CHANGE=(
   [arm-before]="-S arm2.gear=[15.0,7.5] -S arm2.ou.std_fraction=0.32733"  # sigma 0.3: std 0.327
@@ -23,23 +33,40 @@ declare -A CHANGE=(
   [arm-bn]="-S network.bn_init=data"            # batch-norm statistics from the ERD
   [octo-pretrain]="-S pretrain.steps=20000"     # 4x longer pre-training
   [octo-target-gradient]="-S pretrain.target_gradient=true"
+  [abl-defaults]=""                                         # today's learner, 10 seeds
+  [abl-lambda0]="-S train.saturation_weight=0"              # no saturation penalty
+  [abl-bn-layers]="-S network.bn_placement=every-layer"     # as the DDPG paper placed it
+  [abl-bn-fixed]="-S network.bn_placement=fixed"            # the ERD's mean and std, fixed
+  [abl-bn-none]="-S network.batch_norm=false"               # no normalisation
+  [abl-action-input]="-S network.critic_action=input"       # the action at the critic's layer 1
+  [abl-tanh]="-S network.actor_output=tanh"                 # pi = 5 tanh(.), bounded at the penalty's bound
+  [octo-abl-defaults]=""
+  [octo-abl-lambda0]="-S train.saturation_weight=0"
 )
-ORDER=(arm-before arm-defaults arm-damping arm-dt arm-bn octo-pretrain octo-target-gradient)
+ORDER=(arm-before arm-defaults arm-damping arm-dt arm-bn octo-pretrain octo-target-gradient
+       abl-defaults abl-lambda0 abl-bn-layers abl-bn-fixed abl-bn-none abl-action-input abl-tanh
+       octo-abl-defaults octo-abl-lambda0)
 
 run() {
-  local name=$1 targets
-  if [[ $name == arm-* ]]; then targets=("${ARM[@]}"); else targets=("${OCTO[@]}"); fi
+  local name=$1 targets extra=""
+  case $name in
+    arm-*) targets=("${ARM[@]}") ;;
+    abl-*) targets=("${ABL[@]}"); extra=$ABL_SET ;;
+    octo-abl-*) targets=("${OCTO_BOTH[@]}") ;;
+    *) targets=("${OCTO[@]}") ;;
+  esac
   echo "== fidelity experiment $name: ${CHANGE[$name]:-(the defaults)}"
   # dvc exp run leaves the experiment's params.yaml and dvc.lock in the workspace: start each
   # experiment from the committed ones, so no change leaks into the next
   git checkout -q HEAD -- params.yaml dvc.lock
-  eval dvc exp run -n "fid-$name" "$PAPER_SET" "${CHANGE[$name]}" "${targets[@]}"
+  eval dvc exp run -n "fid-$name" "$PAPER_SET" "$extra" "${CHANGE[$name]}" "${targets[@]}"
   rm -rf "$OUT/$name.tmp" && mkdir -p "$OUT/$name.tmp"
   for t in "${targets[@]}"; do
     local stem=${t#*@} dir
     case $t in
       *eval@*) dir=data/eval/$stem ;;
       octopus-mlddpg@*) dir=data/runs/$stem-mlddpg ;;
+      octopus-ddpg@*) dir=data/runs/$stem-ddpg ;;
       ddpg@*|mlddpg@*) dir=data/runs/$stem-${t%@*} ;;
     esac
     mkdir -p "$OUT/$name.tmp/$(dirname "$dir")"
