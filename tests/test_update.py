@@ -15,6 +15,10 @@ from mlddpg.learn.optim import Adam
 
 P = Params()
 NET = P.network
+# the learner ablations' options (docs/results/fidelity.md): the same step differentiates them
+ABLATED = dataclasses.replace(NET, bn_placement="every-layer", critic_action="input",
+                              actor_output="tanh")
+FIXED = dataclasses.replace(NET, bn_placement="fixed")
 
 
 @pytest.fixture(scope="module")
@@ -26,8 +30,8 @@ def tr(arm_erd):
     return dataclasses.replace(t, terminal=terminal)
 
 
-def _learner(seeds, layer, cfg):
-    lr = ddpg.make_learner(18, 2, seeds, NET, cfg, layer)
+def _learner(seeds, layer, cfg, net=NET):
+    lr = ddpg.make_learner(18, 2, seeds, net, cfg, layer)
     with torch.no_grad():  # start near the saturation bound so the penalty's gradient counts
         lr.actor.out.bias.add_(torch.tensor([5.0, -5.0]))
         lr.actor_target.load_state_dict(lr.actor.state_dict())
@@ -50,13 +54,16 @@ def _reference_step(lr, opts, batch: Batch, cfg) -> tuple[torch.Tensor, torch.Te
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("compiled", [False, True])
-@pytest.mark.parametrize("algo", ["ddpg", "mlddpg"])
-def test_engine_equals_plain_autograd(tr, arm_erd, algo, compiled):
+@pytest.mark.parametrize("algo,compiled,net", [
+    ("ddpg", False, NET), ("ddpg", True, NET), ("mlddpg", False, NET), ("mlddpg", True, NET),
+    ("ddpg", True, ABLATED), ("mlddpg", True, FIXED)],
+    ids=["ddpg-eager", "ddpg-compiled", "mlddpg-eager", "mlddpg-compiled",
+         "ddpg-compiled-ablated", "mlddpg-compiled-fixed"])
+def test_engine_equals_plain_autograd(tr, arm_erd, algo, compiled, net):
     seeds = (0, 5, 9)
     cfg = dataclasses.replace(P.train, tau=0.05)
-    layer = pretrain.random_state_layer(arm_erd, "unrelated", seeds, NET) if algo == "mlddpg" else None
-    ref = _learner(seeds, layer, cfg)
+    layer = pretrain.random_state_layer(arm_erd, "unrelated", seeds, net) if algo == "mlddpg" else None
+    ref = _learner(seeds, layer, cfg, net)
     fast = copy.deepcopy(ref)
     opts = [torch.optim.Adam([p for p in m.parameters() if p.requires_grad], lr=lr_)
             for m, lr_ in ((ref.critic, cfg.critic_lr), (ref.actor, cfg.actor_lr))]
@@ -72,11 +79,15 @@ def test_engine_equals_plain_autograd(tr, arm_erd, algo, compiled):
         cf, af = step(fast, batch, cfg)
         torch.testing.assert_close(cf, cr, rtol=1e-5, atol=1e-6)
         torch.testing.assert_close(af, ar, rtol=1e-5, atol=1e-6)
-    assert saw_terminal and saw_saturation
+    assert saw_terminal and (saw_saturation or net.actor_output == "tanh")  # tanh: never beyond
+    # Batch norm on the hidden layers (every-layer) divides ReLU units of near-zero variance by
+    # sqrt(var + 1e-5): the compiled kernels' reordered sums grow there to ~3e-5 in a weight after
+    # 5 Adam steps (the losses above still agree to 1e-5; eager agrees to 1e-8 everywhere)
+    atol = 1e-4 if compiled and net.bn_placement == "every-layer" else 1e-6
     for name, m in ref.modules().items():
         mine = fast.modules()[name].state_dict()
         for k, v in m.state_dict().items():
-            torch.testing.assert_close(mine[k], v, rtol=1e-5, atol=1e-6, msg=f"{name}.{k}")
+            torch.testing.assert_close(mine[k], v, rtol=1e-5, atol=atol, msg=f"{name}.{k}")
     if algo == "mlddpg":
         assert torch.equal(fast.critic.state.linear.weight, layer["linear.weight"])
 

@@ -53,7 +53,7 @@ def source_over(p: Params, data: online.SeedData, collector, obs: str, mean, std
     source = online.OnlineSource(data, collector, obs, mean, std, model, p.pretrain,
                                  o.model_steps if collector is not None else 0, o.model_sync)
     if model is not None:
-        if p.network.bn_init == "data":
+        if p.network.data_stats:
             model.state.start_stats(source.obs)
         source.fit_model(p.pretrain.steps)
     return source

@@ -50,13 +50,29 @@ class NetworkConfig:
     bn_momentum: float = 0.01    # running statistics: stat <- (1 - m) stat + m batch_stat
     bn_init: Literal["unit", "data"] = "unit"  # running statistics start at (0, 1) or at the
                                  # ERD's input mean and variance (before the targets are copied)
+    # the ablations of docs/results/fidelity.md (mlddpg/learn/nets.py):
+    bn_placement: Literal["input", "every-layer", "fixed"] = "input"
+    critic_action: Literal["layer2", "input"] = "layer2"   # where the action enters the critic
+    actor_output: Literal["linear", "tanh"] = "linear"     # tanh: pi = bound tanh(.)
 
     def __post_init__(self) -> None:
         positive("network", hidden=self.hidden)
-        if self.bn_init not in ("unit", "data"):
-            raise ConfigError(f"network.bn_init must be unit or data, got {self.bn_init!r}")
+        for key, allowed in (("bn_init", ("unit", "data")),
+                             ("bn_placement", ("input", "every-layer", "fixed")),
+                             ("critic_action", ("layer2", "input")),
+                             ("actor_output", ("linear", "tanh"))):
+            if getattr(self, key) not in allowed:
+                raise ConfigError(f"network.{key} must be {' or '.join(allowed)}, "
+                                  f"got {getattr(self, key)!r}")
+        if not self.batch_norm and self.bn_placement != "input":
+            raise ConfigError("network.bn_placement needs network.batch_norm: true")
         if not 0 < self.bn_momentum <= 1:
             raise ConfigError(f"network.bn_momentum must be in (0, 1], got {self.bn_momentum}")
+
+    @property
+    def data_stats(self) -> bool:
+        """Whether layer 1's statistics come from the data (bn_init data, or fixed)."""
+        return self.batch_norm and (self.bn_init == "data" or self.bn_placement == "fixed")
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ import torch
 from mlddpg.common.seeding import torch_generator
 from mlddpg.config.params import NetworkConfig, TrainConfig
 from mlddpg.data.replay import Batch
-from mlddpg.learn.nets import Actor, Critic, frozen_stats
+from mlddpg.learn.nets import Actor, Critic, actor_critic, frozen_stats
 from mlddpg.learn.optim import Adam
 
 
@@ -102,14 +102,14 @@ def make_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkC
 
     DDPG and ML-DDPG of the same seed share the initialisation of every other layer. With
     ``network.bn_init: data`` the observations ``obs`` (N, n) start the batch-norm statistics
-    of a layer 1 that is learned here, before the targets are copied.
+    of a layer 1 that is learned here, before the targets are copied (with
+    ``bn_placement: fixed`` they are its fixed standardisation).
     """
     gens = [torch_generator(s, "agent-init") for s in seeds]
-    args = (len(seeds), obs_dim, act_dim, net.hidden, gens, net.batch_norm, net.bn_momentum)
-    actor, critic = Actor(*args), Critic(*args)
-    if net.bn_init == "data" and state_layer is None:
+    actor, critic = actor_critic(len(seeds), obs_dim, act_dim, gens, net, cfg.saturation_bound)
+    if net.data_stats and state_layer is None:
         if obs is None:
-            raise ValueError("network.bn_init: data needs the observations")
+            raise ValueError("network.bn_init: data and bn_placement: fixed need the observations")
         actor.state.start_stats(obs)
         critic.state.start_stats(obs)
     if state_layer is not None:

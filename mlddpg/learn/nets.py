@@ -9,6 +9,14 @@ Our choices (params.yaml ``network``): ReLU hidden units; batch normalisation on
 observation input only, as part of layer 1 (so ML-DDPG copies and freezes it with the layer);
 fan-in uniform initialisation, and uniform +-3e-3 for the actor's and critic's output layers
 (as in DDPG). Inputs are (K, B, n) tensors; seed k only ever touches slice k.
+
+The ablations of docs/results/fidelity.md vary three of these choices (``network``):
+``bn_placement`` (``input``; ``every-layer``: also on the input of the actor's later layers
+and on the critic's learned state before the action joins it, our reading of the DDPG paper's
+placement; ``fixed``: the input standardised by the ERD's mean and variance, never updated,
+no learned scale or shift), ``critic_action`` (``layer2``; ``input``: the action enters the
+critic's layer 1, relu(W BN(o) + W_a a + b), W_a learned even where ML-DDPG freezes W and b)
+and ``actor_output`` (``linear``; ``tanh``: pi = bound tanh(.), bound the saturation penalty's).
 """
 
 from __future__ import annotations
@@ -44,19 +52,21 @@ class BatchNorm(nn.Module):
 
     Training mode normalises with the batch statistics and, when ``update_stats`` is on,
     moves the running statistics by ``momentum``; evaluation mode uses the running ones.
+    ``fixed``: a fixed standardisation, always the running statistics (set once from the data,
+    ``StateLayer.start_stats``), scale 1 and shift 0 never learned.
     """
 
-    def __init__(self, k: int, dim: int, momentum: float, eps: float = 1e-5):
+    def __init__(self, k: int, dim: int, momentum: float, eps: float = 1e-5, fixed: bool = False):
         super().__init__()
-        self.momentum, self.eps = momentum, eps
-        self.weight = nn.Parameter(torch.ones(k, 1, dim))
-        self.bias = nn.Parameter(torch.zeros(k, 1, dim))
+        self.momentum, self.eps, self.fixed = momentum, eps, fixed
+        self.weight = nn.Parameter(torch.ones(k, 1, dim), requires_grad=not fixed)
+        self.bias = nn.Parameter(torch.zeros(k, 1, dim), requires_grad=not fixed)
         self.register_buffer("running_mean", torch.zeros(k, 1, dim))
         self.register_buffer("running_var", torch.ones(k, 1, dim))
         self.update_stats = True
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        if self.training:
+        if self.training and not self.fixed:
             # two plain reductions: torch.var_mean over dim 1 is ~20x slower here
             mean = x.mean(dim=1, keepdim=True)
             var = (x - mean).square().mean(dim=1, keepdim=True)
@@ -86,15 +96,19 @@ def frozen_stats(module: nn.Module):
 class StateLayer(nn.Module):
     """Layer 1, o -> s = relu(W BN(o) + b): the learned state (100 units)."""
 
-    def __init__(self, k: int, obs_dim: int, hidden: int, gens, batch_norm: bool, momentum: float):
+    def __init__(self, k: int, obs_dim: int, hidden: int, gens, batch_norm: bool, momentum: float,
+                 fixed: bool = False):
         super().__init__()
-        self.norm = BatchNorm(k, obs_dim, momentum) if batch_norm else None
+        self.norm = BatchNorm(k, obs_dim, momentum, fixed=fixed) if batch_norm else None
         self.linear = Linear(obs_dim, hidden, gens)
         self.frozen = False
 
+    def pre_activation(self, o: torch.Tensor) -> torch.Tensor:
+        """W BN(o) + b."""
+        return self.linear(self.norm(o) if self.norm is not None else o)
+
     def forward(self, o: torch.Tensor) -> torch.Tensor:
-        x = self.norm(o) if self.norm is not None else o
-        return torch.relu(self.linear(x))
+        return torch.relu(self.pre_activation(o))
 
     @torch.no_grad()
     def start_stats(self, obs: torch.Tensor) -> None:
@@ -117,17 +131,31 @@ class StateLayer(nn.Module):
         return super().train(mode and not self.frozen)
 
 
-class Actor(nn.Module):
-    """pi(o) = W3 relu(W2 s + b2) + b3, s = layer 1 (o); outputs in the scaled action space."""
+def _identity(x: torch.Tensor) -> torch.Tensor:
+    return x
 
-    def __init__(self, k, obs_dim, act_dim, hidden, gens, batch_norm, momentum):
+
+class Actor(nn.Module):
+    """pi(o) = W3 relu(W2 s + b2) + b3, s = layer 1 (o); outputs in the scaled action space.
+
+    ``placement="every-layer"`` normalises the input of W2 and W3 too; ``output="tanh"`` bounds
+    the output, pi = bound tanh(W3 h + b3) (the module docstring)."""
+
+    def __init__(self, k, obs_dim, act_dim, hidden, gens, batch_norm, momentum, *,
+                 placement: str = "input", output: str = "linear", bound: float = 5.0):
         super().__init__()
-        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum)
+        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum,
+                                fixed=placement == "fixed")
         self.hidden = Linear(hidden, hidden, gens)
         self.out = Linear(hidden, act_dim, gens, bound=3e-3)
+        every = batch_norm and placement == "every-layer"
+        self.norms = nn.ModuleList([BatchNorm(k, hidden, momentum) for _ in range(2)]) if every else None
+        self.output, self.bound = output, bound
 
     def forward(self, o: torch.Tensor) -> torch.Tensor:
-        return self.out(torch.relu(self.hidden(self.state(o))))
+        n1, n2 = (self.norms[0], self.norms[1]) if self.norms is not None else (_identity, _identity)
+        y = self.out(n2(torch.relu(self.hidden(n1(self.state(o))))))
+        return self.bound * torch.tanh(y) if self.output == "tanh" else y
 
     def greedy(self):
         """The evaluation-mode policy as a plain function on (K, 1, n) -> (K, 1, p), for rollouts.
@@ -135,8 +163,10 @@ class Actor(nn.Module):
         It computes ``forward`` in evaluation mode with batch normalisation folded into one
         multiply-add (equal to the module's output to float rounding) and without the module
         call overhead, which is most of the cost of a single-step forward. It reads the weights
-        as they are now.
+        as they are now. Options other than the defaults take the module's own forward.
         """
+        if self.norms is not None or self.output != "linear":
+            return torch.no_grad()(self.forward)
         norm, lin = self.state.norm, self.state.linear
         w = [t.detach() for t in (lin.bias, lin.weight, self.hidden.bias, self.hidden.weight,
                                   self.out.bias, self.out.weight)]
@@ -156,31 +186,57 @@ class Actor(nn.Module):
 
 
 class Critic(nn.Module):
-    """Q(o, a) = W3 relu(W2 [s, a] + b2) + b3, s = layer 1 (o)."""
+    """Q(o, a) = W3 relu(W2 [s, a] + b2) + b3, s = layer 1 (o).
 
-    def __init__(self, k, obs_dim, act_dim, hidden, gens, batch_norm, momentum):
+    ``action_at="input"``: s = relu(W BN(o) + W_a a + b), Q = W3 relu(W2 s + b2) + b3;
+    ``placement="every-layer"`` normalises s before the action joins it (the module docstring).
+    """
+
+    def __init__(self, k, obs_dim, act_dim, hidden, gens, batch_norm, momentum, *,
+                 placement: str = "input", action_at: str = "layer2"):
         super().__init__()
-        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum)
-        self.hidden = Linear(hidden + act_dim, hidden, gens)
+        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum,
+                                fixed=placement == "fixed")
+        self.action_in = None
+        if action_at == "input":
+            self.action_in = nn.Parameter(_uniform((act_dim, hidden), 1.0 / math.sqrt(obs_dim + act_dim),
+                                                   gens))
+        self.hidden = Linear(hidden + (act_dim if self.action_in is None else 0), hidden, gens)
         self.out = Linear(hidden, 1, gens, bound=3e-3)
+        every = batch_norm and placement == "every-layer"
+        self.norm = BatchNorm(k, hidden, momentum) if every else None
 
     def forward(self, o: torch.Tensor, a: torch.Tensor) -> torch.Tensor:
-        h = torch.relu(self.hidden(torch.cat((self.state(o), a), dim=-1)))
-        return self.out(h).squeeze(-1)
+        if self.action_in is not None:
+            s = torch.relu(torch.baddbmm(self.state.pre_activation(o), a, self.action_in))
+            x = self.norm(s) if self.norm is not None else s
+        else:
+            s = self.state(o)
+            x = torch.cat((self.norm(s) if self.norm is not None else s, a), dim=-1)
+        return self.out(torch.relu(self.hidden(x))).squeeze(-1)
 
     def weights(self) -> list[torch.Tensor]:
         """The weight matrices the L2 penalty acts on (not biases, not batch norm)."""
-        return [m.weight for m in (self.state.linear, self.hidden, self.out)
-                if m.weight.requires_grad]
+        mats = [m.weight for m in (self.state.linear, self.hidden, self.out)]
+        return [w for w in mats + ([self.action_in] if self.action_in is not None else [])
+                if w.requires_grad]
+
+
+def actor_critic(k: int, obs_dim: int, act_dim: int, gens, net, bound: float) -> tuple[Actor, Critic]:
+    """The actor and critic of ``network`` options ``net`` (a NetworkConfig), K seeds;
+    ``bound`` the saturation penalty's (a tanh actor's range)."""
+    args = (k, obs_dim, act_dim, net.hidden, gens, net.batch_norm, net.bn_momentum)
+    return (Actor(*args, placement=net.bn_placement, output=net.actor_output, bound=bound),
+            Critic(*args, placement=net.bn_placement, action_at=net.critic_action))
 
 
 class ModelNetwork(nn.Module):
     """ML-DDPG's model network (docs/method.md#model-network-and-model-loss): s = layer 1 (o),
     h = relu(W2 [s, a] + b2), s_hat' = W_s h + b_s (100), r_hat = W_r h + b_r (1)."""
 
-    def __init__(self, k, obs_dim, act_dim, hidden, gens, batch_norm, momentum):
+    def __init__(self, k, obs_dim, act_dim, hidden, gens, batch_norm, momentum, fixed=False):
         super().__init__()
-        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum)
+        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum, fixed=fixed)
         self.hidden = Linear(hidden + act_dim, hidden, gens)
         self.next_state = Linear(hidden, hidden, gens)
         self.reward = Linear(hidden, 1, gens)

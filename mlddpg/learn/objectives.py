@@ -28,9 +28,10 @@ from mlddpg.learn.nets import Linear, StateLayer, frozen_stats
 class HeadModel(nn.Module):
     """Layer 1 (o -> s) and one head: relu(W1 x + b1) -> W2 (.) + b2, x built by the objective."""
 
-    def __init__(self, k, obs_dim, head_in, head_out, hidden, gens, batch_norm, momentum):
+    def __init__(self, k, obs_dim, head_in, head_out, hidden, gens, batch_norm, momentum,
+                 fixed=False):
         super().__init__()
-        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum)
+        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum, fixed=fixed)
         self.hidden = Linear(head_in, hidden, gens)
         self.out = Linear(hidden, head_out, gens)
 
@@ -91,4 +92,4 @@ def build_head_model(obj: Objective, k: int, obs_dim: int, act_dim: int, net,
                      gens: Sequence[torch.Generator]) -> HeadModel:
     head_in, head_out = obj.head(net.hidden, obs_dim, act_dim)
     return HeadModel(k, obs_dim, head_in, head_out, net.hidden, gens, net.batch_norm,
-                     net.bn_momentum)
+                     net.bn_momentum, fixed=net.bn_placement == "fixed")

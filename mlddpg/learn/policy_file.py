@@ -17,7 +17,7 @@ from mlddpg.common.atomic import read_torch, save_torch
 from mlddpg.common.errors import DataError
 from mlddpg.common.schema import build
 from mlddpg.config.params import NetworkConfig
-from mlddpg.learn.nets import Actor, Critic
+from mlddpg.learn.nets import Actor, Critic, actor_critic
 from mlddpg.runs.spec import RunSpec
 
 POLICY_FORMAT, POLICY_VERSION = "mlddpg-policy", 2
@@ -64,8 +64,8 @@ def load_policy(run_dir: str | Path) -> PolicyFile:
     net = build(NetworkConfig, blob["network"], "policy.network")
     k = len(spec.seeds)
     gens = [torch.Generator().manual_seed(0) for _ in range(k)]  # overwritten by the weights
-    args = (k, blob["obs_dim"], blob["action_dim"], net.hidden, gens, net.batch_norm, net.bn_momentum)
-    actor, critic = Actor(*args), Critic(*args)
+    bound = float(blob["train"].get("saturation_bound", 5.0))
+    actor, critic = actor_critic(k, blob["obs_dim"], blob["action_dim"], gens, net, bound)
     actor.load_state_dict(blob["actor"])
     critic.load_state_dict(blob["critic"])
     return PolicyFile(spec, blob["train"], blob["plant"], actor.eval(), critic.eval(),

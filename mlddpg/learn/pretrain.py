@@ -61,7 +61,8 @@ def build_model(k: int, obs_dim: int, act_dim: int, net: NetworkConfig,
     gens = [torch_generator(s, "model-init") for s in seeds]
     obj = objective(name)
     if obj.head is None:
-        return ModelNetwork(k, obs_dim, act_dim, net.hidden, gens, net.batch_norm, net.bn_momentum)
+        return ModelNetwork(k, obs_dim, act_dim, net.hidden, gens, net.batch_norm, net.bn_momentum,
+                            fixed=net.bn_placement == "fixed")
     return build_head_model(obj, k, obs_dim, act_dim, net, gens)
 
 
@@ -116,7 +117,7 @@ def fit(data: ERD, obs_type: str, seeds: Sequence[int], cfg: PretrainConfig, net
     init and batches."""
     tr = Transitions.from_erd(data, obs_type)
     model = build_model(len(seeds), tr.obs.shape[1], tr.action.shape[1], net, seeds, cfg.objective)
-    if net.bn_init == "data":
+    if net.data_stats:
         model.state.start_stats(tr.obs)
     model.train()
     opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
@@ -210,6 +211,7 @@ def random_state_layer(data: ERD, obs_type: str, seeds: Sequence[int],
     own input mean and variance, so it differs from ML-DDPG's layer only in not being trained."""
     obs = torch.as_tensor(np.asarray(data.obs(obs_type)[0], dtype=np.float32))
     gens = [torch_generator(s, "random-state-layer") for s in seeds]
-    layer = StateLayer(len(seeds), obs.shape[1], net.hidden, gens, net.batch_norm, net.bn_momentum)
+    layer = StateLayer(len(seeds), obs.shape[1], net.hidden, gens, net.batch_norm, net.bn_momentum,
+                       fixed=net.bn_placement == "fixed")
     layer.start_stats(obs)
     return layer.state_dict()
