@@ -99,6 +99,9 @@ network:                       # docs/method.md
   bn_momentum: 0.01            # [ours]
   bn_init: unit                # [ours] running statistics start at (0, 1); data: at the ERD's
                                # input mean and variance (docs/results/fidelity.md)
+  bn_placement: input          # [ours] input | every-layer | fixed (docs/method.md#network-shapes-and-batch-normalisation)
+  critic_action: layer2        # [ours] where the action enters the critic: layer2 | input
+  actor_output: linear         # [ours] linear (held by the saturation penalty) | tanh
 
 pretrain:                      # model network, loss L_m (docs/method.md)
   data: data/erd/arm2-s0.npz
