@@ -21,7 +21,10 @@ ABL=(ddpg@arm2-unrelated-30000 mlddpg@arm2-unrelated-30000
      eval@arm2-unrelated-30000-ddpg eval@arm2-unrelated-30000-mlddpg
      eval@arm2-redundant-30000-ddpg eval@arm2-redundant-30000-mlddpg)
 ABL_SET="-S grid.seeds=0-9 -S train.eval_workers=0"
-# The octopus's own ablations (octo-abl-*): both algorithms, both observation types, 3 seeds.
+# Independent ERDs (erd-s*): the ERD's own seed, o_unrelated, the three prefixes, 5 seeds each.
+ERDS=(ddpg@arm2-unrelated-15000 mlddpg@arm2-unrelated-15000 ddpg@arm2-unrelated-30000
+      mlddpg@arm2-unrelated-30000 ddpg@arm2-unrelated-90000 mlddpg@arm2-unrelated-90000)
+# The octopus's controls (octo-abl-*): both algorithms, both observation types, 3 seeds.
 OCTO_BOTH=("${OCTO[@]}" octopus-ddpg@octopus-unrelated-90000 octopus-ddpg@octopus-redundant-90000
            octopus-eval@octopus-unrelated-90000-ddpg octopus-eval@octopus-redundant-90000-ddpg)
 
@@ -40,18 +43,29 @@ declare -A CHANGE=(
   [abl-bn-none]="-S network.batch_norm=false"               # no normalisation
   [abl-action-input]="-S network.critic_action=input"       # the action at the critic's layer 1
   [abl-tanh]="-S network.actor_output=tanh"                 # pi = 5 tanh(.), bounded at the penalty's bound
+  [erd-s0]="-S collect.seed=0"
+  [erd-s1]="-S collect.seed=1"
+  [erd-s2]="-S collect.seed=2"
   [octo-abl-defaults]=""
   [octo-abl-lambda0]="-S train.saturation_weight=0"
+  [octo-abl-lambda500]="-S train.saturation_weight=500"
+  # the exploration before the 5-std rule: sigma 0.15 (std 0.48 before the clip), from the centre
+  [octo-abl-before]="-S octopus.ou.std_fraction=0.9608 -S octopus.ou.start=centre"
+  [octo-abl-std0.2]="-S octopus.ou.std_fraction=0.4"   # std 0.2 around 0.5
+  [octo-abl-std0.3]="-S octopus.ou.std_fraction=0.6"   # std 0.3 around 0.5
 )
 ORDER=(arm-before arm-defaults arm-damping arm-dt arm-bn octo-pretrain octo-target-gradient
        abl-defaults abl-lambda0 abl-bn-layers abl-bn-fixed abl-bn-none abl-action-input abl-tanh
-       octo-abl-defaults octo-abl-lambda0)
+       erd-s0 erd-s1 erd-s2
+       octo-abl-defaults octo-abl-lambda0 octo-abl-lambda500 octo-abl-before octo-abl-std0.2
+       octo-abl-std0.3)
 
 run() {
   local name=$1 targets extra=""
   case $name in
     arm-*) targets=("${ARM[@]}") ;;
     abl-*) targets=("${ABL[@]}"); extra=$ABL_SET ;;
+    erd-*) targets=("${ERDS[@]}") ;;
     octo-abl-*) targets=("${OCTO_BOTH[@]}") ;;
     *) targets=("${OCTO[@]}") ;;
   esac

@@ -25,7 +25,7 @@ from mlddpg.config.params import ReportConfig, load_params
 from mlddpg.data.collect import collect
 from mlddpg.envs.make import with_plant
 from mlddpg.report.document import build_report
-from mlddpg.report.metrics import final_window
+from mlddpg.report.metrics import curve_metrics, final_window
 from mlddpg.report.stats import interval, interval_cell, raw_cell
 from mlddpg.runs.folders import load_runs
 
@@ -175,32 +175,48 @@ def per_run(exp: Path) -> dict:
         plant = run.spec.get("plant", {})
         steps = round(plant["episode_seconds"] / plant["control_dt"]) if "episode_seconds" in plant \
             else 1000  # the arm's episode in control steps (25 Hz: 500)
+        per_seed = [curve_metrics(c, run.eval_interval) for c in run.curve["return"]]
         out[(run.key, run.algo)] = {"seeds": run.seeds, "raw": _final(run, "return") * 1000 / steps,
                                     "worst": float(run.curve["return"].mean(axis=0).min())
                                     * 1000 / steps,
-                                    "q_over_g": float(np.mean(q / g))}
+                                    "q_over_g": float(np.mean(q / g)),
+                                    "rise": np.array([m.rise_time for m in per_seed]),
+                                    "settle": np.array([m.settling_time for m in per_seed])}
     return out
 
 
 BASE = {"arm2": "arm-defaults", "octopus": "octo-defaults"}  # each plant's defaults experiment
+# the ablations' own defaults (10 seeds on the arm; the octopus's with both algorithms)
+BASE_OF = {"abl-": "abl-defaults", "octo-abl-": "octo-abl-defaults"}
+
+
+def _base(name: str, plant: str) -> str:
+    return next((b for prefix, b in BASE_OF.items() if name.startswith(prefix)), BASE.get(plant, ""))
+
+
+def _change(r: dict, b: dict, key: str, rng, samples: int, scale: float = 1.0) -> str:
+    """The experiment minus the defaults, seed by seed: mean [95% t-interval] (n)."""
+    cell = interval_cell(interval((r[key] - b[key]) / scale, rng, samples), digits=1, signed=True)
+    return cell + (f" ({len(r[key])})" if len(r[key]) >= 3 else " (values)")
 
 
 def change_tables(runs: dict, samples: int = 10000) -> list[str]:
-    """Each experiment minus the defaults, seed by seed, per algorithm (raw final return per
-    1000 control steps)."""
-    lines = ["| experiment | setting | algo | change - defaults, raw R / 1000 steps | worst mean R_j | "
-             "mean Q / realised G |", "| --- | --- | --- | --- | --- | --- |"]
+    """Each experiment minus the defaults, seed by seed, per algorithm: raw final return per
+    1000 control steps, and each seed's own rise and settling time (thousands of steps)."""
+    lines = ["| experiment | setting | algo | change - defaults, raw R / 1000 steps | "
+             "change in per-seed tau_rise | change in per-seed tau_s | worst mean R_j | "
+             "mean Q / realised G |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for name, by_run in runs.items():
         for (key, algo), r in sorted(by_run.items()):
-            base = BASE.get(key[0], "")
+            base = _base(name, key[0])
             b = runs.get(base, {}).get((key, algo))
-            cell = "-"
+            cells = ["-"] * 3
             if b is not None and name != base and r["seeds"] == b["seeds"]:
                 rng = numpy_rng(0, f"fidelity/{name}/{algo}")
-                cell = interval_cell(interval(r["raw"] - b["raw"], rng, samples), digits=1, signed=True)
-                cell += f" ({len(r['raw'])}, t-interval)" if len(r["raw"]) >= 3 else " (values)"
-            lines.append(f"| {name} | {key[0]} o_{key[1]} {key[2] // 1000}K | {algo} | {cell} | "
-                         f"{r['worst']:.0f} | {r['q_over_g']:.2f} |")
+                cells = [_change(r, b, "raw", rng, samples), _change(r, b, "rise", rng, samples, 1000),
+                         _change(r, b, "settle", rng, samples, 1000)]
+            lines.append(f"| {name} | {key[0]} o_{key[1]} {key[2] // 1000}K | {algo} | "
+                         f"{' | '.join(cells)} | {r['worst']:.0f} | {r['q_over_g']:.2f} |")
     return lines
 
 
