@@ -25,6 +25,7 @@ from mlddpg.config.params import ReportConfig, load_params
 from mlddpg.data.collect import collect
 from mlddpg.envs.make import with_plant
 from mlddpg.report.document import build_report
+from mlddpg.report.figures import mean_curves
 from mlddpg.report.metrics import curve_metrics, final_window
 from mlddpg.report.stats import interval, interval_cell, raw_cell
 from mlddpg.runs.folders import load_runs
@@ -220,6 +221,25 @@ def change_tables(runs: dict, samples: int = 10000) -> list[str]:
     return lines
 
 
+FAMILIES = ("abl-", "erd-", "octo-abl-")  # experiments drawn together, one figure each
+
+
+def figures(exps: list[Path], out: Path) -> list[Path]:
+    """FIDELITY/curves-<family>.png: one panel per setting and algorithm, one line per
+    experiment of the family."""
+    written = []
+    for family in FAMILIES:
+        panels: dict[str, dict[str, tuple]] = {}
+        for exp in (e for e in exps if e.name.startswith(family)):
+            for run in load_runs(exp / "data" / "runs"):
+                env, obs, size = run.key
+                title = f"{env} o_{obs} {size // 1000}K, {run.algo}"
+                panels.setdefault(title, {})[exp.name] = (run.steps, run.curve["return"])
+        if panels:
+            written.append(mean_curves(dict(sorted(panels.items())), out / f"curves-{family[:-1]}.png"))
+    return written
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fidelity", default="data/fidelity", type=Path)
@@ -242,6 +262,8 @@ def main() -> None:
     print(text)
     write_text(args.fidelity / "summary.md", text)
     write_text(args.fidelity / "summary.json", json.dumps(results, indent=2) + "\n")
+    for path in figures(exps, args.fidelity):
+        print(f"wrote {path}")
 
 
 if __name__ == "__main__":

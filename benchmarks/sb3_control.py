@@ -13,9 +13,9 @@ layers of 100, L2 0.002 on the critic's weight matrices (biases excluded, as in 
 SB3's own design stays as it is: tanh-bounded actor, the action at the critic's input, no
 input normalisation. Every EVERY steps each seed's actor is scored by mlddpg's evaluation
 (the fixed evaluation reference of `mlddpg train`'s learning curve, the plant's constants
-from the ERD). Writes DIR/curves.json (the returns, seeds x evaluations) and DIR/summary.md:
-the paper's curve metrics (rise and settling time, R_f) of SB3 beside each ``--ours`` run,
-whose curves are read at the same steps.
+from the ERD). Writes DIR/curves.json (the returns, seeds x evaluations), DIR/summary.md
+(the paper's curve metrics, rise and settling time and R_f, of SB3 beside each ``--ours`` run,
+whose curves are read at the same steps) and DIR/curves.png (the seed-mean curves).
 """
 
 from __future__ import annotations
@@ -39,6 +39,7 @@ from mlddpg.config.params import load_params  # noqa: E402
 from mlddpg.data.erd import load  # noqa: E402
 from mlddpg.envs.make import with_plant  # noqa: E402
 from mlddpg.evaluate.rollout import Evaluator  # noqa: E402
+from mlddpg.report.figures import mean_curves  # noqa: E402
 from mlddpg.report.metrics import curve_metrics  # noqa: E402
 from mlddpg.report.stats import interval, interval_cell, t_quantile  # noqa: E402
 from mlddpg.runs.curve import read_curve  # noqa: E402
@@ -227,6 +228,10 @@ def main() -> None:
     ours = {f"mlddpg {r.name}": _ours(r, args.every, args.steps) for r in args.ours}
     text = summary(sb3, ours, args.every)
     write_text(args.out / "summary.md", text)
+    steps = np.arange(args.every, args.steps + 1, args.every)
+    lines = {"SB3 DDPG": (steps, sb3)} | {k: (steps, v) for k, v in ours.items()}
+    mean_curves({f"{erd.meta['env']} o_{args.obs} {args.size // 1000}K, same ERD prefix": lines},
+                args.out / "curves.png", columns=1)
     print(text)
 
 

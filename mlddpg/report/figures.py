@@ -1,5 +1,6 @@
 """The report's figures as PNG: Fig. 3 (learning curves per setting, as the paper's figure of
-the same numbers) and the online runs' curves beside offline learning on their data.
+the same numbers), the online runs' curves beside offline learning on their data, and
+seed-mean curves side by side for the fidelity experiments (docs/results/fidelity.md).
 
 matplotlib is imported only here and in ``mlddpg.evaluate.figures``.
 """
@@ -72,5 +73,25 @@ def online_curves(runs: list[RunData], env: str, path: Path) -> Path:
         ax.set_ylabel("evaluation return")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
+    fig.tight_layout()
+    return save_png(fig, path)
+
+
+def mean_curves(panels: dict[str, dict[str, tuple]], path: Path, columns: int = 2) -> Path:
+    """Seed-mean learning curves side by side (the fidelity experiments): ``panels`` maps a
+    panel's title to {line label: (steps, returns (seeds, evaluations))}."""
+    rows = -(-len(panels) // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(5.2 * columns, 3.4 * rows), squeeze=False)
+    for ax in axes.flat[len(panels):]:
+        ax.set_visible(False)
+    for ax, (title, lines) in zip(axes.flat, panels.items()):
+        for i, (name, (steps, ret)) in enumerate(lines.items()):
+            ax.plot(steps / 1000, ret.mean(0), label=f"{name} ({len(ret)} seeds)", lw=1.0,
+                    color=f"C{i % 10}", ls="-" if i < 10 else "--")
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("learning steps [1000]")
+        ax.set_ylabel("evaluation return (seed mean)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6)
     fig.tight_layout()
     return save_png(fig, path)
