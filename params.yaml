@@ -125,7 +125,7 @@ train:                         # DDPG / ML-DDPG (the paper's method and Sec. IV;
   size: 30000
   seeds: "0-4"
   model: "data/models/{env}-{obs}-{size}{objective}.pt"
-  out: "data/runs/{env}-{obs}-{size}-{algo}{objective}"
+  out: "data/runs/{env}-{obs}-{size}-{algo}{objective}{learner}"   # {learner}: "" for ddpg
   steps: 3000                  # [quick] paper: 40000
   batch_size: 64               # [ours]
   actor_lr: 0.0001             # [paper]
@@ -141,6 +141,16 @@ train:                         # DDPG / ML-DDPG (the paper's method and Sec. IV;
   engine: auto                 # auto: compiled from 10,000 learning steps on; eager | compiled
   eval_workers: 0              # 1: a second process on the other core shares the evaluations
                                # with the trainer (bit-identical curves; `make paper` uses it)
+  learner: ddpg                # [paper] ddpg | td3 | td3bc: how actor and critic learn, under
+                               # any layer 1 (--algo); docs/method.md#learners
+
+td3:                           # TD3 (Fujimoto et al. 2018), `--learner td3` and td3bc; scaled action units
+  target_noise: 0.2            # [found] target policy smoothing: sigma ...
+  noise_clip: 0.5              # [found] ... clipped to +-0.5
+  policy_delay: 2              # [found] critic updates per actor (and target) update
+
+td3bc:                         # TD3+BC (Fujimoto & Gu 2021), `--learner td3bc`
+  alpha: 2.5                   # [found] lambda = alpha / mean |Q|
 
 online:                        # `mlddpg train --online` (README "Learning online")
   warmup: 1000                 # [ours] OU exploration steps per seed before learning (no --data)

@@ -16,7 +16,7 @@ from mlddpg.build import online_run as online_build
 from mlddpg.config.params import Params, load_params
 from mlddpg.data import erd
 from mlddpg.evaluate.during_training import CurveEvaluator
-from mlddpg.learn import trainer
+from mlddpg.learn import ddpg, trainer
 from mlddpg.learn.policy_file import load_policy
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -87,8 +87,8 @@ def test_the_model_keeps_learning_and_reaches_actor_and_critic_at_each_sync(tmp_
     p = _params(steps=10)
     run, run_params, source, layer, _ = _build(p)
     before = {k: v.clone() for k, v in source.model.state.state_dict().items()}
-    lr = trainer.make_learner(source.obs.shape[-1], source.action_dim(), run.spec.seeds, p.network,
-                              run.train, layer, source.obs)
+    lr = ddpg.make_learner(source.obs.shape[-1], source.action_dim(), run.spec.seeds, p.network,
+                            run.train, layer, source.obs)
     for step in range(9):
         source.advance(lr, step)
     assert not torch.equal(source.model.state.linear.weight, before["linear.weight"])

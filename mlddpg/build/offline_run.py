@@ -13,6 +13,7 @@ from mlddpg.common.errors import DataError, UserError
 from mlddpg.common.schema import to_dict
 from mlddpg.common.seeding import parse_seeds
 from mlddpg.config.algorithms import algorithm, objective_suffix
+from mlddpg.config.learners import learner, learner_suffix
 from mlddpg.config.params import Params, TrainConfig, TrainDefaults
 from mlddpg.config.plants import file_safe, plant
 from mlddpg.data.erd import ERD
@@ -37,10 +38,16 @@ class Built:
     evaluation: bool = True    # False: the data name no env to evaluate on
 
 
-def run_fields(env: str, obs: str, size, algo: str, objective: str | None) -> dict:
+def run_fields(env: str, obs: str, size, algo: str, objective: str | None,
+               learner_name: str | None = None) -> dict:
     """The fields of the run folder template (``train.out``)."""
     return dict(env=file_safe(env), obs=obs, size=size, algo=algo,
-                objective=objective_suffix(objective))
+                objective=objective_suffix(objective), learner=learner_suffix(learner_name))
+
+
+def learner_settings(p: Params, name: str) -> dict:
+    """The params sections learner ``name`` reads (recorded with the run): {} for DDPG."""
+    return {s: to_dict(getattr(p, s)) for s in learner(name).sections}
 
 
 def plant_of(p: Params, erd_: ERD, data: Path, allow: bool) -> Params:
@@ -65,7 +72,7 @@ def offline_run(p: Params, d: TrainDefaults, c: TrainConfig, erd_: ERD, data: Pa
     env = erd_.meta["env"]
     run_params = plant_of(p, erd_, data, allow_plant)
     pretrained = algo.layer1 == "pretrained"
-    fields = run_fields(env, d.obs, d.size, d.algo, objective if pretrained else None)
+    fields = run_fields(env, d.obs, d.size, d.algo, objective if pretrained else None, c.learner)
     model_path = Path(model or str(d.model).format(**fields)) if pretrained else None
     if model_path is not None and not model_path.is_file():
         raise DataError(f"{model_path}: model file not found; "
@@ -75,7 +82,8 @@ def offline_run(p: Params, d: TrainDefaults, c: TrainConfig, erd_: ERD, data: Pa
     spec = RunSpec(env, d.algo, d.obs, seed_list, str(data), d.size,
                    None if model_path is None else str(model_path),
                    objective if pretrained else None)
-    run = Run(spec, c, p.network, to_dict(plant_config(run_params, plant(env).name)))
+    run = Run(spec, c, p.network, to_dict(plant_config(run_params, plant(env).name)),
+              learner_settings=learner_settings(p, c.learner))
     return Built(run, run_params, Transitions.from_erd(erd_, d.obs), state_layer, fields,
                  evaluation=erd_.meta.get("evaluation", True))
 

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from mlddpg.build.inputs import load_prefix
-from mlddpg.build.offline_run import Built, plant_of, run_fields
+from mlddpg.build.offline_run import Built, learner_settings, plant_of, run_fields
 from mlddpg.common.errors import DataError, UserError
 from mlddpg.common.noise import centre_half
 from mlddpg.common.schema import to_dict
@@ -90,9 +90,10 @@ def online_run(p: Params, d: TrainDefaults, c: TrainConfig, env: str, start_erd,
     pretrained = source.model is not None
     spec = RunSpec(env, d.algo, d.obs, seeds, data_name or f"warmup:{warmup}", start.n, None,
                    objective if pretrained else None)
-    run = Run(spec, c, p.network, to_dict(cfg), online=to_dict(o) | {"warmup": warmup})
+    run = Run(spec, c, p.network, to_dict(cfg), online=to_dict(o) | {"warmup": warmup},
+              learner_settings=learner_settings(p, c.learner))
     return Built(run, run_params, source, source.layer1() if pretrained else None,
-                 run_fields(env, d.obs, "online", d.algo, spec.objective))
+                 run_fields(env, d.obs, "online", d.algo, spec.objective, c.learner))
 
 
 def replay_erds(run_dir: Path, info: dict, seeds: list[int]) -> list:
@@ -126,9 +127,10 @@ def replay_run(p: Params, d: TrainDefaults, c: TrainConfig, run_dir: Path, erds:
     scaling = {"action_mean": np.asarray(pol.action_mean).tolist(),
                "action_std": np.asarray(pol.action_std).tolist()}
     run = Run(spec, c, p.network, to_dict(plant_config(run_params, plant(env).name)),
-              online={"replay_of": str(run_dir)} | scaling)
+              online={"replay_of": str(run_dir)} | scaling,
+              learner_settings=learner_settings(p, c.learner))
     return Built(run, run_params, source, source.layer1() if pretrained else None,
-                 run_fields(env, obs, "replay", d.algo, spec.objective))
+                 run_fields(env, obs, "replay", d.algo, spec.objective, c.learner))
 
 
 def replay_steps(c: TrainConfig, info: dict, steps: int | None) -> TrainConfig:

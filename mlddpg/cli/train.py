@@ -25,6 +25,7 @@ from mlddpg.cli.app import (
 from mlddpg.cli.help import default
 from mlddpg.common.errors import UserError
 from mlddpg.config.algorithms import ALGORITHMS
+from mlddpg.config.learners import LEARNERS
 
 REPLAY_HELP = ("learn offline on the data an --online run collected: seed k on RUN/data-s<k>.npz, "
                "scaled as that run [default: --seeds and --obs of that run]")
@@ -48,15 +49,18 @@ def _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs, 
                                    plant_mismatch_ok, objective)
 
 
-def _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interval, tau, threads):
+def _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interval, tau, threads,
+              learner=None):
     """The run's defaults and train settings: params with the flags given on top."""
     if algo is not None and algo not in ALGORITHMS:
         raise UserError(f"unknown --algo {algo!r}; choose one of {', '.join(ALGORITHMS)}")
+    if learner is not None and learner not in LEARNERS:
+        raise UserError(f"unknown --learner {learner!r}; choose one of {', '.join(LEARNERS)}")
     if min(v for v in (steps, eval_interval, checkpoint_interval, 1) if v is not None) <= 0:
         raise UserError("--steps, --eval-interval and --checkpoint-interval must be > 0")
     d = override(p.train_defaults, algo=algo, obs=obs, size=size, seeds=seeds)
     c = override(p.train, steps=steps, eval_interval=eval_interval,
-                 checkpoint_interval=checkpoint_interval, tau=tau,
+                 checkpoint_interval=checkpoint_interval, tau=tau, learner=learner,
                  threads=threads_for(threads, p.train.threads, automatic=True))
     return d, c
 
@@ -65,6 +69,8 @@ def _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interv
 @user_errors
 def train(
     algo: str | None = typer.Option(None, help=default(" | ".join(ALGORITHMS), "train_defaults.algo")),
+    learner: str | None = typer.Option(None, help=default(" | ".join(LEARNERS) + " (how actor and "
+                                                          "critic learn)", "train.learner")),
     obs: str | None = obs_opt("train_defaults"),
     data: Path | None = typer.Option(None, help=default("ERD .npz", "train_defaults.data")),
     size: int | None = typer.Option(None, help=default("ERD prefix size", "train_defaults.size")),
@@ -98,7 +104,8 @@ def train(
     threads: int | None = threads_opt("train", automatic=True),
     params: Path = ParamsOpt,
 ) -> None:
-    """Train DDPG or ML-DDPG (one loop) on a fixed ERD, or --online while collecting."""
+    """Train DDPG or ML-DDPG (one loop; --learner td3 | td3bc) on a fixed ERD, or --online while
+    collecting."""
     from mlddpg.build.training import train_in
     from mlddpg.cli.progress import training_bar
     from mlddpg.learn.trainer import Resume
@@ -106,7 +113,8 @@ def train(
 
     p = load_params(params)
     obs = checked_obs(obs)
-    d, c = _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interval, tau, threads)
+    d, c = _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interval, tau, threads,
+                     learner)
     objective = checked_objective(objective)  # None: --model's, else pretrain.objective
     b = _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs,
                steps, objective, plant_mismatch_ok)

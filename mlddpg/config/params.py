@@ -18,6 +18,7 @@ import yaml
 from mlddpg.common.errors import ConfigError
 from mlddpg.common.schema import build, positive, to_dict  # noqa: F401 (re-exported)
 from mlddpg.config.algorithms import ALGORITHMS, OBJECTIVE_NAMES
+from mlddpg.config.learners import TD3BCConfig, TD3Config, learner
 from mlddpg.config.observation_types import OBS_TYPES, check, check_all
 from mlddpg.config.plant_constants import Arm2Config, GymConfig, OctopusConfig, OUConfig  # noqa: F401 (re-exported)
 from mlddpg.config.plants import plant
@@ -57,13 +58,11 @@ class NetworkConfig:
 
     def __post_init__(self) -> None:
         positive("network", hidden=self.hidden)
-        for key, allowed in (("bn_init", ("unit", "data")),
+        for key, allowed in (("bn_init", ("unit", "data")), ("critic_action", ("layer2", "input")),
                              ("bn_placement", ("input", "every-layer", "fixed")),
-                             ("critic_action", ("layer2", "input")),
                              ("actor_output", ("linear", "tanh"))):
             if getattr(self, key) not in allowed:
-                raise ConfigError(f"network.{key} must be {' or '.join(allowed)}, "
-                                  f"got {getattr(self, key)!r}")
+                raise ConfigError(f"network.{key} must be {' or '.join(allowed)}, got {getattr(self, key)!r}")
         if not self.batch_norm and self.bn_placement != "input":
             raise ConfigError("network.bn_placement needs network.batch_norm: true")
         if not 0 < self.bn_momentum <= 1:
@@ -100,7 +99,7 @@ class TrainDefaults:
     size: int = 30000
     seeds: str = "0-4"
     model: str = "data/models/{env}-{obs}-{size}{objective}.pt"
-    out: str = "data/runs/{env}-{obs}-{size}-{algo}{objective}"
+    out: str = "data/runs/{env}-{obs}-{size}-{algo}{objective}{learner}"
 
     def __post_init__(self) -> None:
         check(self.obs, "train.obs")
@@ -151,8 +150,10 @@ class TrainConfig:
     eval_workers: int = 0        # 1: a second process on the other core shares the curve's
                                  # evaluations with the trainer (same numbers,
                                  # evaluate/during_training.py)
+    learner: str = "ddpg"        # ddpg | td3 | td3bc (config/algorithms.py LEARNERS)
 
     def __post_init__(self) -> None:
+        learner(self.learner)
         positive("train", steps=self.steps, batch_size=self.batch_size, actor_lr=self.actor_lr,
                  critic_lr=self.critic_lr, eval_interval=self.eval_interval,
                  saturation_bound=self.saturation_bound, checkpoint_interval=self.checkpoint_interval)
@@ -349,6 +350,8 @@ class Params:
     train: TrainConfig = field(default_factory=TrainConfig)
     eval: EvalConfig = field(default_factory=EvalConfig)
     online: OnlineConfig = field(default_factory=OnlineConfig)
+    td3: TD3Config = field(default_factory=TD3Config)
+    td3bc: TD3BCConfig = field(default_factory=TD3BCConfig)
     report: ReportConfig = field(default_factory=ReportConfig)
     grid: GridConfig = field(default_factory=GridConfig)
     octopus_grid: OctopusGridConfig = field(default_factory=OctopusGridConfig)

@@ -1,8 +1,8 @@
 """How the learning step runs: eager or compiled, on how many threads.
 
-There is one learning step, ``learn.ddpg.learning_step``; ``compiled`` hands exactly that function
-(the named losses, their autograd gradients, Adam and the soft updates) to ``torch.compile``
-as one graph. Nothing here restates a loss or a gradient.
+There is one learning step per learner (``learn.ddpg.learning_step``, ``learn.td3.learning_step``);
+``compiled`` hands exactly that function (the named losses, their autograd gradients, Adam and
+the soft updates) to ``torch.compile`` as one graph. Nothing here restates a loss or a gradient.
 
 The rule (``train.engine: auto``, ``train.threads: 0``) reads only the run's configuration,
 never the machine's load, so one command gives the same numbers every time; a run records the
@@ -47,9 +47,15 @@ def choose(cfg: TrainConfig, k: int) -> Engine:
 
 
 def step_function(engine: Engine) -> Callable:
-    """``(learner, batch, cfg) -> (critic loss, actor loss)`` for this engine."""
+    """DDPG's ``(learner, batch, cfg) -> (critic loss, actor loss)`` for this engine."""
+    return wrap(engine, ddpg, "learning_step")
+
+
+def wrap(engine: Engine, module, name: str) -> Callable:
+    """``module.name`` run eagerly (looked up at every call, so an edit of it takes effect) or
+    compiled whole (``torch.compile``, one graph)."""
     if not engine.compiled:
-        return lambda lr, batch, cfg: ddpg.learning_step(lr, batch, cfg)  # looked up per call
+        return lambda *args: getattr(module, name)(*args)
     import torch._dynamo
     import torch._inductor.config as inductor
 
@@ -57,4 +63,4 @@ def step_function(engine: Engine) -> Callable:
     inductor.compile_threads = 1  # its worker processes would compete with training
     inductor.cpp_wrapper = True   # C++ calls the kernels: ~10% faster steps (bench.py learn)
     torch._dynamo.reset()         # a fresh trace of the current definitions
-    return torch.compile(ddpg.learning_step, fullgraph=True)
+    return torch.compile(getattr(module, name), fullgraph=True)

@@ -1,4 +1,5 @@
-"""The training loop of DDPG and ML-DDPG (one loop; the paper's Sec. IV).
+"""The training loop of DDPG and ML-DDPG (one loop; the paper's Sec. IV), for every learner
+of ``config.algorithms.LEARNERS`` (DDPG, TD3, TD3+BC: ``learn.learners``).
 
 The caller (``build.training.train_in``) hands in everything the loop needs: the data source
 (a fixed ERD, ``data.replay.Transitions``, or data that grows while the run learns,
@@ -15,7 +16,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Protocol
 
@@ -26,10 +27,11 @@ from mlddpg.common.errors import Interrupted, TrainingDiverged
 from mlddpg.common.interrupts import StopRequest, deferred_stop
 from mlddpg.common.schema import to_dict
 from mlddpg.common.threads import setup_threads
+from mlddpg.config.learners import learner
 from mlddpg.config.params import NetworkConfig, TrainConfig
 from mlddpg.learn import checkpoint as checkpoints
 from mlddpg.learn import engine as engines
-from mlddpg.learn.ddpg import Learner, make_learner
+from mlddpg.learn.ddpg import Learner
 from mlddpg.learn.policy_file import save_policy
 from mlddpg.runs.curve import write_curve
 from mlddpg.runs.spec import TIMING, RunSpec, write_run_json, write_timing
@@ -69,9 +71,10 @@ class Run:
     network: NetworkConfig
     plant: dict
     online: dict | None = None   # learning while collecting: its settings (learn/online_learning.py)
+    learner_settings: dict = field(default_factory=dict)  # the learner's params sections (td3, td3bc)
 
     def _online(self) -> dict:
-        return {} if self.online is None else {"online": self.online}
+        return ({} if self.online is None else {"online": self.online}) | self.learner_settings
 
     def identity(self) -> dict:
         """What a checkpoint must match to be resumed (where evaluations run changes nothing)."""
@@ -112,8 +115,9 @@ class Resume:
 
 
 def _start(run: Run, tr: Source, out: Path, state_layer, how: Resume) -> _State:
-    lr = make_learner(tr.obs.shape[-1], tr.action_dim(), run.spec.seeds, run.network, run.train,
-                      state_layer, tr.obs)
+    make = learner(run.train.learner).load().make
+    lr = make(tr.obs.shape[-1], tr.action_dim(), run.spec.seeds, run.network, run.train,
+              state_layer, tr.obs)
     if how.resume and checkpoints.exists(out):
         ck = checkpoints.load(out, run.identity(), how.code, how.allow_code_change, how.notify)
         lr.load_state(ck["learner"])
@@ -136,11 +140,11 @@ def _loop(run: Run, st: _State, tr: Source, evaluator: CurveEvaluation, out: Pat
     """Learning steps until ``run.train.steps``; a stop signal ends it at the next step with a
     checkpoint of that step (``Interrupted``)."""
     cfg, seeds = run.train, run.spec.seeds
-    step_fn = engines.step_function(st.engine)
+    step_fn = learner(cfg.learner).load().stepper(st.engine, run.learner_settings)
     while st.step < cfg.steps:
         tr.advance(st.learner, st.step)
         batch = tr.sample(st.learner.gens, cfg.batch_size)
-        closs, aloss = step_fn(st.learner, batch, cfg)
+        closs, aloss = step_fn(st.learner, batch, cfg, st.step + 1)
         st.step += 1
         _check_finite(seeds, st.step, critic=closs, actor=aloss)
         if st.step % cfg.eval_interval == 0:
