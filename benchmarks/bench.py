@@ -60,20 +60,27 @@ def bench_collect(repeats: int = 5) -> None:
           f" {'met' if c >= 10_000 else 'NOT met'}")
 
 
-def _ours_rate(tr, k: int, threads: int, steps: int, repeats: int, compiled: bool) -> float:
-    """Seed-updates/s of ``ddpg.learning_step`` through the engine, after compiling."""
+def _ours_rate(tr, k: int, threads: int, steps: int, repeats: int, compiled: bool,
+               name: str = "ddpg") -> float:
+    """Seed-updates/s of learner ``name``'s learning step through the engine, after compiling
+    (TD3's steps alternate: an actor update every second one, as in training)."""
+    from mlddpg.build.offline_run import learner_settings
     from mlddpg.common.threads import setup_threads
-    from mlddpg.learn import ddpg, engine
+    from mlddpg.config.learners import learner
+    from mlddpg.learn import engine
 
     setup_threads(threads)
     params = Params()
-    cfg = params.train
-    lr = ddpg.make_learner(24, 2, tuple(range(k)), params.network, cfg)
-    step = engine.step_function(engine.Engine(compiled, threads))
+    cfg = replace(params.train, learner=name)
+    kind = learner(name).load()
+    lr = kind.make(24, 2, tuple(range(k)), params.network, cfg)
+    step = kind.stepper(engine.Engine(compiled, threads), learner_settings(params, name))
+    done = [0]
 
     def run(n: int) -> None:
         for _ in range(n):
-            step(lr, tr.batch(tr.indices(lr.gens, cfg.batch_size)), cfg)
+            done[0] += 1
+            step(lr, tr.batch(tr.indices(lr.gens, cfg.batch_size)), cfg, done[0])
 
     run(50)  # warm up (and compile)
     rates = []
@@ -101,17 +108,20 @@ def _child(*args: str, env: dict | None = None) -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def _child_rate(k: int, compiled: bool, threads: int) -> float:
-    """The learning step at K seeds on ``threads`` threads."""
-    return _child("_learn", str(k), str(int(compiled)), str(threads))
+def _child_rate(k, compiled: bool = True, threads: int = 1, name: str = "ddpg") -> float | None:
+    """The learning step of learner ``name`` at K seeds on ``threads`` threads; SB3's TD3 for
+    the case ("sb3-td3",)."""
+    if k == "sb3-td3":
+        return _sb3("td3", "1000", "3")
+    return _child("_learn", str(k), str(int(compiled)), str(threads), name)
 
 
-def _learn_child(k: int, compiled: bool, threads: int = 0) -> None:
+def _learn_child(k: int, compiled: bool, threads: int = 0, name: str = "ddpg") -> None:
     from mlddpg.learn import engine
 
     threads = threads or engine.choose(Params().train, k).threads
     steps = max(40, 4000 // k)
-    print(_ours_rate(_arm_transitions(), k, threads, steps, 7, compiled))
+    print(_ours_rate(_arm_transitions(), k, threads, steps, 7, compiled, name))
 
 
 def _sb3(*args: str) -> float | None:
@@ -150,28 +160,38 @@ def _rounds(rates: list[float]) -> str:
     return ", ".join(f"{v:,.0f}" for v in rates)
 
 
-# (K, compiled, threads): the rule's one thread, and two (opt-in) where they pay on a quiet machine
-LEARN_CASES = ((1, True, 1), (10, True, 1), (10, True, 2), (30, True, 2), (10, False, 2))
+# (K, compiled, threads, learner): the rule's one thread, and two (opt-in) where they pay on a
+# quiet machine; TD3 and TD3+BC at K = 10 beside SB3's TD3
+LEARN_CASES = ((1, True, 1, "ddpg"), (10, True, 1, "ddpg"), (10, True, 2, "ddpg"),
+               (30, True, 2, "ddpg"), (10, False, 2, "ddpg"), (10, True, 1, "td3"),
+               (10, True, 1, "td3bc"), ("sb3-td3",))
 
 
 def bench_learn(rounds: int = 3) -> None:
-    """Seed-updates/s of the one learning step (compiled; eager at K = 10 for reference) at
-    K = 1, 10, 30 on the threads of ``LEARN_CASES``, beside SB3 DDPG's ``train()`` on one thread:
-    ``rounds`` interleaved rounds of every case, medians."""
+    """Seed-updates/s of each learner's one learning step (compiled; DDPG eager at K = 10 for
+    reference) at the K and threads of ``LEARN_CASES``, beside SB3's DDPG and TD3 ``train()`` on
+    one thread: ``rounds`` interleaved rounds of every case, medians."""
     sb3, ref, seen = _interleaved(LEARN_CASES, _child_rate, lambda: _sb3("1000", "3"), rounds)
+    td3_rates = [v for v in seen.pop(("sb3-td3",)) if v is not None]
+    sb3_td3 = statistics.median(td3_rates) if td3_rates else None
     print("== learning updates (obs 24, act 2, hidden 100, batch 64) ==")
+    for label, v, rs in (("DDPG", sb3, ref), ("TD3 ", sb3_td3, td3_rates)):
+        if v:
+            print(f"SB3 {label} train(), 1 thread          : {v:8,.0f} updates/s (rounds: {_rounds(rs)})")
+    for (k, compiled, threads, name), rates in seen.items():
+        rate, base = statistics.median(rates), sb3 if name == "ddpg" else sb3_td3
+        ratio = f"   {rate / base:5.2f}x SB3 {'DDPG' if name == 'ddpg' else 'TD3'}" if base else ""
+        how = "compiled" if compiled else "eager   "
+        print(f"mlddpg {name:5s} {how} K = {k:2d}, {threads} thread(s): {rate:8,.0f} seed-updates/s"
+              f"{ratio} (rounds: {_rounds(rates)})")
     if sb3:
-        print(f"SB3 DDPG train(), 1 thread          : {sb3:8,.0f} updates/s (rounds: {_rounds(ref)})")
-
-    for (k, compiled, threads), rates in ((c, seen[c]) for c in LEARN_CASES):
-        rate = statistics.median(rates)
-        ratio = f"   {rate / sb3:5.2f}x SB3" if sb3 else ""
-        name = "compiled" if compiled else "eager   "
-        print(f"mlddpg {name} K = {k:2d}, {threads} thread(s): {rate:8,.0f} seed-updates/s{ratio} "
-              f"(rounds: {_rounds(rates)})")
-    if sb3:
-        ten = statistics.median(seen[(10, True, 2)])
+        ten = statistics.median(seen[(10, True, 2, "ddpg")])
         print(f"target K = 10 >= 10x SB3: {'met' if ten >= 10 * sb3 else 'NOT met'} ({ten / sb3:.2f}x)")
+    if sb3_td3:
+        for name in ("td3", "td3bc"):
+            r = statistics.median(seen[(10, True, 1, name)])
+            print(f"target {name} K = 10 >= 10x SB3 TD3: {'met' if r >= 10 * sb3_td3 else 'NOT met'} "
+                  f"({r / sb3_td3:.2f}x)")
 
 
 def _online_child(k: int, algo: str) -> None:
@@ -403,7 +423,8 @@ SECTIONS = {"collect": bench_collect, "octopus": bench_octopus, "learn": bench_l
 
 def main() -> None:
     if sys.argv[1:2] == ["_learn"]:
-        return _learn_child(int(sys.argv[2]), bool(int(sys.argv[3])), *map(int, sys.argv[4:5]))
+        return _learn_child(int(sys.argv[2]), bool(int(sys.argv[3])), *map(int, sys.argv[4:5]),
+                            *sys.argv[5:6])
     if sys.argv[1:2] == ["_online"]:
         return _online_child(int(sys.argv[2]), sys.argv[3])
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)

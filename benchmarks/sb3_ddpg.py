@@ -1,6 +1,7 @@
 """Stable-Baselines3 DDPG rates (run in benchmarks/.venv-sb3, which has mlddpg installed).
 
     sb3_ddpg.py UPDATES REPEATS           # train(): gradient updates per second
+    sb3_ddpg.py td3 UPDATES REPEATS       # the same for SB3's TD3 (policy delay 2, target noise 0.2)
     sb3_ddpg.py online STEPS REPEATS      # learn(): environment steps + updates per second
 
 train(): obs 24, action 2, hidden [100, 100], batch 64, a 30,000-transition buffer of random
@@ -21,7 +22,7 @@ os.environ.setdefault("SB3_LOGDIR", tempfile.mkdtemp())
 import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
 import torch  # noqa: E402
-from stable_baselines3 import DDPG  # noqa: E402
+from stable_baselines3 import DDPG, TD3  # noqa: E402
 from stable_baselines3.common.logger import configure  # noqa: E402
 
 
@@ -36,10 +37,10 @@ class Box24(gym.Env):
         return np.zeros(24, np.float32), 0.0, False, False, {}
 
 
-def main(updates: int = 1000, repeats: int = 3) -> None:
+def main(updates: int = 1000, repeats: int = 3, algo=DDPG) -> None:
     torch.set_num_threads(1)
     torch.set_flush_denormal(True)
-    model = DDPG("MlpPolicy", Box24(), batch_size=64, buffer_size=30_000, learning_starts=0,
+    model = algo("MlpPolicy", Box24(), batch_size=64, buffer_size=30_000, learning_starts=0,
                  policy_kwargs={"net_arch": [100, 100]}, device="cpu", seed=0)
     model.set_logger(configure(None, []))
     rng = np.random.default_rng(0)
@@ -81,5 +82,7 @@ def online(steps: int = 2000, repeats: int = 3) -> None:
 if __name__ == "__main__":
     if sys.argv[1:2] == ["online"]:
         online(*(int(a) for a in sys.argv[2:]))
+    elif sys.argv[1:2] == ["td3"]:
+        main(*(int(a) for a in sys.argv[2:]), algo=TD3)
     else:
         main(*(int(a) for a in sys.argv[1:]))
