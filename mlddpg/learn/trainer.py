@@ -31,6 +31,7 @@ from mlddpg.config.learners import learner
 from mlddpg.config.params import NetworkConfig, TrainConfig
 from mlddpg.learn import checkpoint as checkpoints
 from mlddpg.learn import engine as engines
+from mlddpg.learn import learners  # noqa: F401  (the kinds the registry names: train stages depend on them)
 from mlddpg.learn.ddpg import Learner
 from mlddpg.learn.policy_file import save_policy
 from mlddpg.runs.curve import write_curve
