@@ -132,3 +132,12 @@ def test_train_takes_learner_and_names_the_run_folder(tmp_path, arm_erd_file, pa
                                    "--params", str(params_file)])
     assert bad.exit_code == 2 and "unknown --learner 'sac'" in bad.output
     assert len(bad.output.strip().splitlines()) == 1
+
+
+def test_the_report_keeps_another_learner_apart():
+    from mlddpg.config.algorithms import label, run_algo
+
+    assert run_algo("mlddpg", None) == run_algo("mlddpg", None, "ddpg") == "mlddpg"
+    assert run_algo("mlddpg", "reconstruction", "td3bc") == "mlddpg:reconstruction+td3bc"
+    assert label("mlddpg:reconstruction+td3bc") == "ML-DDPG (reconstruction), TD3+BC"
+    assert label("ddpg+td3") == "DDPG, TD3" and label("ddpg") == "DDPG"

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from typing import Literal
 
 from mlddpg.common.errors import ConfigError
+from mlddpg.config.learners import LEARNERS
 
 Layer1 = Literal["learned", "pretrained", "random"]
 
@@ -68,15 +69,20 @@ def algorithm(name: str) -> Algorithm:
 
 
 def label(name: str) -> str:
-    """The report's name of an algorithm, "mlddpg:OBJECTIVE" for another layer-1 objective."""
+    """The report's name of an algorithm, "mlddpg:OBJECTIVE" for another layer-1 objective,
+    "ALGO+LEARNER" for another learner than DDPG ("ML-DDPG, TD3+BC")."""
+    name, _, learner_name = name.partition("+")
     algo, _, objective = name.partition(":")
     base = ALGORITHMS[algo].label if algo in ALGORITHMS else algo
-    return f"{base} ({objective})" if objective else base
+    base = f"{base} ({objective})" if objective else base
+    return f"{base}, {LEARNERS[learner_name].label}" if learner_name in LEARNERS else base
 
 
-def run_algo(algo: str, objective: str | None) -> str:
-    """How the report keys a run: the algorithm, "ALGO:OBJECTIVE" for another objective."""
-    return algo if objective in (None, OBJECTIVE_NAMES[0]) else f"{algo}:{objective}"
+def run_algo(algo: str, objective: str | None, learner_name: str | None = None) -> str:
+    """How the report keys a run: the algorithm, "ALGO:OBJECTIVE" for another objective,
+    "+LEARNER" after it for another learner than DDPG."""
+    key = algo if objective in (None, OBJECTIVE_NAMES[0]) else f"{algo}:{objective}"
+    return key if learner_name in (None, "ddpg") else f"{key}+{learner_name}"
 
 
 def objective_suffix(objective: str | None) -> str:

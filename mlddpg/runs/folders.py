@@ -29,8 +29,10 @@ class RunData:
     @property
     def algo(self) -> str:
         """The algorithm, "mlddpg:OBJECTIVE" for a layer 1 pre-trained with another objective
-        than the paper's (runs are paired by (env, obs, size) and this)."""
-        return run_algo(self.spec["algo"], self.spec.get("objective"))
+        than the paper's, "+LEARNER" for another learner than DDPG (runs are paired by (env,
+        obs, size) and this)."""
+        return run_algo(self.spec["algo"], self.spec.get("objective"),
+                        self.spec.get("train", {}).get("learner"))
 
     @property
     def mode(self) -> str:
@@ -90,5 +92,5 @@ def load_evals(evals_dir: str | Path, runs: list[Path]) -> dict[tuple, dict]:
         if Path(e["run"]).resolve() not in mine and path.parent.resolve() not in mine:
             continue
         key = (e["env"], e["obs_type"], int(e["size"]))
-        out.setdefault((key, run_algo(e["algo"], e.get("objective"))), e)
+        out.setdefault((key, run_algo(e["algo"], e.get("objective"), e.get("learner"))), e)
     return out
