@@ -79,6 +79,8 @@ def _model(env_space, seed: int, size: int) -> DDPG:
 
 
 def _fill(model: DDPG, erd, obs_type: str, size: int) -> None:
+    if erd.size < size:
+        sys.exit(f"the ERD holds {erd.size} transitions, fewer than --size {size}")
     o, o2 = (x[:size] for x in erd.obs(obs_type))
     a = erd.arrays["action"][:size]
     r = erd.arrays["reward"][:size]

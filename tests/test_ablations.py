@@ -119,3 +119,18 @@ def test_a_run_with_the_options_writes_a_policy_that_reads_back(tr, tmp_path):
     # the written weights are the learned ones, not a fresh draw
     fresh = ddpg.make_learner(18, 2, (0, 1), EVERY, cfg).actor.eval()
     assert not torch.allclose(fresh(o), pol.actor(o))
+
+
+def test_greedy_of_an_ablated_actor_is_the_evaluation_policy_in_any_mode(tr):
+    """Online collection asks a training-mode actor for greedy(): it must act on the running
+    statistics and leave them alone, as the default fast path does."""
+    lr = ddpg.make_learner(18, 2, (0,), EVERY, CFG)
+    _steps(lr, tr, 3)
+    assert lr.actor.training
+    stats = _copy(lr.actor)
+    o = tr.obs[:1].unsqueeze(0)
+    a = lr.actor.greedy()(o)
+    assert lr.actor.training and all(torch.equal(v, lr.actor.state_dict()[k]) for k, v in stats.items())
+    assert not torch.allclose(lr.actor.greedy()(10 * o), a)  # not the constant of batch statistics
+    lr.actor.eval()
+    torch.testing.assert_close(lr.actor(o), a, rtol=0, atol=0)

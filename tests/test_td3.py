@@ -127,7 +127,7 @@ def test_train_takes_learner_and_names_the_run_folder(tmp_path, arm_erd_file, pa
     assert r.exit_code == 0, r.output
     run = tmp_path / "data" / "runs" / "arm2-unrelated-2000-ddpg-td3bc"
     info = json.loads((run / "run.json").read_text())
-    assert info["train"]["learner"] == "td3bc" and info["td3bc"] == {"alpha": 2.5}
+    assert info["learner"] == info["train"]["learner"] == "td3bc" and info["td3bc"] == {"alpha": 2.5}
     bad = CliRunner().invoke(app, ["train", "--learner", "sac", "--data", str(arm_erd_file),
                                    "--params", str(params_file)])
     assert bad.exit_code == 2 and "unknown --learner 'sac'" in bad.output

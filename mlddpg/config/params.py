@@ -16,7 +16,7 @@ from typing import Literal
 import yaml
 
 from mlddpg.common.errors import ConfigError
-from mlddpg.common.schema import build, positive, to_dict  # noqa: F401 (re-exported)
+from mlddpg.common.schema import OMIT_DEFAULT, build, positive, to_dict  # noqa: F401 (re-exported)
 from mlddpg.config.algorithms import ALGORITHMS, OBJECTIVE_NAMES
 from mlddpg.config.learners import TD3BCConfig, TD3Config, learner
 from mlddpg.config.observation_types import OBS_TYPES, check, check_all
@@ -24,6 +24,9 @@ from mlddpg.config.plant_constants import Arm2Config, GymConfig, OctopusConfig, 
 from mlddpg.config.plants import plant
 
 DEFAULT_PARAMS = Path("params.yaml")
+_OMIT = {OMIT_DEFAULT: True}  # a field added later: records written before it still load
+_CHOICES = {"bn_init": ("unit", "data"), "bn_placement": ("input", "every-layer", "fixed"),
+            "critic_action": ("layer2", "input"), "actor_output": ("linear", "tanh")}
 
 
 @dataclass(frozen=True)
@@ -43,24 +46,21 @@ class CollectConfig:
 
 @dataclass(frozen=True)
 class NetworkConfig:
-    """The paper's network description and Sec. IV: hidden width 100 everywhere; ReLU and
-    batch-norm placement [ours]."""
+    """The paper's network description and Sec. IV: hidden width 100 everywhere; ReLU, batch norm
+    [ours]; the ablations' options (learn/nets.py) are left out of records at their defaults."""
 
     hidden: int = 100
     batch_norm: bool = True      # on the observation input, part of layer 1
     bn_momentum: float = 0.01    # running statistics: stat <- (1 - m) stat + m batch_stat
     bn_init: Literal["unit", "data"] = "unit"  # running statistics start at (0, 1) or at the
                                  # ERD's input mean and variance (before the targets are copied)
-    # the ablations of docs/results/fidelity.md (mlddpg/learn/nets.py):
-    bn_placement: Literal["input", "every-layer", "fixed"] = "input"
-    critic_action: Literal["layer2", "input"] = "layer2"   # where the action enters the critic
-    actor_output: Literal["linear", "tanh"] = "linear"     # tanh: pi = bound tanh(.)
+    bn_placement: Literal["input", "every-layer", "fixed"] = field(default="input", metadata=_OMIT)
+    critic_action: Literal["layer2", "input"] = field(default="layer2", metadata=_OMIT)
+    actor_output: Literal["linear", "tanh"] = field(default="linear", metadata=_OMIT)
 
     def __post_init__(self) -> None:
         positive("network", hidden=self.hidden)
-        for key, allowed in (("bn_init", ("unit", "data")), ("critic_action", ("layer2", "input")),
-                             ("bn_placement", ("input", "every-layer", "fixed")),
-                             ("actor_output", ("linear", "tanh"))):
+        for key, allowed in _CHOICES.items():
             if getattr(self, key) not in allowed:
                 raise ConfigError(f"network.{key} must be {' or '.join(allowed)}, got {getattr(self, key)!r}")
         if not self.batch_norm and self.bn_placement != "input":
@@ -150,7 +150,7 @@ class TrainConfig:
     eval_workers: int = 0        # 1: a second process on the other core shares the curve's
                                  # evaluations with the trainer (same numbers,
                                  # evaluate/during_training.py)
-    learner: str = "ddpg"        # ddpg | td3 | td3bc (config/algorithms.py LEARNERS)
+    learner: str = field(default="ddpg", metadata=_OMIT)  # ddpg | td3 | td3bc (config/learners.py)
 
     def __post_init__(self) -> None:
         learner(self.learner)

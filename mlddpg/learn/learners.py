@@ -1,4 +1,4 @@
-"""The learners of ``config.algorithms.LEARNERS``: how each builds its networks and runs one
+"""The learners of ``config.learners.LEARNERS``: how each builds its networks and runs one
 learning step, behind one small protocol the trainer calls (``make``, ``stepper``).
 
 A stepper is ``(learner, batch, cfg, n) -> (critic loss, actor loss)`` for the n-th learning
@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 
 from mlddpg.common.schema import build
 from mlddpg.config.learners import TD3BCConfig, TD3Config
@@ -29,9 +30,11 @@ def _ddpg_stepper(engine: Engine, settings: dict) -> Callable:
     return lambda lr, batch, cfg, n: fn(lr, batch, cfg)
 
 
-def _td3_stepper(engine: Engine, settings: dict) -> Callable:
+def _td3_stepper(engine: Engine, settings: dict, bc: bool = False) -> Callable:
+    """TD3's step, TD3+BC's with ``bc`` (``settings``: the run's recorded sections; a missing
+    one takes the defaults, as params do)."""
     cfg3 = build(TD3Config, settings.get("td3", {}), "td3")
-    alpha = build(TD3BCConfig, settings["td3bc"], "td3bc").alpha if "td3bc" in settings else None
+    alpha = build(TD3BCConfig, settings.get("td3bc", {}), "td3bc").alpha if bc else None
     fn = wrap(engine, td3, "learning_step")
 
     def step(lr, batch, cfg, n: int):
@@ -43,4 +46,4 @@ def _td3_stepper(engine: Engine, settings: dict) -> Callable:
 
 DDPG = LearnerKind(ddpg.make_learner, _ddpg_stepper)
 TD3 = LearnerKind(td3.make_twin_learner, _td3_stepper)
-TD3BC = LearnerKind(td3.make_twin_learner, _td3_stepper)  # its settings hold td3bc
+TD3BC = LearnerKind(td3.make_twin_learner, partial(_td3_stepper, bc=True))

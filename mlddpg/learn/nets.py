@@ -157,6 +157,16 @@ class Actor(nn.Module):
         y = self.out(n2(torch.relu(self.hidden(n1(self.state(o))))))
         return self.bound * torch.tanh(y) if self.output == "tanh" else y
 
+    @torch.no_grad()
+    def _greedy_forward(self, o: torch.Tensor) -> torch.Tensor:
+        """``forward`` in evaluation mode (running statistics, none moved), the mode restored."""
+        was = self.training
+        self.eval()
+        try:
+            return self.forward(o)
+        finally:
+            self.train(was)
+
     def greedy(self):
         """The evaluation-mode policy as a plain function on (K, 1, n) -> (K, 1, p), for rollouts.
 
@@ -166,7 +176,7 @@ class Actor(nn.Module):
         as they are now. Options other than the defaults take the module's own forward.
         """
         if self.norms is not None or self.output != "linear":
-            return torch.no_grad()(self.forward)
+            return self._greedy_forward
         norm, lin = self.state.norm, self.state.linear
         w = [t.detach() for t in (lin.bias, lin.weight, self.hidden.bias, self.hidden.weight,
                                   self.out.bias, self.out.weight)]

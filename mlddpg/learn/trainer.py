@@ -187,7 +187,8 @@ def train(run: Run, tr: Source, evaluator: CurveEvaluation, out: str | Path,
     save_policy(out / "policy.pt", run.spec, record, st.learner.actor, st.learner.critic,
                 tr.action_mean, tr.action_std)
     write_run_json(out / "run.json", run.spec.as_dict() | record | {
-        "status": "complete", "steps": st.step, "mlddpg_version": mlddpg.__version__})
+        "status": "complete", "steps": st.step, "learner": run.train.learner,
+        "mlddpg_version": mlddpg.__version__})
     write_timing(out / TIMING, {"wall_seconds_last_session": time.perf_counter() - t0,
                                 "evaluations_last_session": {"in_trainer": getattr(evaluator, "here", None),
                                                              "in_worker": getattr(evaluator, "sent", None)}})

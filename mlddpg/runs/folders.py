@@ -31,8 +31,7 @@ class RunData:
         """The algorithm, "mlddpg:OBJECTIVE" for a layer 1 pre-trained with another objective
         than the paper's, "+LEARNER" for another learner than DDPG (runs are paired by (env,
         obs, size) and this)."""
-        return run_algo(self.spec["algo"], self.spec.get("objective"),
-                        self.spec.get("train", {}).get("learner"))
+        return run_algo(self.spec["algo"], self.spec.get("objective"), self.spec.get("learner"))
 
     @property
     def mode(self) -> str:
