@@ -2,7 +2,7 @@
 
     benchmarks/.venv-sb3/bin/python benchmarks/sb3_control.py ERD --out DIR
         [--obs unrelated] [--size 30000] [--seeds 0-4] [--steps 40000] [--every 1000]
-        [--ours RUN_DIR ...]
+        [--ours [LABEL=]RUN_DIR ...]
 
 Runs in the SB3 venv (`make bench-sb3-env`, which installs mlddpg beside SB3), never in the
 project's. SB3's replay buffer is filled with the ERD's first SIZE transitions (observations
@@ -165,24 +165,39 @@ def _welch(a: np.ndarray, b: np.ndarray) -> tuple[float, float, float]:
     return d, d - half, d + half
 
 
+LEVELS = (-500, -400, -300, -200)  # raw return levels (the arm's do-nothing policy: about -585)
+
+
+def _first(curves: np.ndarray, level: float, every: int) -> str:
+    """The first learning step at which the seed-mean curve, averaged over 1,000 steps,
+    reaches ``level`` (thousands; "-" if never)."""
+    w = max(1, 1000 // every)
+    smooth = np.convolve(curves.mean(0), np.ones(w) / w, mode="valid")
+    hit = np.flatnonzero(smooth >= level)
+    return "-" if not len(hit) else f"{(hit[0] + w) * every / 1000:.1f}"
+
+
 def _row(name: str, curves: np.ndarray, every: int) -> tuple[str, np.ndarray]:
     m = curve_metrics(curves, every, 1000)
     seeds = [curve_metrics(c, every, 1000) for c in curves]
     rise = interval([s.rise_time / 1000 for s in seeds])
-    final = curves[:, -1]
+    final = curves[:, -max(1, 1000 // every):].mean(1)  # each seed's last 1,000 steps
     f = interval(final)
     return (f"| {name} | {len(curves)} | {m.rise_time / 1000:.1f} | "
             f"{interval_cell(rise, digits=1)} | {m.settling_time / 1000:.1f} | "
-            f"{m.final_return:.2f} | {interval_cell(f, digits=1)} |", final)
+            f"{m.final_return:.2f} | {interval_cell(f, digits=1)} | "
+            + " | ".join(_first(curves, v, every) for v in LEVELS) + " |", final)
 
 
 def summary(sb3: np.ndarray, ours: dict[str, np.ndarray], every: int) -> str:
     lines = [f"Evaluations every {every} learning steps (mlddpg's curves read at the same steps). "
              "tau_rise and tau_s of the seed-mean curve (the paper's Appendix), in thousands of "
-             "steps; per-seed tau_rise and the last evaluation's return: mean [95% t-interval, n "
-             "seeds].", "",
-             "| learner | seeds | tau_rise | per-seed tau_rise | tau_s | R_f | last return |",
-             "| --- | --- | --- | --- | --- | --- | --- |"]
+             "steps; per-seed tau_rise and the raw return over the last 1,000 steps: mean [95% "
+             "t-interval over seeds]; \"first reaches L\": the first step (thousands) at which "
+             "the seed-mean curve, averaged over 1,000 steps, reaches raw return L.", "",
+             "| learner | seeds | tau_rise | per-seed tau_rise | tau_s | R_f | final raw return | "
+             + " | ".join(f"first reaches {v}" for v in LEVELS) + " |",
+             "| --- " * (7 + len(LEVELS)) + "|"]
     row, sb3_final = _row("SB3 DDPG", sb3, every)
     lines.append(row)
     diffs = []
@@ -190,7 +205,7 @@ def summary(sb3: np.ndarray, ours: dict[str, np.ndarray], every: int) -> str:
         row, final = _row(name, curves, every)
         lines.append(row)
         d, lo, hi = _welch(sb3_final, final)
-        diffs.append(f"- SB3 minus {name}, last return: {d:+.1f} [{lo:+.1f}, {hi:+.1f}] "
+        diffs.append(f"- SB3 minus {name}, final raw return: {d:+.1f} [{lo:+.1f}, {hi:+.1f}] "
                      f"(Welch t-interval, n = {len(sb3_final)} and {len(final)})")
     return "\n".join(lines + [""] + diffs) + "\n"
 
@@ -211,7 +226,7 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=40000)
     ap.add_argument("--every", type=int, default=1000)
     ap.add_argument("--params", default="params.yaml")
-    ap.add_argument("--ours", nargs="*", type=Path, default=[])
+    ap.add_argument("--ours", nargs="*", default=[], help="[LABEL=]RUN_DIR: mlddpg runs beside it")
     args = ap.parse_args()
     torch.set_num_threads(1)
     lo, hi = (int(x) for x in args.seeds.split("-"))
@@ -227,7 +242,9 @@ def main() -> None:
             write_text(path, json.dumps({**done, "every": args.every}, indent=1) + "\n")
             done.pop("every", None)
     sb3 = np.array([done[str(s)] for s in range(lo, hi + 1)])
-    ours = {f"mlddpg {r.name}": _ours(r, args.every, args.steps) for r in args.ours}
+    named = [str(r).partition("=") if "=" in str(r) else (f"mlddpg {Path(r).name}", "", r)
+             for r in args.ours]
+    ours = {label: _ours(Path(path), args.every, args.steps) for label, _, path in named}
     text = summary(sb3, ours, args.every)
     write_text(args.out / "summary.md", text)
     steps = np.arange(args.every, args.steps + 1, args.every)
