@@ -1,0 +1,153 @@
+"""Fitted Q evaluation (Le, Voloshin & Yue 2019): a policy's discounted value from fixed data,
+without its simulator. Every (policy, seed) pair is one member of a batch axis, so 20 policies
+of 5 seeds fit as one batch of 100 critics in one (compiled) step.
+
+For member b with policy pi_b, Q_b is fitted by regression on the data's transitions,
+  L_b = mean_B (r + gamma (1 - terminal) Q'_b(o', pi_b(o')) - Q_b(o, a))^2,
+Q'_b a target copy refreshed every ``target_update`` steps; then
+  J(pi_b) = mean over the data's episode starts s of Q_b(o_s, pi_b(o_s)),
+the episode starts being each episode's real first step (from the ERD's episode index, never
+the start of an arbitrary window). J is a *discounted* value of the start states, not the
+undiscounted return of the learning curve. Actions are in the policy's scaled units (its
+run's action mean and std), as the policy itself sees them.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+
+from mlddpg.common.seeding import numpy_rng, torch_generator
+from mlddpg.data.replay import Batch, Transitions
+from mlddpg.learn.engine import Engine, wrap
+from mlddpg.learn.nets import Actor, Critic
+from mlddpg.learn.optim import Adam
+
+
+@dataclass(frozen=True)
+class FQESettings:
+    steps: int = 20000       # [ours] regression steps
+    lr: float = 1e-3         # [ours] Adam
+    batch: int = 256         # [ours] transitions per member per step
+    target_update: int = 1000  # [ours] steps between copies of Q into Q'
+    hidden: int = 256        # [ours] units of Q's two hidden layers
+    gamma: float = 0.99      # the discount of the value estimated (the run's gamma)
+
+
+def episode_starts(episode: np.ndarray) -> np.ndarray:
+    """Indices of each episode's first transition: where the episode index changes (and 0)."""
+    e = np.asarray(episode)
+    if not len(e):
+        return np.zeros(0, dtype=np.int64)
+    return np.flatnonzero(np.r_[True, e[1:] != e[:-1]])
+
+
+def stack_actors(actors: Sequence[Actor]) -> Actor:
+    """One actor whose seed axis holds every (policy, seed) member, policy-major: member
+    b = i * K + k is seed k of policy i. Every actor must have the same shapes and options."""
+    first = actors[0]
+    out = _empty_like(first, sum(a.state.linear.weight.shape[0] for a in actors))
+    states = [a.state_dict() for a in actors]
+    out.load_state_dict({k: torch.cat([s[k] for s in states]) for k in states[0]})
+    for p in out.parameters():
+        p.requires_grad_(False)
+    return out.eval()
+
+
+def _empty_like(actor: Actor, members: int) -> Actor:
+    lin = actor.state.linear
+    obs_dim, hidden, act_dim = lin.weight.shape[1], lin.weight.shape[2], actor.out.weight.shape[2]
+    gens = [torch.Generator().manual_seed(0) for _ in range(members)]  # overwritten
+    placement = "every-layer" if actor.norms is not None else \
+        "fixed" if actor.state.norm is not None and actor.state.norm.fixed else "input"
+    return Actor(members, obs_dim, act_dim, hidden, gens, actor.state.norm is not None,
+                 actor.state.norm.momentum if actor.state.norm is not None else 0.01,
+                 placement=placement, output=actor.output, bound=actor.bound)
+
+
+def fqe_loss(q: Critic, q_target: Critic, batch: Batch, next_action: torch.Tensor,
+             gamma: float) -> torch.Tensor:
+    """Per member (B,): mean_batch (r + gamma (1 - terminal) Q'(o', pi(o')) - Q(o, a))^2
+    (fitted Q evaluation's regression; ``next_action`` = pi(o'), computed by the caller)."""
+    with torch.no_grad():
+        y = batch.reward + gamma * (1.0 - batch.terminal) * q_target(batch.next_obs, next_action)
+    return (y - q(batch.obs, batch.action)).square().mean(-1)
+
+
+@dataclass
+class FQEState:
+    q: Critic
+    q_target: Critic
+    opt: Adam
+    gens: list[torch.Generator]
+
+
+def fqe_step(st: FQEState, policy: Actor, batch: Batch, gamma: float) -> torch.Tensor:
+    """One regression step of every member: pi(o') by the frozen stacked policy, the loss, Adam."""
+    with torch.no_grad():
+        next_action = policy(batch.next_obs)
+    loss = fqe_loss(st.q, st.q_target, batch, next_action, gamma)
+    st.opt.step(torch.autograd.grad(loss.sum(), st.opt.params))
+    return loss.detach()
+
+
+def start_state(obs_dim: int, act_dim: int, members: Sequence[tuple[int, int]], cfg: FQESettings,
+                obs: torch.Tensor) -> FQEState:
+    """Q and Q' for each member (policy index, seed): its own init and batch streams; batch
+    norm on Q's input with the data's statistics (fixed, so Q and Q' see the same input)."""
+    gens = [torch_generator(s, f"fqe-init/{i}") for i, s in members]
+    q = Critic(len(members), obs_dim, act_dim, cfg.hidden, gens, True, 0.01, placement="fixed")
+    q.state.start_stats(obs)
+    target = Critic(len(members), obs_dim, act_dim, cfg.hidden, gens, True, 0.01, placement="fixed")
+    target.load_state_dict(q.state_dict())
+    for p in target.parameters():
+        p.requires_grad_(False)
+    q.train()
+    return FQEState(q, target.eval(), Adam([p for p in q.parameters() if p.requires_grad], cfg.lr),
+                    [torch_generator(s, f"fqe-batches/{i}") for i, s in members])
+
+
+def fit(tr: Transitions, policy: Actor, members: Sequence[tuple[int, int]], cfg: FQESettings,
+        engine: Engine, progress=None) -> tuple[FQEState, np.ndarray]:
+    """``cfg.steps`` regression steps of every member at once; the loss curve (steps, members)
+    every ``target_update`` steps."""
+    st = start_state(tr.obs.shape[1], tr.action_dim(), members, cfg, tr.obs)
+    step = wrap(engine, sys.modules[__name__], "fqe_step")
+    losses = []
+    for n in range(1, cfg.steps + 1):
+        loss = step(st, policy, tr.batch(tr.indices(st.gens, cfg.batch)), cfg.gamma)
+        if n % cfg.target_update == 0:
+            st.q_target.load_state_dict(st.q.state_dict())
+            losses.append(loss.numpy())
+        if progress is not None:
+            progress(1)
+    return st, np.array(losses)
+
+
+@torch.no_grad()
+def start_values(st: FQEState, policy: Actor, start_obs: torch.Tensor) -> np.ndarray:
+    """(members, starts): Q_b(o_s, pi_b(o_s)) at every episode start."""
+    o = start_obs.expand(len(st.gens), -1, -1)
+    st.q.eval()
+    return st.q(o, policy(o)).numpy().astype(np.float64)
+
+
+def estimate(values: np.ndarray, seed: int, samples: int = 2000, level: float = 0.95) -> dict:
+    """J per member (the mean over episode starts) and its percentile bootstrap interval over
+    episodes (the same resampled episodes for every member, so members compare)."""
+    v = np.asarray(values)
+    idx = numpy_rng(seed, "fqe-bootstrap").integers(0, v.shape[1], size=(samples, v.shape[1]))
+    boot = v[:, idx].mean(-1)
+    a = (1 - level) / 2
+    lo, hi = np.quantile(boot, [a, 1 - a], axis=1)
+    return {"value": v.mean(1).tolist(), "ci_low": lo.tolist(), "ci_high": hi.tolist(),
+            "episodes": int(v.shape[1]), "samples": samples, "method": "percentile bootstrap over episodes"}
+
+
+def members_of(n_policies: int, seeds: Sequence[int]) -> list[tuple[int, int]]:
+    """(policy index, seed) of every member, policy-major (as ``stack_actors`` stacks)."""
+    return [(i, s) for i in range(n_policies) for s in seeds]

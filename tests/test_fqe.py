@@ -1,0 +1,57 @@
+"""Fitted Q evaluation (mlddpg/evaluate/fqe.py) on a chain whose Q^pi has a closed form, and
+its estimate over the data's episode starts (never window starts)."""
+
+import numpy as np
+import pytest
+import torch
+
+from mlddpg.data.replay import Transitions
+from mlddpg.evaluate import fqe
+from mlddpg.learn.engine import Engine
+from mlddpg.learn.nets import Actor
+
+L, GAMMA = 5, 0.9  # a chain of 5 steps: s -> s + 1 whatever the action, r = -a^2, terminal at the end
+
+
+def _chain(episodes: int, seed: int = 0) -> tuple[Transitions, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    s = np.tile(np.arange(L), episodes)
+    a = rng.uniform(-1.5, 1.5, (len(s), 1)).astype(np.float32)
+    eye = np.eye(L + 1, dtype=np.float32)
+    t = torch.as_tensor
+    tr = Transitions(t(eye[s]), t(a), t(-(a[:, 0] ** 2)), t(eye[s + 1]),
+                     t((s == L - 1).astype(np.float32)), np.zeros(1), np.ones(1))
+    return tr, np.repeat(np.arange(episodes), L)
+
+
+def _constant(c: float, k: int) -> Actor:
+    actor = Actor(k, L + 1, 1, 8, [torch.Generator().manual_seed(i) for i in range(k)], False, 0.01)
+    with torch.no_grad():
+        actor.out.weight.zero_()
+        actor.out.bias.fill_(c)
+    return actor
+
+
+def test_episode_starts_are_each_episode_s_first_step():
+    assert fqe.episode_starts(np.array([0, 0, 0, 1, 1, 2, 3, 3])).tolist() == [0, 3, 5, 6]
+    assert fqe.episode_starts(np.array([], dtype=int)).tolist() == []
+
+
+@pytest.mark.slow
+def test_the_estimate_matches_the_closed_form_value_of_each_policy():
+    """J(pi_c) = -c^2 (1 - gamma^L) / (1 - gamma) from the chain's first state, for constant
+    policies c = 0.5 and 1.0 (two seeds each, one batch of four members)."""
+    tr, episode = _chain(200)
+    policy = fqe.stack_actors([_constant(0.5, 2), _constant(1.0, 2)])
+    cfg = fqe.FQESettings(steps=1500, lr=2e-3, batch=64, target_update=100, hidden=32, gamma=GAMMA)
+    st, losses = fqe.fit(tr, policy, fqe.members_of(2, [0, 1]), cfg, Engine(False, 1))
+    starts = fqe.episode_starts(episode)
+    values = fqe.start_values(st, policy, tr.obs[starts])
+    est = fqe.estimate(values, seed=0)
+    truth = np.array([-c * c * (1 - GAMMA ** L) / (1 - GAMMA) for c in (0.5, 0.5, 1.0, 1.0)])
+    np.testing.assert_allclose(est["value"], truth, rtol=0.05)
+    assert losses[-1].max() < losses[0].max()  # the regression loss falls
+    # episode starts, not window starts: every other state has less value left
+    later = fqe.start_values(st, policy, tr.obs[starts + 2]).mean(1)
+    assert np.all(later > np.asarray(est["value"]) + 0.2)
+    assert all(lo <= v <= hi for v, lo, hi in zip(est["value"], est["ci_low"], est["ci_high"]))
