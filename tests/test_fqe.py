@@ -55,3 +55,34 @@ def test_the_estimate_matches_the_closed_form_value_of_each_policy():
     later = fqe.start_values(st, policy, tr.obs[starts + 2]).mean(1)
     assert np.all(later > np.asarray(est["value"]) + 0.2)
     assert all(lo <= v <= hi for v, lo, hi in zip(est["value"], est["ci_low"], est["ci_high"]))
+
+
+def test_compare_scores_a_ranking_and_says_none_where_undefined():
+    truth = np.array([-5.0, -3.0, -1.0, -2.0])
+    good = fqe.compare(truth + 0.1, truth, seed=0, samples=200)
+    assert good["spearman"]["value"] == pytest.approx(1.0)
+    assert good["regret_at_1"]["value"] == 0.0
+    assert good["mean_abs_error"]["value"] == pytest.approx(0.1)
+    bad = fqe.compare(-truth, truth, seed=0, samples=200)
+    assert bad["spearman"]["value"] == pytest.approx(-1.0)
+    assert bad["regret_at_1"]["value"] == pytest.approx(4.0)  # picks -5 where -1 was best
+    flat = fqe.compare(np.zeros(4), truth, seed=0, samples=200)
+    assert flat["spearman"]["value"] is None and flat["spearman"]["ci_low"] is None
+
+
+@pytest.mark.slow
+def test_true_values_are_discounted_returns_from_the_training_reset():
+    """The arm's truth rollouts: the same starts for every policy (common random numbers), a
+    new start per rollout, and the discounted sum of the rewards."""
+    from mlddpg.config.params import Params
+    from mlddpg.evaluate.fqe_truth import true_values
+
+    p = Params()
+    actor = Actor(2, 18, 2, 16, [torch.Generator().manual_seed(i) for i in range(2)], True, 0.01)
+    with torch.no_grad():
+        actor.out.weight.zero_()
+        actor.out.bias.zero_()  # both members: the same (zero) action
+    v = true_values("arm2", p, "unrelated", actor.eval(), [3, 3], np.zeros(2), np.ones(2), 2, 0.99)
+    assert v.shape == (2, 2) and np.all(v < 0)
+    np.testing.assert_array_equal(v[0], v[1])  # the same seed's starts for both
+    assert v[0, 0] != v[0, 1]  # each rollout its own start and references

@@ -151,3 +151,43 @@ def estimate(values: np.ndarray, seed: int, samples: int = 2000, level: float = 
 def members_of(n_policies: int, seeds: Sequence[int]) -> list[tuple[int, int]]:
     """(policy index, seed) of every member, policy-major (as ``stack_actors`` stacks)."""
     return [(i, s) for i in range(n_policies) for s in seeds]
+
+
+def _ranks(x: np.ndarray) -> np.ndarray:
+    """Ranks with ties given their average rank."""
+    r = np.empty(len(x))
+    r[np.argsort(x, kind="mergesort")] = np.arange(len(x))
+    _, inv, counts = np.unique(x, return_inverse=True, return_counts=True)
+    return (np.bincount(inv, weights=r) / counts)[inv]
+
+
+def _spearman(x: np.ndarray, y: np.ndarray) -> float:
+    rx, ry = _ranks(x), _ranks(y)
+    return float(np.corrcoef(rx, ry)[0, 1]) if np.std(rx) > 0 and np.std(ry) > 0 else float("nan")
+
+
+def _scores(est: np.ndarray, truth: np.ndarray) -> tuple[float, float, float]:
+    """Spearman rank correlation, regret@1 (the best true value minus that of FQE's pick) and
+    mean absolute error of estimates against true values, over members."""
+    return _spearman(est, truth), float(truth.max() - truth[np.argmax(est)]), \
+        float(np.abs(est - truth).mean())
+
+
+def compare(est: Sequence[float], truth: Sequence[float], seed: int, samples: int = 2000,
+            level: float = 0.95) -> dict:
+    """The three scores of ``_scores`` with percentile bootstrap intervals over members
+    (policies x seeds resampled with replacement); a score that is undefined in a resample
+    (e.g. a rank correlation of identical values) is left out of that resample, and a score
+    that is undefined outright is None."""
+    e, t = np.asarray(est, dtype=np.float64), np.asarray(truth, dtype=np.float64)
+    rng = numpy_rng(seed, "fqe-compare")
+    point = _scores(e, t)
+    boot = np.array([_scores(e[i], t[i]) for i in rng.integers(0, len(e), size=(samples, len(e)))])
+    a, out = (1 - level) / 2, {"members": int(len(e)), "samples": samples,
+                               "method": "percentile bootstrap over members"}
+    for j, name in enumerate(("spearman", "regret_at_1", "mean_abs_error")):
+        col = boot[:, j][np.isfinite(boot[:, j])]
+        ok = np.isfinite(point[j]) and len(col)
+        lo, hi = (float(q) for q in np.quantile(col, [a, 1 - a])) if ok else (None, None)
+        out[name] = {"value": float(point[j]) if ok else None, "ci_low": lo, "ci_high": hi}
+    return out
