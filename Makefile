@@ -26,7 +26,7 @@ PAPER_SET := -S 'grid.size=[15000,30000,90000]' -S grid.seeds=0-4 -S collect.siz
 	-S 'online_grid.obs=[unrelated,redundant]' \
 	-S 'online_grid.runs=[{name:arm2,env:arm2,seeds:0-4,steps:40000}]'
 
-.PHONY: install repro paper paper-set fidelity test docs bench bench-sb3-env clean-venv
+.PHONY: install repro paper paper-set fidelity test docs bench bench-sb3-env bench-d3rlpy-env clean-venv
 
 install: $(STAMP)
 
@@ -86,6 +86,12 @@ clean-venv:
 	rm -rf $(VENV)
 
 # Stable-Baselines3 for the learning benchmark, in its own venv (not a project dependency).
+# d3rlpy (its FQE, for bench.py fqe) pins gymnasium 1.0.0: a venv of its own, torch pinned
+bench-d3rlpy-env: benchmarks/.venv-d3rlpy/bin/python
+benchmarks/.venv-d3rlpy/bin/python:
+	$(PYTHON) -m venv benchmarks/.venv-d3rlpy
+	benchmarks/.venv-d3rlpy/bin/pip install -q torch==2.13.0 d3rlpy==2.8.1
+
 bench-sb3-env: benchmarks/.venv-sb3/bin/python
 benchmarks/.venv-sb3/bin/python:
 	$(PYTHON) -m venv benchmarks/.venv-sb3

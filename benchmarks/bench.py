@@ -417,8 +417,69 @@ def bench_busy(rounds: int = 2) -> None:
           f"when busy: {'met' if loss <= 1.5 else 'NOT met'} ({loss:.2f}x)")
 
 
+def _fqe_child(policies: int, seeds: int, compiled: bool) -> None:
+    """Member-updates/s of mlddpg's FQE step: ``policies`` x ``seeds`` members in one batch,
+    on the arm's 30K o_unrelated transitions, Q hidden 100, batch 64, one thread."""
+    import torch
+
+    from mlddpg.common.threads import setup_threads
+    from mlddpg.data.replay import Transitions
+    from mlddpg.evaluate import fqe
+    from mlddpg.learn import engine
+    from mlddpg.learn.nets import Actor
+
+    setup_threads(1)
+    tr = Transitions.from_erd(collect.collect(Params(), "arm2", 30_000, seed=0), "unrelated")
+    actors = [Actor(seeds, 18, 2, 100, [torch.Generator().manual_seed(1000 * i + k) for k in range(seeds)],
+                    True, 0.01) for i in range(policies)]
+    policy = fqe.stack_actors(actors)
+    members = fqe.members_of(policies, range(seeds))
+    cfg = fqe.FQESettings(steps=0)  # the defaults: Q hidden 100, batch 64
+    st = fqe.start_state(18, 2, members, cfg, tr.obs)
+    step = engine.wrap(engine.Engine(compiled, 1), fqe, "fqe_step")
+
+    def run(n: int) -> None:
+        for _ in range(n):
+            step(st, policy, tr.batch(tr.indices(st.gens, cfg.batch)), cfg.gamma)
+
+    run(20)  # warm up (and compile)
+    rates = []
+    for _ in range(3):
+        t = time.perf_counter()
+        run(100)
+        rates.append(len(members) * 100 / (time.perf_counter() - t))
+    print(statistics.median(rates))
+
+
+def bench_fqe(rounds: int = 3) -> None:
+    """FQE at 20 policies x 5 seeds as one batch (compiled) beside d3rlpy 2.8.1's FQE, which
+    fits one policy at a time (benchmarks/d3rlpy_fqe.py in its own venv), interleaved rounds."""
+    import subprocess
+    from pathlib import Path
+
+    here = Path(__file__).parent
+    py, erd = here / ".venv-d3rlpy" / "bin" / "python", here.parent / "data" / "erd" / "arm2-s0.npz"
+    ours, theirs = [], []
+    for _ in range(rounds):
+        if py.exists() and erd.exists():
+            out = subprocess.run([str(py), str(here / "d3rlpy_fqe.py"), str(erd), "300", "3"],
+                                 capture_output=True, text=True, check=True)
+            theirs.append(float(out.stdout.strip().splitlines()[-1]))
+        ours.append(_child("_fqe", "20", "5", "1"))
+    print("== fitted Q evaluation (arm 30K o_unrelated, Q hidden [100, 100], batch 64, 1 thread) ==")
+    rate = statistics.median(ours)
+    print(f"mlddpg FQE compiled, 20 policies x 5 seeds: {rate:8,.0f} policy-updates/s "
+          f"(rounds: {_rounds(ours)})")
+    if not theirs:
+        print("(d3rlpy not run: `make bench-d3rlpy-env` and `make repro` (its ERD) first)")
+        return
+    ref = statistics.median(theirs)
+    print(f"d3rlpy 2.8.1 FQE, one policy             : {ref:8,.0f} updates/s (rounds: {_rounds(theirs)})")
+    print(f"target >= 10x d3rlpy: {'met' if rate >= 10 * ref else 'NOT met'} ({rate / ref:.1f}x)")
+
+
 SECTIONS = {"collect": bench_collect, "octopus": bench_octopus, "learn": bench_learn,
-            "evaluate": bench_evaluate, "online": bench_online, "busy": bench_busy}
+            "evaluate": bench_evaluate, "online": bench_online, "busy": bench_busy, "fqe": bench_fqe}
 
 
 def main() -> None:
@@ -427,6 +488,8 @@ def main() -> None:
                             *sys.argv[5:6])
     if sys.argv[1:2] == ["_online"]:
         return _online_child(int(sys.argv[2]), sys.argv[3])
+    if sys.argv[1:2] == ["_fqe"]:
+        return _fqe_child(int(sys.argv[2]), int(sys.argv[3]), bool(int(sys.argv[4])))
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("sections", nargs="*", choices=[[], *SECTIONS], default=[])
     args = ap.parse_args()

@@ -31,10 +31,10 @@ from mlddpg.learn.optim import Adam
 @dataclass(frozen=True)
 class FQESettings:
     steps: int = 20000       # [ours] regression steps
-    lr: float = 1e-3         # [ours] Adam
-    batch: int = 256         # [ours] transitions per member per step
+    lr: float = 1e-3         # [ours] Adam (the paper's critic rate)
+    batch: int = 64          # [ours] transitions per member per step (the learner's batch)
     target_update: int = 1000  # [ours] steps between copies of Q into Q'
-    hidden: int = 256        # [ours] units of Q's two hidden layers
+    hidden: int = 100        # [ours] units of Q's two hidden layers (the paper's critic width)
     gamma: float = 0.99      # the discount of the value estimated (the run's gamma)
 
 
