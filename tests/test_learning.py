@@ -141,7 +141,7 @@ def model_blob(arm_erd):
     cfg = dataclasses.replace(P.pretrain, steps=200)
     res = pretrain.fit(arm_erd, "redundant", (0, 1, 2), cfg, NET)
     return {"state_dict": res.model.state_dict(), "seeds": [0, 1, 2],
-            "network": dataclasses.asdict(NET)}
+            "network": to_dict(NET)}
 
 
 def test_mlddpg_first_layer_copied_and_frozen(tr, model_blob):
@@ -308,7 +308,7 @@ def test_short_run_learns(algo, tmp_path):
     if algo == "mlddpg":
         res = pretrain.fit(data, "unrelated", seeds, dataclasses.replace(P.pretrain, steps=1000), NET)
         layer = pretrain.state_layer({"state_dict": res.model.state_dict(), "seeds": list(seeds),
-                                      "network": dataclasses.asdict(NET)}, seeds, NET)
+                                      "network": to_dict(NET)}, seeds, NET)
     cfg = _cfg(steps=2000, eval_interval=500, checkpoint_interval=2000, tau=0.01)
     untrained = ddpg.make_learner(18, 2, seeds, NET, cfg, layer)
     ev = Evaluator("arm2", P, "unrelated", seeds, tr.action_mean, tr.action_std)

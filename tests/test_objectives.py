@@ -8,6 +8,7 @@ import pytest
 import torch
 
 from mlddpg.common.errors import ConfigError
+from mlddpg.common.schema import to_dict
 from mlddpg.config.algorithms import OBJECTIVE_NAMES, label, objective_suffix
 from mlddpg.config.params import Params
 from mlddpg.data.replay import Transitions
@@ -38,7 +39,7 @@ def test_each_objective_falls_and_its_layer_drops_into_mlddpg(arm_erd, name):
         assert c[-1] < 0.7 * c[0], (name, c)
     held = pretrain.held_out_loss(res.model, arm_erd, "unrelated", 2000, cfg)
     assert held["held_out"] and held["samples"] == 1000 and len(held["loss"]) == 2
-    blob = {"state_dict": res.model.state_dict(), "seeds": [0, 1], "network": dataclasses.asdict(P.network)}
+    blob = {"state_dict": res.model.state_dict(), "seeds": [0, 1], "network": to_dict(P.network)}
     layer = pretrain.state_layer(blob, (0, 1), P.network)
     lr = ddpg.make_learner(18, 2, (0, 1), P.network, P.train, layer)
     tr = Transitions.from_erd(arm_erd, "unrelated")

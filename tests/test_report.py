@@ -1,5 +1,6 @@
 """`mlddpg eval` (recording round trip) and `mlddpg report` on hand-computed runs."""
 
+import contextlib
 import json
 import os
 import socket
@@ -270,7 +271,7 @@ def test_view_serves_the_recording_over_http_and_stops_on_ctrl_c(trained_run, tm
     web, grpc = _free_port(), _free_port()
     proc = subprocess.Popen([sys.executable, "-m", "mlddpg", "view", str(tmp_path / "eval.rrd"),
                              "--port", str(web), "--grpc-port", str(grpc)],
-                            stderr=subprocess.PIPE, text=True)
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
     try:
         page, t0 = None, time.time()
         while page is None and time.time() - t0 < 60 and proc.poll() is None:
@@ -281,9 +282,9 @@ def test_view_serves_the_recording_over_http_and_stops_on_ctrl_c(trained_run, tm
         assert page is not None and "Rerun" in page, proc.poll()
         proc.send_signal(signal.SIGINT)
         _, stderr = proc.communicate(timeout=30)
-    finally:
-        if proc.poll() is None:
-            proc.kill()
+    finally:  # a failed check must not leave the viewer (a child of `mlddpg view`) running
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
     assert proc.returncode == 0, stderr
     assert f"http://localhost:{web}/?url=rerun%2Bhttp%3A%2F%2Flocalhost%3A{grpc}%2Fproxy" in stderr
     assert f"ssh -L {web}:localhost:{web} -L {grpc}:localhost:{grpc}" in stderr
