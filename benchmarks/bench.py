@@ -108,12 +108,14 @@ def _child(*args: str, env: dict | None = None) -> float:
     return float(out.stdout.strip().splitlines()[-1])
 
 
-def _child_rate(k, compiled: bool = True, threads: int = 1, name: str = "ddpg") -> float | None:
-    """The learning step of learner ``name`` at K seeds on ``threads`` threads; SB3's TD3 for
-    the case ("sb3-td3",)."""
-    if k == "sb3-td3":
-        return _sb3("td3", "1000", "3")
+def _child_rate(k: int, compiled: bool, threads: int, name: str = "ddpg") -> float:
+    """The learning step of learner ``name`` at K seeds on ``threads`` threads."""
     return _child("_learn", str(k), str(int(compiled)), str(threads), name)
+
+
+def _learn_rate(*case) -> float | None:
+    """A case of ``LEARN_CASES``: SB3's TD3 ``train()`` for ("sb3-td3",), else ours."""
+    return _sb3("td3", "1000", "3") if case == ("sb3-td3",) else _child_rate(*case)
 
 
 def _learn_child(k: int, compiled: bool, threads: int = 0, name: str = "ddpg") -> None:
@@ -171,7 +173,7 @@ def bench_learn(rounds: int = 3) -> None:
     """Seed-updates/s of each learner's one learning step (compiled; DDPG eager at K = 10 for
     reference) at the K and threads of ``LEARN_CASES``, beside SB3's DDPG and TD3 ``train()`` on
     one thread: ``rounds`` interleaved rounds of every case, medians."""
-    sb3, ref, seen = _interleaved(LEARN_CASES, _child_rate, lambda: _sb3("1000", "3"), rounds)
+    sb3, ref, seen = _interleaved(LEARN_CASES, _learn_rate, lambda: _sb3("1000", "3"), rounds)
     td3_rates = [v for v in seen.pop(("sb3-td3",)) if v is not None]
     sb3_td3 = statistics.median(td3_rates) if td3_rates else None
     print("== learning updates (obs 24, act 2, hidden 100, batch 64) ==")

@@ -20,6 +20,20 @@ def arm_erd():
 
 
 @pytest.fixture(scope="session")
+def terminal_tr(arm_erd):
+    """The arm's o_unrelated transitions with every 7th one marked terminal (the learning
+    steps' reference tests then see the bootstrap cut)."""
+    import torch
+
+    from mlddpg.data.replay import Transitions
+
+    t = Transitions.from_erd(arm_erd, "unrelated")
+    terminal = torch.zeros(len(t))
+    terminal[::7] = 1.0
+    return dataclasses.replace(t, terminal=terminal)
+
+
+@pytest.fixture(scope="session")
 def arm_erd_file(arm_erd, tmp_path_factory):
     path = tmp_path_factory.mktemp("erd") / "arm2-s0.npz"
     erd.save(arm_erd, path)

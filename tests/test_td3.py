@@ -12,7 +12,6 @@ from typer.testing import CliRunner
 
 from mlddpg.cli import app
 from mlddpg.config.params import Params
-from mlddpg.data.replay import Transitions
 from mlddpg.learn import ddpg, learners, pretrain, td3
 from mlddpg.learn.engine import Engine
 
@@ -22,11 +21,8 @@ CFG = dataclasses.replace(P.train, tau=0.05)
 
 
 @pytest.fixture(scope="module")
-def tr(arm_erd):
-    t = Transitions.from_erd(arm_erd, "unrelated")
-    terminal = torch.zeros(len(t))
-    terminal[::7] = 1.0
-    return dataclasses.replace(t, terminal=terminal)
+def tr(terminal_tr):
+    return terminal_tr
 
 
 def _reference(lr, opts, batch, noise, update_actor: bool, alpha):
@@ -40,8 +36,8 @@ def _reference(lr, opts, batch, noise, update_actor: bool, alpha):
     aloss = torch.zeros_like(closs)
     if update_actor:
         if alpha is None:
-            aloss = td3.td3_actor_loss(lr.actor, lr.critic, batch, CFG.saturation_weight,
-                                       CFG.saturation_bound)
+            aloss = ddpg.actor_loss(lr.actor, lr.critic, batch.obs, CFG.saturation_weight,
+                                    CFG.saturation_bound)
         else:
             aloss = td3.td3bc_actor_loss(lr.actor, lr.critic, batch, alpha, CFG.saturation_weight,
                                          CFG.saturation_bound)

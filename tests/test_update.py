@@ -8,7 +8,7 @@ import pytest
 import torch
 
 from mlddpg.config.params import Params
-from mlddpg.data.replay import Batch, Transitions
+from mlddpg.data.replay import Batch
 from mlddpg.learn import ddpg, engine, pretrain
 from mlddpg.learn.nets import frozen_stats
 from mlddpg.learn.optim import Adam
@@ -22,12 +22,8 @@ FIXED = dataclasses.replace(NET, bn_placement="fixed")
 
 
 @pytest.fixture(scope="module")
-def tr(arm_erd):
-    """The arm's transitions with every 7th transition marked terminal."""
-    t = Transitions.from_erd(arm_erd, "unrelated")
-    terminal = torch.zeros(len(t))
-    terminal[::7] = 1.0
-    return dataclasses.replace(t, terminal=terminal)
+def tr(terminal_tr):
+    return terminal_tr
 
 
 def _learner(seeds, layer, cfg, net=NET):

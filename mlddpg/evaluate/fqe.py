@@ -14,6 +14,7 @@ run's action mean and std), as the policy itself sees them.
 
 from __future__ import annotations
 
+import copy
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -48,25 +49,15 @@ def episode_starts(episode: np.ndarray) -> np.ndarray:
 
 def stack_actors(actors: Sequence[Actor]) -> Actor:
     """One actor whose seed axis holds every (policy, seed) member, policy-major: member
-    b = i * K + k is seed k of policy i. Every actor must have the same shapes and options."""
-    first = actors[0]
-    out = _empty_like(first, sum(a.state.linear.weight.shape[0] for a in actors))
+    b = i * K + k is seed k of policy i. Every actor must have the same shapes and options
+    (a copy of the first, each parameter and statistic the members' concatenation)."""
+    out = copy.deepcopy(actors[0])
     states = [a.state_dict() for a in actors]
-    out.load_state_dict({k: torch.cat([s[k] for s in states]) for k in states[0]})
+    for name, t in list(out.named_parameters()) + list(out.named_buffers()):
+        t.data = torch.cat([s[name] for s in states])
     for p in out.parameters():
         p.requires_grad_(False)
     return out.eval()
-
-
-def _empty_like(actor: Actor, members: int) -> Actor:
-    lin = actor.state.linear
-    obs_dim, hidden, act_dim = lin.weight.shape[1], lin.weight.shape[2], actor.out.weight.shape[2]
-    gens = [torch.Generator().manual_seed(0) for _ in range(members)]  # overwritten
-    placement = "every-layer" if actor.norms is not None else \
-        "fixed" if actor.state.norm is not None and actor.state.norm.fixed else "input"
-    return Actor(members, obs_dim, act_dim, hidden, gens, actor.state.norm is not None,
-                 actor.state.norm.momentum if actor.state.norm is not None else 0.01,
-                 placement=placement, output=actor.output, bound=actor.bound)
 
 
 def fqe_loss(q: Critic, q_target: Critic, batch: Batch, next_action: torch.Tensor,
@@ -102,8 +93,7 @@ def start_state(obs_dim: int, act_dim: int, members: Sequence[tuple[int, int]], 
     gens = [torch_generator(s, f"fqe-init/{i}") for i, s in members]
     q = Critic(len(members), obs_dim, act_dim, cfg.hidden, gens, True, 0.01, placement="fixed")
     q.state.start_stats(obs)
-    target = Critic(len(members), obs_dim, act_dim, cfg.hidden, gens, True, 0.01, placement="fixed")
-    target.load_state_dict(q.state_dict())
+    target = copy.deepcopy(q)
     for p in target.parameters():
         p.requires_grad_(False)
     q.train()

@@ -95,6 +95,24 @@ def _trainable(module: torch.nn.Module) -> list[torch.Tensor]:
     return [p for p in module.parameters() if p.requires_grad]
 
 
+def with_target(module: torch.nn.Module, net: NetworkConfig, state_layer: dict | None,
+                obs: torch.Tensor | None) -> tuple[torch.nn.Module, torch.nn.Module]:
+    """``module`` (an actor or a critic) with its layer 1 as the run asks: ``state_layer``
+    copied in and frozen (ML-DDPG), or a learned one whose batch-norm statistics start at the
+    observations' where ``net.data_stats``; then its target copy, which takes no gradients."""
+    if state_layer is None and net.data_stats:
+        if obs is None:
+            raise ValueError("network.bn_init: data and bn_placement: fixed need the observations")
+        module.state.start_stats(obs)
+    if state_layer is not None:
+        module.state.load_state_dict(state_layer)
+        module.state.freeze()
+    target = copy.deepcopy(module).eval()
+    for p in target.parameters():
+        p.requires_grad_(False)
+    return module.train(), target
+
+
 def make_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkConfig,
                  cfg: TrainConfig, state_layer: dict | None = None,
                  obs: torch.Tensor | None = None) -> Learner:
@@ -107,20 +125,8 @@ def make_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkC
     """
     gens = [torch_generator(s, "agent-init") for s in seeds]
     actor, critic = actor_critic(len(seeds), obs_dim, act_dim, gens, net, cfg.saturation_bound)
-    if net.data_stats and state_layer is None:
-        if obs is None:
-            raise ValueError("network.bn_init: data and bn_placement: fixed need the observations")
-        actor.state.start_stats(obs)
-        critic.state.start_stats(obs)
-    if state_layer is not None:
-        for m in (actor, critic):
-            m.state.load_state_dict(state_layer)
-            m.state.freeze()
-    actor_target, critic_target = copy.deepcopy(actor).eval(), copy.deepcopy(critic).eval()
-    for p in list(actor_target.parameters()) + list(critic_target.parameters()):
-        p.requires_grad_(False)
-    actor.train()
-    critic.train()
+    actor, actor_target = with_target(actor, net, state_layer, obs)
+    critic, critic_target = with_target(critic, net, state_layer, obs)
     return Learner(tuple(seeds), actor, critic, actor_target, critic_target,
                    Adam(_trainable(actor), cfg.actor_lr), Adam(_trainable(critic), cfg.critic_lr),
                    [torch_generator(s, "train-batches") for s in seeds])

@@ -12,7 +12,6 @@ to every learner's actor loss. docs/method.md#learners gives the formulas and ch
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -22,7 +21,7 @@ from mlddpg.common.seeding import torch_generator
 from mlddpg.config.learners import TD3Config
 from mlddpg.config.params import NetworkConfig, TrainConfig
 from mlddpg.data.replay import Batch
-from mlddpg.learn.ddpg import Learner, actor_loss, make_learner, saturation_penalty, soft_update
+from mlddpg.learn.ddpg import Learner, actor_loss, make_learner, saturation_penalty, soft_update, with_target
 from mlddpg.learn.nets import Actor, Critic, actor_critic, frozen_stats
 from mlddpg.learn.optim import Adam
 
@@ -63,12 +62,6 @@ def td3bc_actor_loss(actor: Actor, critic: Critic, batch: Batch, alpha: float, w
     return (-lam * q + bc + weight * saturation_penalty(pi, bound)).mean(-1)
 
 
-def td3_actor_loss(actor: Actor, critic: Critic, batch: Batch, weight: float,
-                   bound: float) -> torch.Tensor:
-    """Per seed (K,): DDPG's actor loss on the first critic (``ddpg.actor_loss``)."""
-    return actor_loss(actor, critic, batch.obs, weight, bound)
-
-
 @dataclass
 class TwinLearner(Learner):
     """DDPG's learner plus the second critic, its target and the target-noise streams; the
@@ -97,15 +90,7 @@ def make_twin_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: Net
     base = make_learner(obs_dim, act_dim, seeds, net, cfg, state_layer, obs)
     gens = [torch_generator(s, "agent-init-critic2") for s in seeds]
     _, critic2 = actor_critic(len(seeds), obs_dim, act_dim, gens, net, cfg.saturation_bound)
-    if state_layer is None and net.data_stats:
-        critic2.state.start_stats(obs)
-    if state_layer is not None:
-        critic2.state.load_state_dict(state_layer)
-        critic2.state.freeze()
-    target2 = copy.deepcopy(critic2).eval()
-    for p in target2.parameters():
-        p.requires_grad_(False)
-    critic2.train()
+    critic2, target2 = with_target(critic2, net, state_layer, obs)
     params = base.critic_opt.params + [p for p in critic2.parameters() if p.requires_grad]
     return TwinLearner(base.seeds, base.actor, base.critic, base.actor_target, base.critic_target,
                        base.actor_opt, Adam(params, cfg.critic_lr), base.gens, critic2, target2,
@@ -120,8 +105,9 @@ def target_noise(lr: TwinLearner, shape: tuple[int, int], sigma: float) -> torch
 def learning_step(lr: TwinLearner, batch: Batch, noise: torch.Tensor, cfg: TrainConfig,
                   td3: TD3Config, update_actor: bool, bc_alpha: float | None
                   ) -> tuple[torch.Tensor, torch.Tensor]:
-    """One TD3 (``bc_alpha`` None) or TD3+BC step: a critic update on both critics; with
-    ``update_actor`` an actor update (with the updated first critic) and the soft updates of
+    """One TD3 (``bc_alpha`` None: DDPG's ``actor_loss`` on the first critic) or TD3+BC step:
+    a critic update on both critics; with ``update_actor`` an actor update (with the updated
+    first critic) and the soft updates of
     every target. Returns the per-seed losses (K,) before the updates (the actor's 0 when it
     was not updated)."""
     critics, targets = (lr.critic, lr.critic2), (lr.critic_target, lr.critic2_target)
@@ -131,7 +117,7 @@ def learning_step(lr: TwinLearner, batch: Batch, noise: torch.Tensor, cfg: Train
     if not update_actor:
         return closs.detach(), torch.zeros_like(closs).detach()
     if bc_alpha is None:
-        aloss = td3_actor_loss(lr.actor, lr.critic, batch, cfg.saturation_weight, cfg.saturation_bound)
+        aloss = actor_loss(lr.actor, lr.critic, batch.obs, cfg.saturation_weight, cfg.saturation_bound)
     else:
         aloss = td3bc_actor_loss(lr.actor, lr.critic, batch, bc_alpha, cfg.saturation_weight,
                                  cfg.saturation_bound)

@@ -1,5 +1,5 @@
 """The training loop of DDPG and ML-DDPG (one loop; the paper's Sec. IV), for every learner
-of ``config.algorithms.LEARNERS`` (DDPG, TD3, TD3+BC: ``learn.learners``).
+of ``config.learners.LEARNERS`` (DDPG, TD3, TD3+BC: ``learn.learners``).
 
 The caller (``build.training.train_in``) hands in everything the loop needs: the data source
 (a fixed ERD, ``data.replay.Transitions``, or data that grows while the run learns,
@@ -74,18 +74,19 @@ class Run:
     online: dict | None = None   # learning while collecting: its settings (learn/online_learning.py)
     learner_settings: dict = field(default_factory=dict)  # the learner's params sections (td3, td3bc)
 
-    def _online(self) -> dict:
+    def _extras(self) -> dict:
+        """The online settings and the learner's sections, where the run has them."""
         return ({} if self.online is None else {"online": self.online}) | self.learner_settings
 
     def identity(self) -> dict:
         """What a checkpoint must match to be resumed (where evaluations run changes nothing)."""
         train = {k: v for k, v in to_dict(self.train).items() if k != "eval_workers"}
         return {"run": self.spec.as_dict(), "train": train, "network": to_dict(self.network),
-                "plant": self.plant} | self._online()
+                "plant": self.plant} | self._extras()
 
     def record(self, engine: engines.Engine) -> dict:
         return {"train": to_dict(self.train), "network": to_dict(self.network),
-                "plant": self.plant, "engine": engine.as_dict()} | self._online()
+                "plant": self.plant, "engine": engine.as_dict()} | self._extras()
 
 
 def _check_finite(seeds, step: int, **losses: torch.Tensor) -> None:

@@ -32,6 +32,16 @@ def _band(ax, r: RunData, name: str, alpha: float = 0.25, **style) -> None:
     ax.fill_between(x, mean - std, mean + std, color=line.get_color(), alpha=alpha, lw=0)
 
 
+def _finish(ax, title: str, ylabel: str | None, legend: int = 7) -> None:
+    """A learning-curve panel's title, axis labels, grid and legend."""
+    ax.set_title(title, fontsize=9)
+    ax.set_xlabel("learning steps [1000]")
+    if ylabel:
+        ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=legend)
+
+
 def fig3(runs: list[RunData], env: str, path: Path) -> Path:
     """Fig. 3: learning curves per setting, mean +- std over seeds, both algorithms."""
     runs = [r for r in runs if r.key[0] == env]
@@ -45,12 +55,7 @@ def fig3(runs: list[RunData], env: str, path: Path) -> Path:
             for r in runs:
                 if r.key[1:] == (obs, size):
                     _band(ax, r, f"{label(r.algo)} ({len(r.seeds)} seeds)")
-            ax.set_title(f"{env}, o_{obs}, ERD {size_label(size)}", fontsize=9)
-            ax.set_xlabel("learning steps [1000]")
-            if j == 0:
-                ax.set_ylabel("evaluation return")
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=7)
+            _finish(ax, f"{env}, o_{obs}, ERD {size_label(size)}", "evaluation return" if j == 0 else None)
     fig.tight_layout()
     return save_png(fig, path)
 
@@ -68,11 +73,7 @@ def online_curves(runs: list[RunData], env: str, path: Path) -> Path:
             what = "online" if r.mode == "online" else "offline on the online data"
             _band(ax, r, f"{label(r.algo)} {what} ({len(r.seeds)} seeds, {r.spec.get('steps', 0) // 1000}K "
                   "steps)", 0.15, ls="-" if r.mode == "online" else "--", color=colours[r.algo])
-        ax.set_title(f"{env}, o_{obs}, online", fontsize=9)
-        ax.set_xlabel("learning steps [1000]")
-        ax.set_ylabel("evaluation return")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
+        _finish(ax, f"{env}, o_{obs}, online", "evaluation return")
     fig.tight_layout()
     return save_png(fig, path)
 
@@ -88,10 +89,6 @@ def mean_curves(panels: dict[str, dict[str, tuple]], path: Path, columns: int = 
         for i, (name, (steps, ret)) in enumerate(lines.items()):
             ax.plot(steps / 1000, ret.mean(0), label=f"{name} ({len(ret)} seeds)", lw=1.0,
                     color=f"C{i % 10}", ls="-" if i < 10 else "--")
-        ax.set_title(title, fontsize=9)
-        ax.set_xlabel("learning steps [1000]")
-        ax.set_ylabel("evaluation return (seed mean)")
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=6)
+        _finish(ax, title, "evaluation return (seed mean)", legend=6)
     fig.tight_layout()
     return save_png(fig, path)
