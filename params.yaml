@@ -143,6 +143,7 @@ train:                         # DDPG / ML-DDPG (the paper's method and Sec. IV;
                                # with the trainer (bit-identical curves; `make paper` uses it)
   learner: ddpg                # [paper] ddpg | td3 | td3bc: how actor and critic learn, under
                                # any layer 1 (--algo); docs/method.md#learners
+  snapshot_interval: 0         # > 0: OUT/policies/step-<n>.pt every n steps (for `mlddpg fqe`)
 
 td3:                           # TD3 (Fujimoto et al. 2018), `--learner td3` and td3bc; scaled action units
   target_noise: 0.2            # [found] target policy smoothing: sigma ...
@@ -151,6 +152,24 @@ td3:                           # TD3 (Fujimoto et al. 2018), `--learner td3` and
 
 td3bc:                         # TD3+BC (Fujimoto & Gu 2021), `--learner td3bc`
   alpha: 2.5                   # [found] lambda = alpha / mean |Q|
+
+fqe:                           # fitted Q evaluation, `mlddpg fqe RUN` (docs/fqe.md); gamma: the run's
+  steps: 2000                  # [quick] docs/results/fqe.md: 20000 [ours] regression steps
+  lr: 0.001                    # [ours] Adam
+  batch: 64                    # [ours] transitions per member per step
+  target_update: 1000          # [ours] steps between copies of Q into Q'
+  hidden: 100                  # [ours] Q's hidden units (the paper's critic width)
+  truth_episodes: 5            # [quick] docs/results/fqe.md: 20 rollouts per policy and seed (0: no check)
+  bootstrap_samples: 2000
+  seed: 0                      # of the bootstrap streams
+  threads: 1
+
+fqe_study:                     # the FQE study (dvc.yaml fqe-*): runs that keep a policy every
+  obs: [unrelated]             # snapshot_interval steps, then `mlddpg fqe` on each; [quick] docs: both
+  algo: [ddpg, mlddpg]
+  size: 30000                  # in grid.size (ML-DDPG's layer 1 is the grid's model)
+  steps: 2000                  # [quick] docs/results/fqe.md: 40000
+  snapshot_interval: 500       # [quick] docs/results/fqe.md: 4000
 
 online:                        # `mlddpg train --online` (README "Learning online")
   warmup: 1000                 # [ours] OU exploration steps per seed before learning (no --data)

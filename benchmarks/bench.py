@@ -18,7 +18,7 @@ from dataclasses import replace
 import mujoco
 import numpy as np
 
-from mlddpg.config.params import Params
+from mlddpg.config.params import FQEConfig, Params
 from mlddpg.data import collect
 from mlddpg.envs.arm2 import build_model
 
@@ -436,13 +436,13 @@ def _fqe_child(policies: int, seeds: int, compiled: bool) -> None:
                     True, 0.01) for i in range(policies)]
     policy = fqe.stack_actors(actors)
     members = fqe.members_of(policies, range(seeds))
-    cfg = fqe.FQESettings(steps=0)  # the defaults: Q hidden 100, batch 64
+    cfg = FQEConfig()  # the defaults: Q hidden 100, batch 64
     st = fqe.start_state(18, 2, members, cfg, tr.obs)
     step = engine.wrap(engine.Engine(compiled, 1), fqe, "fqe_step")
 
     def run(n: int) -> None:
         for _ in range(n):
-            step(st, policy, tr.batch(tr.indices(st.gens, cfg.batch)), cfg.gamma)
+            step(st, policy, tr.batch(tr.indices(st.gens, cfg.batch)), 0.99)
 
     run(20)  # warm up (and compile)
     rates = []

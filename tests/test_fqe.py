@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 import torch
 
+from mlddpg.config.params import FQEConfig
 from mlddpg.data.replay import Transitions
 from mlddpg.evaluate import fqe
 from mlddpg.learn.engine import Engine
@@ -43,8 +44,8 @@ def test_the_estimate_matches_the_closed_form_value_of_each_policy():
     policies c = 0.5 and 1.0 (two seeds each, one batch of four members)."""
     tr, episode = _chain(200)
     policy = fqe.stack_actors([_constant(0.5, 2), _constant(1.0, 2)])
-    cfg = fqe.FQESettings(steps=1500, lr=2e-3, batch=64, target_update=100, hidden=32, gamma=GAMMA)
-    st, losses = fqe.fit(tr, policy, fqe.members_of(2, [0, 1]), cfg, Engine(False, 1))
+    cfg = FQEConfig(steps=1500, lr=2e-3, batch=64, target_update=100, hidden=32)
+    st, losses = fqe.fit(tr, policy, fqe.members_of(2, [0, 1]), cfg, GAMMA, Engine(False, 1))
     starts = fqe.episode_starts(episode)
     values = fqe.start_values(st, policy, tr.obs[starts])
     est = fqe.estimate(values, seed=0)

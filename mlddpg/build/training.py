@@ -29,6 +29,8 @@ def prepare_run_folder(out: Path, resume: bool, force: bool) -> None:
                         "--force starts over")
     if not resume:
         (out / checkpoints.PREVIOUS).unlink(missing_ok=True)
+        for stale in out.glob("policies/step-*.pt"):  # an earlier run's snapshots never mix in
+            stale.unlink()
     if force and not resume:
         for name in RUN_FILES:
             (out / name).unlink(missing_ok=True)

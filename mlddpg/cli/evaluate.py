@@ -1,5 +1,6 @@
 """`mlddpg eval`: each seed's final policy on the evaluation reference (eval.json, Fig. 4, .rrd
-and its PNG); `mlddpg view`: a recording in Rerun's web viewer, for a machine without a display."""
+and its PNG); `mlddpg fqe`: a run's policies judged from data alone (fqe.json); `mlddpg view`: a
+recording in Rerun's web viewer, for a machine without a display."""
 
 from __future__ import annotations
 
@@ -35,6 +36,42 @@ def eval_(
               f"(zero action {result['zero_action_return']:.1f}); wrote {where}/eval.json, fig4.png, "
               "representation.png"
               + (f", {result['recording']} and {result['recording_png']}" if "recording" in result else ""))
+
+
+@app.command()
+@user_errors
+def fqe(
+    run_dir: Path = typer.Argument(..., help="run folder (policies/step-*.pt and/or policy.pt)"),
+    data: Path | None = typer.Option(None, help="ERD .npz to judge on [default: the run's own data]"),
+    out: Path | None = typer.Option(None, help="folder for fqe.json (default RUN_DIR)"),
+    steps: int | None = typer.Option(None, help=default("regression steps", "fqe.steps")),
+    truth_episodes: int | None = typer.Option(None, help=default(
+        "rollouts per policy and seed for the check against the truth (0: none)", "fqe.truth_episodes")),
+    threads: int | None = threads_opt("fqe"),
+    params: Path = ParamsOpt,
+) -> None:
+    """Fitted Q evaluation: each policy's discounted value of the data's episode starts, without
+    the simulator; checked against true discounted returns where the plant runs."""
+    from mlddpg.cli.progress import progress_bar
+    from mlddpg.evaluate.fqe_run import fqe_run
+
+    p = load_params(params)
+    if steps is not None and steps <= 0 or truth_episodes is not None and truth_episodes < 0:
+        raise UserError("--steps must be > 0 and --truth-episodes >= 0")
+    c = override(p.fqe, steps=steps, truth_episodes=truth_episodes,
+                 threads=threads_for(threads, p.fqe.threads))
+    doc = fqe_run(run_dir, p, c, data=data, out=out,
+                  bar=lambda what, total: progress_bar(what, total, "steps"))
+    cmp = doc["comparison"]
+    err.print(f"wrote {Path(out or run_dir)}/fqe.json: discounted estimates of {len(doc['policies'])} "
+              "policies"
+              + ("" if cmp is None else f"; against the truth: Spearman {_num(cmp['spearman']['value'])}, "
+                 f"regret@1 {_num(cmp['regret_at_1']['value'])}, mean abs error "
+                 f"{_num(cmp['mean_abs_error']['value'])}"), highlight=False, soft_wrap=True)
+
+
+def _num(x: float | None) -> str:
+    return "undefined" if x is None else f"{x:.3g}"
 
 
 def _free(bind: str, port: int, flag: str) -> None:

@@ -50,7 +50,7 @@ def _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs, 
 
 
 def _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interval, tau, threads,
-              learner=None):
+              learner=None, snapshot_interval=None):
     """The run's defaults and train settings: params with the flags given on top."""
     if algo is not None and algo not in ALGORITHMS:
         raise UserError(f"unknown --algo {algo!r}; choose one of {', '.join(ALGORITHMS)}")
@@ -58,9 +58,12 @@ def _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interv
         raise UserError(f"unknown --learner {learner!r}; choose one of {', '.join(LEARNERS)}")
     if min(v for v in (steps, eval_interval, checkpoint_interval, 1) if v is not None) <= 0:
         raise UserError("--steps, --eval-interval and --checkpoint-interval must be > 0")
+    if snapshot_interval is not None and snapshot_interval < 0:
+        raise UserError(f"--snapshot-interval must be >= 0 (0: off), got {snapshot_interval}")
     d = override(p.train_defaults, algo=algo, obs=obs, size=size, seeds=seeds)
     c = override(p.train, steps=steps, eval_interval=eval_interval,
                  checkpoint_interval=checkpoint_interval, tau=tau, learner=learner,
+                 snapshot_interval=snapshot_interval,
                  threads=threads_for(threads, p.train.threads, automatic=True))
     return d, c
 
@@ -83,6 +86,9 @@ def train(
     tau: float | None = typer.Option(None, help=default("soft target update rate", "train.tau")),
     checkpoint_interval: int | None = typer.Option(None, help=default("steps between checkpoints",
                                                                       "train.checkpoint_interval")),
+    snapshot_interval: int | None = typer.Option(None, help=default(
+        "keep the policy every n learning steps in OUT/policies/step-<n>.pt (0: off; policies "
+        "for `mlddpg fqe`)", "train.snapshot_interval")),
     objective: str | None = typer.Option(None, help=default("the model's pre-training objective "
                                                             "(path templates; checked against "
                                                             "the model) [default with --model: "
@@ -114,7 +120,7 @@ def train(
     p = load_params(params)
     obs = checked_obs(obs)
     d, c = _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interval, tau, threads,
-                     learner)
+                     learner, snapshot_interval)
     objective = checked_objective(objective)  # None: --model's, else pretrain.objective
     b = _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs,
                steps, objective, plant_mismatch_ok)
@@ -126,4 +132,5 @@ def train(
     with training_bar(b.run) as advance:
         train_in(b, out, how, progress=advance, force=force)
     err.print(f"wrote {out}/curve.csv, policy.pt, checkpoint.pt, run.json"
-              + (", data-s*.npz" if online else ""))
+              + (", data-s*.npz" if online else "")
+              + (", policies/step-*.pt" if c.snapshot_interval else ""))

@@ -18,8 +18,18 @@ import yaml
 from mlddpg.common.errors import ConfigError
 from mlddpg.common.schema import OMIT_DEFAULT, build, positive, to_dict  # noqa: F401 (re-exported)
 from mlddpg.config.algorithms import ALGORITHMS, OBJECTIVE_NAMES
+from mlddpg.config.grids import (  # noqa: F401
+    BenchmarkConfig,
+    ControlsConfig,
+    FQEStudyConfig,
+    GridConfig,
+    OctopusGridConfig,
+    OnlineGridConfig,
+    OnlineRunConfig,
+    RepresentationConfig,
+)
 from mlddpg.config.learners import TD3BCConfig, TD3Config, learner
-from mlddpg.config.observation_types import OBS_TYPES, check, check_all
+from mlddpg.config.observation_types import check
 from mlddpg.config.plant_constants import Arm2Config, GymConfig, OctopusConfig, OUConfig  # noqa: F401 (re-exported)
 from mlddpg.config.plants import plant
 
@@ -151,9 +161,13 @@ class TrainConfig:
                                  # evaluations with the trainer (same numbers,
                                  # evaluate/during_training.py)
     learner: str = field(default="ddpg", metadata=_OMIT)  # ddpg | td3 | td3bc (config/learners.py)
+    snapshot_interval: int = field(default=0, metadata=_OMIT)  # > 0: RUN/policies/step-<n>.pt
+                                 # every n learning steps (policies for `mlddpg fqe` to rank)
 
     def __post_init__(self) -> None:
         learner(self.learner)
+        if self.snapshot_interval < 0:
+            raise ConfigError(f"train.snapshot_interval must be >= 0 (0: off), got {self.snapshot_interval}")
         positive("train", steps=self.steps, batch_size=self.batch_size, actor_lr=self.actor_lr,
                  critic_lr=self.critic_lr, eval_interval=self.eval_interval,
                  saturation_bound=self.saturation_bound, checkpoint_interval=self.checkpoint_interval)
@@ -181,6 +195,30 @@ class OnlineConfig:
         positive("online", warmup=self.warmup, model_sync=self.model_sync)
         if self.noise_fraction < 0 or self.model_steps < 0:
             raise ConfigError("online.noise_fraction and online.model_steps must be >= 0")
+
+
+@dataclass(frozen=True)
+class FQEConfig:
+    """`mlddpg fqe`: fitted Q evaluation of a run's policies on fixed data (evaluate/fqe.py,
+    docs/fqe.md); gamma is the run's own."""
+
+    steps: int = 20000           # [ours] regression steps
+    lr: float = 1e-3             # [ours] Adam (the paper's critic rate)
+    batch: int = 64              # [ours] transitions per member per step (the learner's batch)
+    target_update: int = 1000    # [ours] steps between copies of Q into Q'
+    hidden: int = 100            # [ours] units of Q's two hidden layers (the paper's critic width)
+    truth_episodes: int = 20     # rollouts per policy and seed for the check against the truth
+                                 # (0: none; a plant that cannot run gets none either)
+    bootstrap_samples: int = 2000
+    seed: int = 0                # of the bootstrap streams
+    threads: int = 1
+
+    def __post_init__(self) -> None:
+        positive("fqe", steps=self.steps, lr=self.lr, batch=self.batch, hidden=self.hidden,
+                 target_update=self.target_update, bootstrap_samples=self.bootstrap_samples,
+                 threads=self.threads)
+        if self.truth_episodes < 0:
+            raise ConfigError(f"fqe.truth_episodes must be >= 0, got {self.truth_episodes}")
 
 
 @dataclass(frozen=True)
@@ -214,130 +252,6 @@ class ReportConfig:
 
 
 @dataclass(frozen=True)
-class GridConfig:
-    """The 2-link arm's grid that dvc.yaml's ``matrix:`` stages run over (seeds batched inside)."""
-
-    obs: tuple[str, ...] = OBS_TYPES
-    size: tuple[int, ...] = (15000, 30000, 90000)
-    algo: tuple[str, ...] = ("ddpg", "mlddpg")
-    seeds: str = "0-4"
-
-    def __post_init__(self) -> None:
-        _check_grid("grid", self)
-
-
-def _check_grid(where: str, grid) -> None:
-    check_all(grid.obs, f"{where}.obs")
-    bad = [v for v in grid.algo if v not in ALGORITHMS]
-    if bad:
-        raise ConfigError(f"{where}.algo has {bad[0]!r}; choose from {', '.join(ALGORITHMS)}")
-    if any(v <= 0 for v in grid.size):
-        raise ConfigError(f"{where}.size must be > 0, got {list(grid.size)}")
-
-
-@dataclass(frozen=True)
-class OctopusGridConfig:
-    """The octopus arm's own grid (the paper's Sec. IV: one ERD size, 30,000 learning steps)."""
-
-    obs: tuple[str, ...] = OBS_TYPES
-    size: tuple[int, ...] = (90000,)
-    algo: tuple[str, ...] = ("ddpg", "mlddpg")
-    seeds: str = "0-2"
-    steps: int = 30000
-    collect_size: int = 90000
-
-    def __post_init__(self) -> None:
-        _check_grid("octopus_grid", self)
-        positive("octopus_grid", steps=self.steps, collect_size=self.collect_size)
-
-
-@dataclass(frozen=True)
-class ControlsConfig:
-    """The reproduction's controls on the arm (dvc.yaml ``control-*``); no sizes, no stages."""
-
-    size: tuple[int, ...] = ()
-    tau: float = 0.01
-
-    def __post_init__(self) -> None:
-        if any(v <= 0 for v in self.size) or not 0 < self.tau <= 1:
-            raise ConfigError("controls.size must be > 0 and controls.tau in (0, 1]")
-
-
-@dataclass(frozen=True)
-class RepresentationConfig:
-    """The representation study (dvc.yaml ``repr-*``): the other layer-1 objectives, on one
-    ERD prefix of the arm, beside the grid's DDPG and ML-DDPG and the random frozen layer."""
-
-    objectives: tuple[str, ...] = OBJECTIVE_NAMES[1:]
-    obs: tuple[str, ...] = OBS_TYPES
-    size: int = 30000
-
-    def __post_init__(self) -> None:
-        bad = [o for o in self.objectives if o not in OBJECTIVE_NAMES]
-        if bad:
-            raise ConfigError(f"representation.objectives has {bad[0]!r}; choose from "
-                              f"{', '.join(OBJECTIVE_NAMES)}")
-        check_all(self.obs, "representation.obs")
-        positive("representation", size=self.size)
-
-
-def file_safe_name(where: str, name: str) -> None:
-    """A name that becomes part of output paths: one word, no separators, not hidden."""
-    if not name or any(c in name for c in "/\\ ") or name.startswith("."):
-        raise ConfigError(f"{where}: name {name!r} must be a file-safe word")
-
-
-@dataclass(frozen=True)
-class BenchmarkConfig:
-    """One extra benchmark of dvc.yaml's ``bench-*`` stages: a Gymnasium id or minari:ID."""
-
-    name: str                    # file-safe: its outputs are data/erd/<name>-s<seed>.npz, ...
-    env: str
-    size: int = 30000
-    seeds: str = "0-4"
-    steps: int = 20000
-
-    def __post_init__(self) -> None:
-        file_safe_name("benchmarks", self.name)
-        positive(f"benchmarks.{self.name}", size=self.size, steps=self.steps)
-
-
-@dataclass(frozen=True)
-class OnlineRunConfig:
-    """One plant of dvc.yaml's ``online-*`` stages: `mlddpg train --online` there, then offline
-    learning on each seed's collected data (`--replay`)."""
-
-    name: str                    # file-safe: its outputs are data/online/runs/<name>-<obs>-<algo>
-    env: str                     # a registered plant or a Gymnasium id
-    seeds: str = "0-4"
-    steps: int = 40000           # learning steps (= environment steps per seed after the warm-up)
-
-    def __post_init__(self) -> None:
-        file_safe_name("online_grid.runs", self.name)
-        positive(f"online_grid.runs.{self.name}", steps=self.steps)
-
-
-@dataclass(frozen=True)
-class OnlineGridConfig:
-    """Learning while collecting in the pipeline (dvc.yaml ``online-*``): every run x obs x algo."""
-
-    obs: tuple[str, ...] = OBS_TYPES
-    algo: tuple[str, ...] = ("ddpg", "mlddpg")
-    runs: tuple[OnlineRunConfig, ...] = (OnlineRunConfig("arm2", "arm2"),)
-
-    def __post_init__(self) -> None:
-        check_all(self.obs, "online_grid.obs", OBS_TYPES)
-        if any(a not in ("ddpg", "mlddpg") for a in self.algo):
-            raise ConfigError("online_grid.algo must be among ddpg, mlddpg")
-        if not self.runs:
-            raise ConfigError("online_grid.runs must name at least one plant (the report reads "
-                              "their folders)")
-        names = [r.name for r in self.runs]
-        if len(set(names)) != len(names):
-            raise ConfigError(f"online_grid.runs: the names {names} must differ (output folders)")
-
-
-@dataclass(frozen=True)
 class Params:
     """The whole params.yaml."""
 
@@ -350,6 +264,8 @@ class Params:
     train: TrainConfig = field(default_factory=TrainConfig)
     eval: EvalConfig = field(default_factory=EvalConfig)
     online: OnlineConfig = field(default_factory=OnlineConfig)
+    fqe: FQEConfig = field(default_factory=FQEConfig)
+    fqe_study: FQEStudyConfig = field(default_factory=FQEStudyConfig)
     td3: TD3Config = field(default_factory=TD3Config)
     td3bc: TD3BCConfig = field(default_factory=TD3BCConfig)
     report: ReportConfig = field(default_factory=ReportConfig)

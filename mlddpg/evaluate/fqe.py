@@ -23,20 +23,11 @@ import numpy as np
 import torch
 
 from mlddpg.common.seeding import numpy_rng, torch_generator
+from mlddpg.config.params import FQEConfig
 from mlddpg.data.replay import Batch, Transitions
 from mlddpg.learn.engine import Engine, wrap
 from mlddpg.learn.nets import Actor, Critic
 from mlddpg.learn.optim import Adam
-
-
-@dataclass(frozen=True)
-class FQESettings:
-    steps: int = 20000       # [ours] regression steps
-    lr: float = 1e-3         # [ours] Adam (the paper's critic rate)
-    batch: int = 64          # [ours] transitions per member per step (the learner's batch)
-    target_update: int = 1000  # [ours] steps between copies of Q into Q'
-    hidden: int = 100        # [ours] units of Q's two hidden layers (the paper's critic width)
-    gamma: float = 0.99      # the discount of the value estimated (the run's gamma)
 
 
 def episode_starts(episode: np.ndarray) -> np.ndarray:
@@ -47,14 +38,16 @@ def episode_starts(episode: np.ndarray) -> np.ndarray:
     return np.flatnonzero(np.r_[True, e[1:] != e[:-1]])
 
 
-def stack_actors(actors: Sequence[Actor]) -> Actor:
+def stack_actors(actors: Sequence[Actor], rows: Sequence[int] | None = None) -> Actor:
     """One actor whose seed axis holds every (policy, seed) member, policy-major: member
-    b = i * K + k is seed k of policy i. Every actor must have the same shapes and options
-    (a copy of the first, each parameter and statistic the members' concatenation)."""
+    b = i * K + k is seed k (of ``rows``, default all) of policy i. Every actor must have the
+    same shapes and options (a copy of the first, each parameter and statistic the members'
+    concatenation)."""
     out = copy.deepcopy(actors[0])
     states = [a.state_dict() for a in actors]
+    pick = slice(None) if rows is None else torch.as_tensor(list(rows), dtype=torch.long)
     for name, t in list(out.named_parameters()) + list(out.named_buffers()):
-        t.data = torch.cat([s[name] for s in states])
+        t.data = torch.cat([s[name][pick] for s in states])
     for p in out.parameters():
         p.requires_grad_(False)
     return out.eval()
@@ -86,7 +79,7 @@ def fqe_step(st: FQEState, policy: Actor, batch: Batch, gamma: float) -> torch.T
     return loss.detach()
 
 
-def start_state(obs_dim: int, act_dim: int, members: Sequence[tuple[int, int]], cfg: FQESettings,
+def start_state(obs_dim: int, act_dim: int, members: Sequence[tuple[int, int]], cfg: FQEConfig,
                 obs: torch.Tensor) -> FQEState:
     """Q and Q' for each member (policy index, seed): its own init and batch streams; batch
     norm on Q's input with the data's statistics (fixed, so Q and Q' see the same input)."""
@@ -101,15 +94,15 @@ def start_state(obs_dim: int, act_dim: int, members: Sequence[tuple[int, int]], 
                     [torch_generator(s, f"fqe-batches/{i}") for i, s in members])
 
 
-def fit(tr: Transitions, policy: Actor, members: Sequence[tuple[int, int]], cfg: FQESettings,
-        engine: Engine, progress=None) -> tuple[FQEState, np.ndarray]:
-    """``cfg.steps`` regression steps of every member at once; the loss curve (steps, members)
-    every ``target_update`` steps."""
+def fit(tr: Transitions, policy: Actor, members: Sequence[tuple[int, int]], cfg: FQEConfig,
+        gamma: float, engine: Engine, progress=None) -> tuple[FQEState, np.ndarray]:
+    """``cfg.steps`` regression steps of every member at once (discount ``gamma``, the run's);
+    the loss (members,) at every copy into Q', stacked (copies, members)."""
     st = start_state(tr.obs.shape[1], tr.action_dim(), members, cfg, tr.obs)
     step = wrap(engine, sys.modules[__name__], "fqe_step")
     losses = []
     for n in range(1, cfg.steps + 1):
-        loss = step(st, policy, tr.batch(tr.indices(st.gens, cfg.batch)), cfg.gamma)
+        loss = step(st, policy, tr.batch(tr.indices(st.gens, cfg.batch)), gamma)
         if n % cfg.target_update == 0:
             st.q_target.load_state_dict(st.q.state_dict())
             losses.append(loss.numpy())

@@ -32,6 +32,7 @@ class PolicyFile:
     critic: Critic
     action_mean: np.ndarray
     action_std: np.ndarray
+    step: int | None = None   # a snapshot's learning step (None: the final policy)
 
     @property
     def seeds(self) -> list[int]:
@@ -39,15 +40,17 @@ class PolicyFile:
 
 
 def save_policy(path: Path, spec: RunSpec, record: dict, actor: Actor, critic: Critic,
-                action_mean: np.ndarray, action_std: np.ndarray) -> None:
-    """``record``: the run's ``train``, ``network``, ``plant`` and ``engine`` mappings."""
+                action_mean: np.ndarray, action_std: np.ndarray, step: int | None = None) -> None:
+    """``record``: the run's ``train``, ``network``, ``plant`` and ``engine`` mappings;
+    ``step``: the learning step of a snapshot (policies/step-<n>.pt; a final policy has none)."""
     obs_dim, act_dim = actor.state.linear.weight.shape[1], actor.out.weight.shape[2]
     save_torch({"format": POLICY_FORMAT, "version": POLICY_VERSION,
                 "mlddpg_version": mlddpg.__version__, "run": spec.as_dict(), **record,
                 "actor": actor.state_dict(), "critic": critic.state_dict(),
                 "action_mean": np.asarray(action_mean).tolist(),
                 "action_std": np.asarray(action_std).tolist(),
-                "obs_dim": int(obs_dim), "action_dim": int(act_dim)}, path)
+                "obs_dim": int(obs_dim), "action_dim": int(act_dim)}
+               | ({} if step is None else {"step": int(step)}), path)
 
 
 def _blob(path: Path) -> dict:
@@ -57,9 +60,10 @@ def _blob(path: Path) -> dict:
                       "retrain the run, or evaluate it with mlddpg 0.1")
 
 
-def load_policy(run_dir: str | Path) -> PolicyFile:
-    """Read ``RUN_DIR/policy.pt``; one DataError line for a missing, foreign or old file."""
-    blob = _blob(Path(run_dir) / "policy.pt")
+def load_policy(run_dir: str | Path, file: str | Path | None = None) -> PolicyFile:
+    """Read ``RUN_DIR/policy.pt`` (or the policy file ``file``, e.g. a snapshot); one DataError
+    line for a missing, foreign or old file."""
+    blob = _blob(Path(file) if file is not None else Path(run_dir) / "policy.pt")
     spec = RunSpec.from_dict(blob["run"])
     net = build(NetworkConfig, blob["network"], "policy.network")
     k = len(spec.seeds)
@@ -69,4 +73,5 @@ def load_policy(run_dir: str | Path) -> PolicyFile:
     actor.load_state_dict(blob["actor"])
     critic.load_state_dict(blob["critic"])
     return PolicyFile(spec, blob["train"], blob["plant"], actor.eval(), critic.eval(),
-                      np.asarray(blob["action_mean"]), np.asarray(blob["action_std"]))
+                      np.asarray(blob["action_mean"]), np.asarray(blob["action_std"]),
+                      blob.get("step"))

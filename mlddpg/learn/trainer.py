@@ -9,7 +9,8 @@ evaluator (any object with ``submit``, ``results`` and ``close``;
 ``build.offline_run.curve_evaluator`` builds ``evaluate.during_training.CurveEvaluator`` on the
 run's plant). The loop imports no simulator. It writes into the run folder: curve.csv (every eval_interval
 steps), checkpoint.pt (every checkpoint_interval steps, with the source's state), policy.pt and
-run.json at the end.
+run.json at the end, and with ``train.snapshot_interval`` the policy every so many steps
+(policies/step-<n>.pt, for `mlddpg fqe`).
 """
 
 from __future__ import annotations
@@ -79,8 +80,10 @@ class Run:
         return ({} if self.online is None else {"online": self.online}) | self.learner_settings
 
     def identity(self) -> dict:
-        """What a checkpoint must match to be resumed (where evaluations run changes nothing)."""
-        train = {k: v for k, v in to_dict(self.train).items() if k != "eval_workers"}
+        """What a checkpoint must match to be resumed (where evaluations run and which policies
+        are kept change nothing)."""
+        train = {k: v for k, v in to_dict(self.train).items()
+                 if k not in ("eval_workers", "snapshot_interval")}
         return {"run": self.spec.as_dict(), "train": train, "network": to_dict(self.network),
                 "plant": self.plant} | self._extras()
 
@@ -136,6 +139,18 @@ def _save(run: Run, st: _State, tr: Source, out: Path, code: dict | None) -> Non
     write_curve(st.rows, out / "curve.csv")
 
 
+def snapshot_path(out: Path, step: int) -> Path:
+    """Where the policy after learning step ``step`` is kept (``train.snapshot_interval``)."""
+    return Path(out) / "policies" / f"step-{step}.pt"
+
+
+def _snapshot(run: Run, st: _State, tr: Source, out: Path) -> None:
+    """The policy after this step, in the policy.pt format with its step (written atomically;
+    a resumed run writes the same file again)."""
+    save_policy(snapshot_path(out, st.step), run.spec, run.record(st.engine), st.learner.actor,
+                st.learner.critic, tr.action_mean, tr.action_std, step=st.step)
+
+
 def _loop(run: Run, st: _State, tr: Source, evaluator: CurveEvaluation, out: Path,
           progress: Callable[[int, float | None], None] | None, stop: StopRequest,
           code: dict | None) -> None:
@@ -149,6 +164,8 @@ def _loop(run: Run, st: _State, tr: Source, evaluator: CurveEvaluation, out: Pat
         closs, aloss = step_fn(st.learner, batch, cfg, st.step + 1)
         st.step += 1
         _check_finite(seeds, st.step, critic=closs, actor=aloss)
+        if cfg.snapshot_interval and st.step % cfg.snapshot_interval == 0:
+            _snapshot(run, st, tr, out)
         if st.step % cfg.eval_interval == 0:
             evaluator.submit(st.step, st.learner.actor, st.learner.critic)
         checkpoint = st.step % cfg.checkpoint_interval == 0 or st.step == cfg.steps \

@@ -1,0 +1,157 @@
+"""The pipeline's studies in params.yaml: which settings dvc.yaml's stage groups run over
+(``grid``, ``octopus_grid``, ``controls``, ``benchmarks``, ``representation``, ``online_grid``,
+``fqe_study``).
+They hold selections only; each run's hyperparameters are the stage configs of
+``config.params``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from mlddpg.common.errors import ConfigError
+from mlddpg.common.schema import positive
+from mlddpg.config.algorithms import ALGORITHMS, OBJECTIVE_NAMES
+from mlddpg.config.observation_types import OBS_TYPES, check_all
+
+
+@dataclass(frozen=True)
+class GridConfig:
+    """The 2-link arm's grid that dvc.yaml's ``matrix:`` stages run over (seeds batched inside)."""
+
+    obs: tuple[str, ...] = OBS_TYPES
+    size: tuple[int, ...] = (15000, 30000, 90000)
+    algo: tuple[str, ...] = ("ddpg", "mlddpg")
+    seeds: str = "0-4"
+
+    def __post_init__(self) -> None:
+        _check_grid("grid", self)
+
+
+def _check_grid(where: str, grid) -> None:
+    check_all(grid.obs, f"{where}.obs")
+    bad = [v for v in grid.algo if v not in ALGORITHMS]
+    if bad:
+        raise ConfigError(f"{where}.algo has {bad[0]!r}; choose from {', '.join(ALGORITHMS)}")
+    if any(v <= 0 for v in grid.size):
+        raise ConfigError(f"{where}.size must be > 0, got {list(grid.size)}")
+
+
+@dataclass(frozen=True)
+class OctopusGridConfig:
+    """The octopus arm's own grid (the paper's Sec. IV: one ERD size, 30,000 learning steps)."""
+
+    obs: tuple[str, ...] = OBS_TYPES
+    size: tuple[int, ...] = (90000,)
+    algo: tuple[str, ...] = ("ddpg", "mlddpg")
+    seeds: str = "0-2"
+    steps: int = 30000
+    collect_size: int = 90000
+
+    def __post_init__(self) -> None:
+        _check_grid("octopus_grid", self)
+        positive("octopus_grid", steps=self.steps, collect_size=self.collect_size)
+
+
+@dataclass(frozen=True)
+class ControlsConfig:
+    """The reproduction's controls on the arm (dvc.yaml ``control-*``); no sizes, no stages."""
+
+    size: tuple[int, ...] = ()
+    tau: float = 0.01
+
+    def __post_init__(self) -> None:
+        if any(v <= 0 for v in self.size) or not 0 < self.tau <= 1:
+            raise ConfigError("controls.size must be > 0 and controls.tau in (0, 1]")
+
+
+@dataclass(frozen=True)
+class RepresentationConfig:
+    """The representation study (dvc.yaml ``repr-*``): the other layer-1 objectives, on one
+    ERD prefix of the arm, beside the grid's DDPG and ML-DDPG and the random frozen layer."""
+
+    objectives: tuple[str, ...] = OBJECTIVE_NAMES[1:]
+    obs: tuple[str, ...] = OBS_TYPES
+    size: int = 30000
+
+    def __post_init__(self) -> None:
+        bad = [o for o in self.objectives if o not in OBJECTIVE_NAMES]
+        if bad:
+            raise ConfigError(f"representation.objectives has {bad[0]!r}; choose from "
+                              f"{', '.join(OBJECTIVE_NAMES)}")
+        check_all(self.obs, "representation.obs")
+        positive("representation", size=self.size)
+
+
+def file_safe_name(where: str, name: str) -> None:
+    """A name that becomes part of output paths: one word, no separators, not hidden."""
+    if not name or any(c in name for c in "/\\ ") or name.startswith("."):
+        raise ConfigError(f"{where}: name {name!r} must be a file-safe word")
+
+
+@dataclass(frozen=True)
+class BenchmarkConfig:
+    """One extra benchmark of dvc.yaml's ``bench-*`` stages: a Gymnasium id or minari:ID."""
+
+    name: str                    # file-safe: its outputs are data/erd/<name>-s<seed>.npz, ...
+    env: str
+    size: int = 30000
+    seeds: str = "0-4"
+    steps: int = 20000
+
+    def __post_init__(self) -> None:
+        file_safe_name("benchmarks", self.name)
+        positive(f"benchmarks.{self.name}", size=self.size, steps=self.steps)
+
+
+@dataclass(frozen=True)
+class OnlineRunConfig:
+    """One plant of dvc.yaml's ``online-*`` stages: `mlddpg train --online` there, then offline
+    learning on each seed's collected data (`--replay`)."""
+
+    name: str                    # file-safe: its outputs are data/online/runs/<name>-<obs>-<algo>
+    env: str                     # a registered plant or a Gymnasium id
+    seeds: str = "0-4"
+    steps: int = 40000           # learning steps (= environment steps per seed after the warm-up)
+
+    def __post_init__(self) -> None:
+        file_safe_name("online_grid.runs", self.name)
+        positive(f"online_grid.runs.{self.name}", steps=self.steps)
+
+
+@dataclass(frozen=True)
+class OnlineGridConfig:
+    """Learning while collecting in the pipeline (dvc.yaml ``online-*``): every run x obs x algo."""
+
+    obs: tuple[str, ...] = OBS_TYPES
+    algo: tuple[str, ...] = ("ddpg", "mlddpg")
+    runs: tuple[OnlineRunConfig, ...] = (OnlineRunConfig("arm2", "arm2"),)
+
+    def __post_init__(self) -> None:
+        check_all(self.obs, "online_grid.obs", OBS_TYPES)
+        if any(a not in ("ddpg", "mlddpg") for a in self.algo):
+            raise ConfigError("online_grid.algo must be among ddpg, mlddpg")
+        if not self.runs:
+            raise ConfigError("online_grid.runs must name at least one plant (the report reads "
+                              "their folders)")
+        names = [r.name for r in self.runs]
+        if len(set(names)) != len(names):
+            raise ConfigError(f"online_grid.runs: the names {names} must differ (output folders)")
+
+
+@dataclass(frozen=True)
+class FQEStudyConfig:
+    """The FQE study (dvc.yaml ``fqe-*``): runs on one ERD prefix of the arm that keep a policy
+    every ``snapshot_interval`` steps, then `mlddpg fqe` on each (docs/fqe.md)."""
+
+    obs: tuple[str, ...] = OBS_TYPES
+    algo: tuple[str, ...] = ("ddpg", "mlddpg")
+    size: int = 30000            # in grid.size: ML-DDPG's layer 1 comes from the grid's model
+    steps: int = 40000
+    snapshot_interval: int = 4000
+
+    def __post_init__(self) -> None:
+        check_all(self.obs, "fqe_study.obs")
+        bad = [v for v in self.algo if v not in ALGORITHMS]
+        if bad:
+            raise ConfigError(f"fqe_study.algo has {bad[0]!r}; choose from {', '.join(ALGORITHMS)}")
+        positive("fqe_study", size=self.size, steps=self.steps, snapshot_interval=self.snapshot_interval)
