@@ -217,17 +217,27 @@ stages:
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
       - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
       - mlddpg/common
       - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_run.py
+      - mlddpg/evaluate/fqe_truth.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/recording.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/ddpg.py
+      - mlddpg/learn/engine.py
       - mlddpg/learn/nets.py
+      - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
@@ -451,17 +461,27 @@ stages:
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
       - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
       - mlddpg/common
       - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_run.py
+      - mlddpg/evaluate/fqe_truth.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/recording.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/ddpg.py
+      - mlddpg/learn/engine.py
       - mlddpg/learn/nets.py
+      - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
@@ -701,17 +721,27 @@ stages:
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
       - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
       - mlddpg/common
       - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_run.py
+      - mlddpg/evaluate/fqe_truth.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/recording.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/ddpg.py
+      - mlddpg/learn/engine.py
       - mlddpg/learn/nets.py
+      - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
@@ -900,17 +930,27 @@ stages:
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
       - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
       - mlddpg/common
       - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_run.py
+      - mlddpg/evaluate/fqe_truth.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/recording.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/ddpg.py
+      - mlddpg/learn/engine.py
       - mlddpg/learn/nets.py
+      - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
@@ -1121,6 +1161,212 @@ stages:
       - data/controls/report-${item.size}/metrics.json
       - data/controls/tau-report-${item.size}/metrics.json
 
+  # The FQE study (params.yaml fqe_study, docs/fqe.md): DDPG and ML-DDPG runs on one ERD prefix
+  # of the arm that keep a policy every fqe_study.snapshot_interval steps, then `mlddpg fqe` on
+  # each run (its snapshots and final policy, on the run's own data, checked against the truth).
+  fqe-ddpg:
+    matrix:
+      obs: ${fqe_study.obs}
+    cmd: >-
+      mlddpg train --algo ddpg --data data/erd/arm2-s${collect.seed}.npz --obs ${item.obs}
+      --size ${fqe_study.size} --seeds ${grid.seeds} --steps ${fqe_study.steps}
+      --snapshot-interval ${fqe_study.snapshot_interval}
+      --out data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-ddpg
+    deps:
+      - data/erd/arm2-s${collect.seed}.npz
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/import_graph.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
+    params: &fqe_train_params
+      - arm2
+      - fqe_study
+      - grid.seeds
+      - network
+      - train.batch_size
+      - train.actor_lr
+      - train.critic_lr
+      - train.gamma
+      - train.tau
+      - train.critic_l2
+      - train.saturation_weight
+      - train.saturation_bound
+      - train.eval_interval
+      - train.checkpoint_interval
+      - train.threads
+      - train.engine
+    outs:
+      - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-ddpg/policy.pt
+      - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-ddpg/checkpoint.pt
+      - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-ddpg/run.json
+      - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-ddpg/policies
+    plots:
+      - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-ddpg/curve.csv:
+          x: step
+          y: return
+
+  fqe-mlddpg:
+    matrix:
+      obs: ${fqe_study.obs}
+    cmd: >-
+      mlddpg train --algo mlddpg --data data/erd/arm2-s${collect.seed}.npz --obs ${item.obs}
+      --size ${fqe_study.size} --seeds ${grid.seeds} --steps ${fqe_study.steps}
+      --snapshot-interval ${fqe_study.snapshot_interval}
+      --model data/models/arm2-${item.obs}-${fqe_study.size}.pt
+      --out data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-mlddpg
+    deps:
+      - data/erd/arm2-s${collect.seed}.npz
+      - data/models/arm2-${item.obs}-${fqe_study.size}.pt
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/import_graph.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
+    params: *fqe_train_params
+    outs:
+      - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-mlddpg/policy.pt
+      - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-mlddpg/checkpoint.pt
+      - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-mlddpg/run.json
+      - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-mlddpg/policies
+    plots:
+      - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-mlddpg/curve.csv:
+          x: step
+          y: return
+
+  fqe:
+    matrix:
+      obs: ${fqe_study.obs}
+      algo: [ddpg, mlddpg]
+    cmd: >-
+      mlddpg fqe data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-${item.algo}
+      --out data/fqe/arm2-${item.obs}-${fqe_study.size}-${item.algo}
+    deps:
+      - data/erd/arm2-s${collect.seed}.npz
+      - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-${item.algo}/policy.pt
+      - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-${item.algo}/run.json
+      - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-${item.algo}/policies
+      - mlddpg/__init__.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/evaluate.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_run.py
+      - mlddpg/evaluate/fqe_truth.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/recording.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/ddpg.py
+      - mlddpg/learn/engine.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
+    params:
+      - arm2
+      - fqe
+    metrics:
+      - data/fqe/arm2-${item.obs}-${fqe_study.size}-${item.algo}/fqe.json
+
+  # FQE of the extra benchmarks' runs (a Minari dataset that names no env has no other judge)
+  fqe-bench:
+    matrix:
+      bench: ${benchmarks}
+      obs: [unrelated, redundant]
+      algo: [ddpg, mlddpg]
+    cmd: >-
+      mlddpg fqe data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}
+      --out data/fqe/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}
+    deps:
+      - data/erd/${item.bench.name}-s${collect.seed}.npz
+      - data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/policy.pt
+      - data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/run.json
+      - mlddpg/__init__.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/evaluate.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_run.py
+      - mlddpg/evaluate/fqe_truth.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/recording.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/ddpg.py
+      - mlddpg/learn/engine.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
+    params:
+      - gym
+      - fqe
+    metrics:
+      - data/fqe/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/fqe.json
+
   # Learning while collecting (README "Learning online"): online_grid's runs x obs x algo, then
   # offline learning on each online run's final data, seed k on seed k's (`train --replay`).
   online:
@@ -1258,6 +1504,7 @@ stages:
       - data/eval
       - data/erd
       - data/models
+      - data/fqe
       - mlddpg/__init__.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py

@@ -164,9 +164,9 @@ fqe:                           # fitted Q evaluation, `mlddpg fqe RUN` (docs/fqe
   seed: 0                      # of the bootstrap streams
   threads: 1
 
-fqe_study:                     # the FQE study (dvc.yaml fqe-*): runs that keep a policy every
-  obs: [unrelated]             # snapshot_interval steps, then `mlddpg fqe` on each; [quick] docs: both
-  algo: [ddpg, mlddpg]
+fqe_study:                     # the FQE study (dvc.yaml fqe-*): DDPG and ML-DDPG runs that keep a
+  obs: [unrelated]             # policy every snapshot_interval steps, then `mlddpg fqe` on each
+                               # [quick] docs/results/fqe.md: [unrelated, redundant]
   size: 30000                  # in grid.size (ML-DDPG's layer 1 is the grid's model)
   steps: 2000                  # [quick] docs/results/fqe.md: 40000
   snapshot_interval: 500       # [quick] docs/results/fqe.md: 4000
@@ -195,6 +195,7 @@ eval:                          # `mlddpg eval RUN_DIR`
 report:                        # `mlddpg report`
   runs: data/runs
   evals: data/eval             # final-policy evaluations (optional)
+  fqe: data/fqe                # fitted Q evaluations, data/fqe/<run>/fqe.json (optional)
   out: data/report
   final_steps: 1000            # [paper] c
   settle_eps: 0.05             # [paper] epsilon

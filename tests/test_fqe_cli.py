@@ -125,11 +125,20 @@ def test_fqe_on_a_minari_dataset_without_an_env_gives_estimates_only(params_file
     p = ["--params", str(params_file)]
     _ok(["collect", "--minari", "me/fqe-noenv-v0", "--out", str(tmp_path / "a.npz"), *p])
     assert erd.load(tmp_path / "a.npz").meta["evaluation"] is False
-    run = tmp_path / "run"
+    run = tmp_path / "runs" / "run"
     _ok(["train", "--algo", "ddpg", "--data", str(tmp_path / "a.npz"), "--size", "300", "--seeds", "0",
          "--steps", "30", "--snapshot-interval", "10", "--out", str(run), *p])
+    _ok(["report", "--runs", str(tmp_path / "runs"), "--out", str(tmp_path / "r0"), "--no-probe", *p])
+    assert "not judged by `mlddpg fqe RUN` either: " + str(run) in (tmp_path / "r0" / "report.md").read_text()
     _ok(["fqe", str(run), "--steps", "10", *p])
     doc = json.loads((run / "fqe.json").read_text())
     assert doc["truth"] is None and doc["comparison"] is None
     assert doc["data"][0]["episode_starts"] == 6
     assert len(doc["policies"]) == 3 and all(p["seeds"][0]["value"] is not None for p in doc["policies"])
+    # the report judges the run by its FQE estimate alone
+    _ok(["report", "--runs", str(tmp_path / "runs"), "--out", str(tmp_path / "r"), "--no-probe", *p])
+    text = (tmp_path / "r" / "report.md").read_text()
+    row = next(line for line in text.splitlines() if line.startswith(f"| {run} |"))
+    assert "no plant to run" in row and row.endswith("| no (FQE only) |")
+    final = json.loads((tmp_path / "r" / "metrics.json").read_text())["fqe"][str(run)]
+    assert final["final_value"] == doc["policies"][-1]["value_mean"] and final["comparison"] is None

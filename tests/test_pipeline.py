@@ -44,9 +44,20 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
     bench |= repr_training | {"repr-pretrain@unrelated-reward"}
     online = {f"{stage}@run0-unrelated-{algo}" for stage in ("online", "online-replay")
               for algo in ("ddpg", "mlddpg")}
-    every = training | bench | online | {"collect@arm2", f"pretrain@{arm}", "octopus-collect",
-                                         f"octopus-pretrain@{octo}"}
+    fqe = {f"fqe-{algo}@unrelated" for algo in ("ddpg", "mlddpg")} | {
+        f"fqe@unrelated-{algo}" for algo in ("ddpg", "mlddpg")} | {
+        f"fqe-bench@bench0-{obs}-{algo}" for obs in ("unrelated", "redundant") for algo in ("ddpg", "mlddpg")}
+    every = training | bench | online | fqe | {"collect@arm2", f"pretrain@{arm}", "octopus-collect",
+                                               f"octopus-pretrain@{octo}"}
     assert ran == every
+    # the FQE study: snapshots every 50 steps of 100, each judged with the final policy
+    assert sorted(p.name for p in (repo / f"data/fqe/runs/{arm}-mlddpg/policies").iterdir()) == [
+        "step-100.pt", "step-50.pt"]
+    study = json.loads((repo / f"data/fqe/{arm}-mlddpg/fqe.json").read_text())
+    assert [p["name"] for p in study["policies"]] == ["step-50", "step-100"]
+    assert study["comparison"]["members"] == 4
+    assert len(metrics_of(repo)["fqe"]) == 6 and "## Fitted Q evaluation" in (
+        repo / "data/report/report.md").read_text()
     assert "## Online learning" in (repo / "data/report/report.md").read_text()
     assert set(metrics_of(repo)["online"]["arm2"]["unrelated"]["paired"]) == {
         "online/mlddpg - online/ddpg", "online/ddpg - replay/ddpg", "online/mlddpg - replay/mlddpg"}
@@ -84,7 +95,7 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
 
     _set(repo, "train", "actor_lr", 2e-4)
     ran, _ = repro(repo)
-    assert ran == training | repr_training | online | {b for b in bench if b.startswith(
+    assert ran == training | repr_training | online | fqe | {b for b in bench if b.startswith(
         ("bench-ddpg", "bench-mlddpg", "bench-eval"))}
 
     # a model parameter: only the pre-training stages are out of date (their dependants follow

@@ -27,6 +27,8 @@ TINY = {
     "representation": {"objectives": ["reward"], "obs": ["unrelated"], "size": 1000},
     "benchmarks": [{"name": "pendulum", "env": "Pendulum-v1", "size": 600, "seeds": "0", "steps": 100}],
     "online": {"warmup": 200},
+    "fqe": {"steps": 40, "target_update": 20, "truth_episodes": 1, "bootstrap_samples": 200},
+    "fqe_study": {"obs": ["unrelated"], "size": 1000, "steps": 100, "snapshot_interval": 50},
     "online_grid": {"obs": ["unrelated"], "runs": [{"name": "arm2", "env": "arm2", "seeds": "0-1",
                                                     "steps": 200}]},
 }

@@ -31,6 +31,14 @@ REPLAY_HELP = ("learn offline on the data an --online run collected: seed k on R
                "scaled as that run [default: --seeds and --obs of that run]")
 
 
+OBJECTIVE_OPT = typer.Option(None, help=default("the model's pre-training objective (path templates; "
+                                                "checked against the model) [default with --model: "
+                                                "the model's]", "pretrain.objective"))
+SNAPSHOT_OPT = typer.Option(None, help=default("keep the policy every n learning steps in "
+                                               "OUT/policies/step-<n>.pt (0: off; for `mlddpg fqe`)",
+                                               "train.snapshot_interval"))
+
+
 def _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs, steps, objective,
            plant_mismatch_ok):
     from mlddpg.build import offline_run, online_run
@@ -86,13 +94,8 @@ def train(
     tau: float | None = typer.Option(None, help=default("soft target update rate", "train.tau")),
     checkpoint_interval: int | None = typer.Option(None, help=default("steps between checkpoints",
                                                                       "train.checkpoint_interval")),
-    snapshot_interval: int | None = typer.Option(None, help=default(
-        "keep the policy every n learning steps in OUT/policies/step-<n>.pt (0: off; policies "
-        "for `mlddpg fqe`)", "train.snapshot_interval")),
-    objective: str | None = typer.Option(None, help=default("the model's pre-training objective "
-                                                            "(path templates; checked against "
-                                                            "the model) [default with --model: "
-                                                            "the model's]", "pretrain.objective")),
+    snapshot_interval: int | None = SNAPSHOT_OPT,
+    objective: str | None = OBJECTIVE_OPT,
     out: Path | None = typer.Option(None, help=default("run folder", "train_defaults.out")),
     resume: bool = typer.Option(False, help="continue from the run folder's checkpoint"),
     force: bool = typer.Option(False, help="start over in a run folder that holds a checkpoint"),

@@ -140,18 +140,14 @@ class OnlineGridConfig:
 
 @dataclass(frozen=True)
 class FQEStudyConfig:
-    """The FQE study (dvc.yaml ``fqe-*``): runs on one ERD prefix of the arm that keep a policy
-    every ``snapshot_interval`` steps, then `mlddpg fqe` on each (docs/fqe.md)."""
+    """The FQE study (dvc.yaml ``fqe-*``): DDPG and ML-DDPG runs on one ERD prefix of the arm
+    that keep a policy every ``snapshot_interval`` steps, then `mlddpg fqe` on each (docs/fqe.md)."""
 
     obs: tuple[str, ...] = OBS_TYPES
-    algo: tuple[str, ...] = ("ddpg", "mlddpg")
     size: int = 30000            # in grid.size: ML-DDPG's layer 1 comes from the grid's model
     steps: int = 40000
     snapshot_interval: int = 4000
 
     def __post_init__(self) -> None:
         check_all(self.obs, "fqe_study.obs")
-        bad = [v for v in self.algo if v not in ALGORITHMS]
-        if bad:
-            raise ConfigError(f"fqe_study.algo has {bad[0]!r}; choose from {', '.join(ALGORITHMS)}")
         positive("fqe_study", size=self.size, steps=self.steps, snapshot_interval=self.snapshot_interval)

@@ -238,6 +238,7 @@ class ReportConfig:
 
     runs: str = "data/runs"
     evals: str = "data/eval"     # `mlddpg eval` outputs, one folder per run (optional)
+    fqe: str = "data/fqe"        # `mlddpg fqe` outputs, one folder per run (optional)
     out: str = "data/report"
     final_steps: int = 1000      # [paper] c, the window of the final performance
     settle_eps: float = 0.05     # [paper] settling band

@@ -26,8 +26,9 @@ from mlddpg.envs.make import eval_episodes, make_builders, make_task, with_plant
 from mlddpg.evaluate.probe import probe_run
 from mlddpg.evaluate.rollout import zero_action_return
 from mlddpg.learn.policy_file import load_policy
-from mlddpg.report import objectives_section, online_section
+from mlddpg.report import fqe_section, objectives_section, online_section, policy_sections
 from mlddpg.report.figures import fig3, online_curves, size_label
+from mlddpg.report.policy_sections import order
 from mlddpg.report.stats import interval_cell, method_cell, paired, raw_cell, run_numbers
 from mlddpg.report.stats import number_cell as _fmt
 from mlddpg.runs.folders import RunData, load_evals, load_runs
@@ -191,46 +192,6 @@ def _headline_section(heads: dict) -> list[str]:
     return lines
 
 
-def _evals_section(evals: dict, runs: list[RunData]) -> list[str]:
-    missing = [r.path.name for r in sorted(runs, key=_order) if (r.key, r.algo) not in evals]
-    lines: list[str] = []
-    if missing:
-        lines += ["", "No final evaluation (`mlddpg eval RUN`, or report.evals) for: "
-                  + ", ".join(missing) + "."]
-    if not evals:
-        return lines
-    lines += ["", "## Final policies (`mlddpg eval`)", "",
-              "One greedy episode per seed on the evaluation reference after the last learning step "
-              "(Fig. 4 and the Rerun recording of each are beside its eval.json).", "",
-              "| env | obs | ERD | algo | seeds | return (mean, min, max) | tip distance at the end |",
-              "| --- | --- | --- | --- | --- | --- | --- |"]
-    for (key, algo), e in sorted(evals.items(), key=lambda kv: (kv[0][0][0], kv[0][0][1] != "unrelated",
-                                                                kv[0][0][2], kv[0][1])):
-        r = [s["return"] for s in e["seeds"]]
-        dist = [s["final_distance"] for s in e["seeds"] if s["final_distance"] is not None]
-        dist = float(np.mean(dist)) if dist else float("nan")
-        lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | {len(r)} | "
-                     f"{np.mean(r):.1f} ({min(r):.1f}, {max(r):.1f}) | {_fmt(dist, 3)} |")
-    return lines
-
-
-def _probe_section(probes: dict) -> list[str]:
-    lines = ["", "## Representation probe", "",
-              "R^2 of a linear fit from the learned first-layer state to the true internal state "
-              "(mean over state dimensions and seeds) on ERD transitions outside the training "
-              "prefix; for o_unrelated also the share of layer-1 weight magnitude on the noise "
-              "inputs (on batch-normalised inputs; a layer that ignores its inputs' meaning gives "
-              "the noise inputs' share of the inputs).", "",
-              "| env | obs | ERD | algo | actor R^2 | critic R^2 | noise weight share | held out |",
-              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for (key, algo), pr in probes.items():
-        lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | "
-                     f"{pr['actor_r2']:.3f} | {pr['critic_r2']:.3f} | "
-                     f"{_fmt(pr.get('noise_weight_share'), 3)} | "
-                     f"{'yes' if pr['held_out'] else 'no (prefix tail)'} |")
-    return lines
-
-
 @dataclass(frozen=True)
 class Parts:
     """What report.md is written from (``build_report`` gathers it)."""
@@ -246,14 +207,17 @@ class Parts:
     losses: dict
     online: list[str]
     heads: dict
+    fqe: list[dict]
+    unevaluated: list[RunData]
 
 
 def _markdown(x: Parts, cfg: ReportConfig) -> str:
     lines = (_table2(x.table, cfg) + _beyond(x.table, cfg) + _paired_section(x.table, x.zero, cfg)
-             + _headline_section(x.heads) + _limits_section(x.limits, x.bound)
-             + _evals_section(x.evals, x.runs) + _probe_section(x.probes)
+             + _headline_section(x.heads) + policy_sections.limits_section(x.limits, x.bound)
+             + policy_sections.evals_section(x.evals, x.runs) + policy_sections.probe_section(x.probes)
              + objectives_section.section(x.table, x.probes, x.losses, cfg)
-             + objectives_section.pretraining_section(x.losses))
+             + objectives_section.pretraining_section(x.losses)
+             + fqe_section.section(x.fqe, x.unevaluated))
     lines += ["", "## Figures", ""] + [f"![{f}]({f})" for f in x.figures] + x.online + [""]
     return "\n".join(lines)
 
@@ -285,7 +249,7 @@ def _limits(runs: list[RunData], params: Params, bound: float) -> dict[str, list
     the actuator's units, from the first run's policy, an offline one where there is one)
     beside the action space [low, high]."""
     out = {}
-    for r in sorted(runs, key=lambda r: (r.mode != "offline", _order(r))):
+    for r in sorted(runs, key=lambda r: (r.mode != "offline", order(r))):
         env = r.key[0]
         if env in out or not (r.path / "policy.pt").is_file():
             continue
@@ -298,25 +262,9 @@ def _limits(runs: list[RunData], params: Params, bound: float) -> dict[str, list
     return out
 
 
-def _limits_section(limits: dict, bound: float) -> list[str]:
-    lines = ["", f"## The saturation bound (+-{bound:g} std of the data) against the action space", "",
-             "| env | action | mean - bound std | mean + bound std | action space |",
-             "| --- | --- | --- | --- | --- |"]
-    for env, dims in limits.items():
-        for i, (lo, hi, a, b) in enumerate(dims[:6]):
-            lines.append(f"| {env} | {i + 1} | {lo:.3g} | {hi:.3g} | [{a:.3g}, {b:.3g}] |")
-        if len(dims) > 6:
-            lines.append(f"| {env} | 7-{len(dims)} | ... | ... | ... |")
-    return lines
-
-
-def _order(r: RunData) -> tuple:
-    return r.key[0], r.key[1] != "unrelated", r.key[2], r.algo
-
-
 def _table(runs: list[RunData], zero: dict, cfg: ReportConfig) -> dict:
     table: dict = {}
-    for r in sorted(runs, key=_order):
+    for r in sorted(runs, key=order):
         entry = table.setdefault(r.key, {"algos": {}})
         if r.algo in entry["algos"]:
             raise DataError(f"{r.path}: a second {r.algo} run for {r.key}")
@@ -328,7 +276,7 @@ def _table(runs: list[RunData], zero: dict, cfg: ReportConfig) -> dict:
 
 def _probes(runs: list[RunData], params: Params, cfg: ReportConfig) -> dict:
     probes, cache = {}, {}
-    for r in sorted(runs, key=_order):
+    for r in sorted(runs, key=order):
         data_path = r.spec["data"]
         if data_path not in cache:
             cache[data_path] = erd_mod.load(data_path)
@@ -372,7 +320,8 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     their own (``report.online_section``). One thread: the probe's fits are then the same
     bits on every machine of a kind."""
     setup_threads(1)
-    everything, out = load_runs(runs_dir), Path(out)
+    found, out = load_runs(runs_dir), Path(out)
+    everything = [r for r in found if r.evaluated]   # the rest: judged by FQE alone
     runs = [r for r in everything if r.mode == "offline"]
     zero = _zero_returns(everything, params)
     table = _table(runs, zero, cfg)
@@ -381,7 +330,7 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     figures = [f"figures/fig3-{file_safe(env)}.png" for env in envs]
     for env, name in zip(envs, figures):
         fig3(runs, env, out / name)
-    bound = float(everything[0].spec.get("train", {}).get("saturation_bound",
+    bound = float(found[0].spec.get("train", {}).get("saturation_bound",
                                                           params.train.saturation_bound))
     limits = _limits(everything, params, bound)
     online_lines, online_metrics = _online([r for r in everything if r.mode != "offline"], zero,
@@ -391,10 +340,13 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
         metrics["headline_percentages"] = heads
     if online_metrics:
         metrics["online"] = online_metrics
+    fqe_docs = fqe_section.load(cfg.fqe, found)
+    if fqe_docs:
+        metrics["fqe"] = fqe_section.metrics(fqe_docs)
     write_text(out / "metrics.json", json.dumps(metrics, indent=2) + "\n")
     evals = load_evals(cfg.evals, [r.path for r in runs])
     losses = objectives_section.held_out_losses(runs)
     parts = Parts(runs, table, zero, probes, evals, figures, limits, bound, losses, online_lines,
-                  heads)
+                  heads, fqe_docs, [r for r in found if not r.evaluated])
     write_text(out / "report.md", _markdown(parts, cfg))
     return metrics

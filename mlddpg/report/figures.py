@@ -92,3 +92,27 @@ def mean_curves(panels: dict[str, dict[str, tuple]], path: Path, columns: int = 
         _finish(ax, title, "evaluation return (seed mean)", legend=6)
     fig.tight_layout()
     return save_png(fig, path)
+
+
+def fqe_scatter(docs: list[dict], path: Path, columns: int = 3) -> Path:
+    """One panel per `mlddpg fqe` result with a truth: each policy x seed's FQE estimate against
+    its true discounted value (colour: the snapshot's learning step), and the identity line."""
+    docs = [d for d in docs if d.get("truth")]
+    rows = max(1, -(-len(docs) // columns))
+    fig, axes = plt.subplots(rows, columns, figsize=(4 * columns, 3.6 * rows), squeeze=False)
+    for ax, d in zip(axes.flat, docs):
+        pts = [(s["truth"], s["value"], p["step"]) for p in d["policies"] for s in p["seeds"]
+               if s["truth"] is not None and s["value"] is not None]
+        t, v, step = zip(*pts)
+        sc = ax.scatter(t, v, c=[s / 1000 for s in step], cmap="viridis", s=14)
+        lo, hi = min(t + v), max(t + v)
+        ax.plot([lo, hi], [lo, hi], color="grey", lw=0.8, ls="--")
+        ax.set_title(Path(d["run"]).name, fontsize=9)
+        ax.set_xlabel("true discounted value")
+        ax.set_ylabel("FQE estimate")
+        ax.grid(alpha=0.3)
+        fig.colorbar(sc, ax=ax, label="snapshot [1000 steps]")
+    for ax in list(axes.flat)[len(docs):]:
+        ax.axis("off")
+    fig.tight_layout()
+    return save_png(fig, path)

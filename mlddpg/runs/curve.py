@@ -62,6 +62,11 @@ def _rows(path: Path) -> np.ndarray:
     return rows
 
 
+def is_empty(path: Path) -> bool:
+    """A curve.csv with its header and no evaluation (a run trained with evaluation off)."""
+    return path.is_file() and len(path.read_text().strip().splitlines()) == 1
+
+
 def read_curve(path: Path) -> tuple[np.ndarray, list[int], dict[str, np.ndarray]]:
     """curve.csv -> (steps, seeds, column -> (n_seeds, n_evals)); DataError if ragged."""
     rows = _rows(path)

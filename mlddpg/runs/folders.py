@@ -9,7 +9,7 @@ import numpy as np
 
 from mlddpg.common.errors import DataError, UserError
 from mlddpg.config.algorithms import run_algo
-from mlddpg.runs.curve import read_curve
+from mlddpg.runs.curve import CURVE_COLUMNS, is_empty, read_curve
 from mlddpg.runs.spec import read_run_json
 
 
@@ -42,6 +42,11 @@ class RunData:
         return "offline" if o is None else "replay" if "replay_of" in o else "online"
 
     @property
+    def evaluated(self) -> bool:
+        """False for a run trained with evaluation off (its data named no env): no curve."""
+        return len(self.steps) > 0
+
+    @property
     def seeds(self) -> list[int]:
         return list(self.spec["seeds"])
 
@@ -65,6 +70,10 @@ def load_runs(runs_dir: str | Path) -> list[RunData]:
         if not info.is_file():
             raise DataError(f"{d}: run folder has no run.json (the run did not finish)")
         spec = read_run_json(info)
+        if is_empty(d / "curve.csv"):   # trained with evaluation off: nothing but its data to judge it
+            k = len(spec["seeds"])
+            runs.append(RunData(d, spec, np.zeros(0), {c: np.zeros((k, 0)) for c in CURVE_COLUMNS}))
+            continue
         steps, seeds, cols = read_curve(d / "curve.csv")
         if seeds != sorted(spec["seeds"]):
             raise DataError(f"{d}: curve.csv has seeds {seeds}, run.json {spec['seeds']}")

@@ -1,0 +1,45 @@
+"""The tables and figure of docs/results/fqe.md from the FQE study's fqe.json files
+(benchmarks/fqe_study.sh): summary.md (the report's FQE table, then estimate and truth per
+snapshot, means over seeds), summary.json (the comparisons), fqe-vs-truth.png, and each
+fqe.json copied as <run>.fqe.json. Usage: fqe_table.py FQE_DIR OUT_DIR"""
+
+import json
+import shutil
+import sys
+from pathlib import Path
+
+from mlddpg.common.atomic import write_text
+from mlddpg.report import fqe_section
+from mlddpg.report.figures import fqe_scatter
+from mlddpg.report.stats import number_cell as fmt
+
+
+def per_snapshot(doc: dict) -> list[str]:
+    lines = ["", f"### {Path(doc['run']).name}", "",
+             "| policy | FQE (seed mean) | truth (seed mean) | FQE - truth |", "| --- | --- | --- | --- |"]
+    for p in doc["policies"]:
+        gap = None if p["truth_mean"] is None else p["value_mean"] - p["truth_mean"]
+        lines.append(f"| {p['name']} | {fmt(p['value_mean'], 2)} | {fmt(p['truth_mean'], 2)} | "
+                     f"{fmt(gap, 2)} |")
+    return lines
+
+
+def main(fqe_dir: str, out: str) -> None:
+    docs = fqe_section.load(fqe_dir, [])
+    out_dir = Path(out)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    lines = ["# FQE study: the tables", "", "Written by benchmarks/fqe_table.py from "
+             f"{len(docs)} `mlddpg fqe` results (benchmarks/fqe_study.sh)."]
+    lines += fqe_section.section(docs, []) + ["", "## Per snapshot"]
+    for d in docs:
+        lines += per_snapshot(d)
+        shutil.copy(d["file"], out_dir / f"{Path(d['run']).name}.fqe.json")
+    lines += ["", "![FQE estimate against the truth](fqe-vs-truth.png)", ""]
+    write_text(out_dir / "summary.md", "\n".join(lines))
+    write_text(out_dir / "summary.json", json.dumps(fqe_section.metrics(docs), indent=2) + "\n")
+    fqe_scatter(docs, out_dir / "fqe-vs-truth.png")
+    print(f"wrote {out_dir}/summary.md, summary.json, fqe-vs-truth.png")
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:3])
