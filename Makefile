@@ -26,7 +26,7 @@ PAPER_SET := -S 'grid.size=[15000,30000,90000]' -S grid.seeds=0-4 -S collect.siz
 	-S 'online_grid.obs=[unrelated,redundant]' \
 	-S 'online_grid.runs=[{name:arm2,env:arm2,seeds:0-4,steps:40000}]'
 
-.PHONY: install repro paper paper-set fidelity test docs bench bench-sb3-env bench-d3rlpy-env clean-venv
+.PHONY: install repro paper paper-set fidelity fqe test docs bench bench-sb3-env bench-d3rlpy-env clean-venv
 
 install: $(STAMP)
 
@@ -68,6 +68,11 @@ paper-set:
 # The fidelity experiments of docs/results/fidelity.md (DVC experiments on the paper's protocol).
 fidelity: $(STAMP)
 	benchmarks/fidelity.sh
+
+# The FQE study of docs/results/fqe.md (fitted Q evaluation against the truth; about 45 minutes
+# here, not part of `make paper`): outputs in data/fqe-study, tables in docs/results/fqe.
+fqe: $(STAMP)
+	env -u OMP_NUM_THREADS PATH="$(CURDIR)/$(VENV)/bin:$$PATH" benchmarks/fqe_study.sh
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check mlddpg tests benchmarks

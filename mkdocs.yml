@@ -34,6 +34,7 @@ nav:
       - Representation objectives: results/representation.md
       - Other benchmarks (Gymnasium): results/gym.md
       - Online: results/online.md
+      - Fitted Q evaluation: results/fqe.md
       - The redesign: results/redesign.md
       - Stage times: results/stage_times.md
       - Generated reports:
@@ -57,6 +58,7 @@ nav:
   - Your own task: your-task.md
   - Objectives: objectives.md
   - Online: online.md
+  - Fitted Q evaluation: fqe.md
   - Pipeline and cluster: pipeline.md
   - Speed: speed.md
   - Reliability: reliability.md

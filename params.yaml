@@ -157,7 +157,8 @@ fqe:                           # fitted Q evaluation, `mlddpg fqe RUN` (docs/fqe
   steps: 2000                  # [quick] docs/results/fqe.md: 20000 [ours] regression steps
   lr: 0.001                    # [ours] Adam
   batch: 64                    # [ours] transitions per member per step
-  target_update: 1000          # [ours] steps between copies of Q into Q'
+  target_update: 100           # [ours] steps between copies of Q into Q' (1000: too few backups
+                               # for gamma 0.99 in 20,000 steps, docs/results/fqe.md)
   hidden: 100                  # [ours] Q's hidden units (the paper's critic width)
   truth_episodes: 5            # [quick] docs/results/fqe.md: 20 rollouts per policy and seed (0: no check)
   bootstrap_samples: 2000

@@ -44,7 +44,7 @@ study() {  # NAME ENV ERD STEPS SNAPSHOT OBS...
   done
 }
 
-study arm2 arm2 "$OUT/arm2.npz" 40000 4000 unrelated redundant
+study arm2 arm2 "$OUT/arm2.npz" 40000 4000 unrelated
 study reacher Reacher-v5 "$OUT/reacher.npz" 20000 2000 unrelated
 if [[ ! -f $OUT/reacher-noenv.npz ]]; then
   [[ -d $MINARI_DATASETS_PATH/mlddpg/reacher-noenv-v0 ]] || \
@@ -52,4 +52,5 @@ if [[ ! -f $OUT/reacher-noenv.npz ]]; then
   mlddpg collect --minari mlddpg/reacher-noenv-v0 --out "$OUT/reacher-noenv.npz" "${P[@]}"
 fi
 study reacher-noenv - "$OUT/reacher-noenv.npz" 20000 2000 unrelated
+study arm2 arm2 "$OUT/arm2.npz" 40000 4000 redundant
 python benchmarks/fqe_table.py "$OUT/fqe" docs/results/fqe

@@ -205,7 +205,8 @@ class FQEConfig:
     steps: int = 20000           # [ours] regression steps
     lr: float = 1e-3             # [ours] Adam (the paper's critic rate)
     batch: int = 64              # [ours] transitions per member per step (the learner's batch)
-    target_update: int = 1000    # [ours] steps between copies of Q into Q'
+    target_update: int = 100     # [ours] steps between copies of Q into Q' (1000 left 20 copies
+                                 # in 20,000 steps: too few backups for gamma 0.99, docs/results/fqe.md)
     hidden: int = 100            # [ours] units of Q's two hidden layers (the paper's critic width)
     truth_episodes: int = 20     # rollouts per policy and seed for the check against the truth
                                  # (0: none; a plant that cannot run gets none either)
