@@ -114,7 +114,8 @@ pretrain:                      # model network, loss L_m (docs/method.md)
   lr: 0.001                    # [paper] alpha_m
   reward_weight: 10.0          # [paper] lambda_m
   target_gradient: false       # [ours] stop-gradient on the target s_{t+1}
-  objective: predictive        # the paper's L_m; reconstruction | inverse | reward | next-observation
+  objective: predictive        # the paper's L_m; reconstruction | inverse | reward | next-observation | self-predictive
+  ema: 0.01                    # [ours] self-predictive: the rate of the EMA copy of layer 1 it predicts
   log_interval: 100
   threads: 1
 

@@ -85,3 +85,57 @@ def test_few_sample_probe_prefers_a_compact_representation():
     wide = np.maximum(0, noisy @ rng.standard_normal((20, 100)))
     assert probe.few_sample_r2(compact, state).mean() > 0.99
     assert probe.few_sample_r2(wide, state).mean() < 0.9
+
+
+def test_self_predictive_target_is_an_ema_copy_without_gradient(arm_erd):
+    cfg = dataclasses.replace(P.pretrain, objective="self-predictive", ema=0.25)
+    tr = Transitions.from_erd(arm_erd.prefix(500), "unrelated")
+    model = pretrain.build_model(2, 18, 2, P.network, (0, 1), "self-predictive")
+    model.train()
+    for a, b in zip(model.target.parameters(), model.state.parameters()):
+        assert torch.equal(a, b) and not a.requires_grad  # starts as layer 1, never optimised
+    opt = pretrain.optimiser(model, cfg)
+    assert {id(p) for g in opt.param_groups for p in g["params"]} \
+        == {id(p) for n, p in model.named_parameters() if not n.startswith("target.")}
+    gens = [torch.Generator().manual_seed(s) for s in (0, 1)]
+    for step in range(3):
+        batch = tr.batch(tr.indices(gens, 64))
+        before = [t.clone() for t in model.target.parameters()]
+        want_loss = model_loss_by_hand(model, batch, cfg.reward_weight)
+        got = pretrain.model_update(model, opt, batch, cfg, (0, 1), step + 1)
+        torch.testing.assert_close(got[:, 0], want_loss, rtol=1e-5, atol=1e-6)
+        for t, old, s in zip(model.target.parameters(), before, model.state.parameters()):
+            assert t.grad is None
+            torch.testing.assert_close(t, old + 0.25 * (s - old), rtol=1e-6, atol=1e-7)
+    assert not torch.equal(model.target.linear.weight, model.state.linear.weight)
+    torch.testing.assert_close(model.target.norm.running_mean, model.state.norm.running_mean)
+
+
+def model_loss_by_hand(model, b, weight):
+    """||s-bar(o') - s_hat||^2 + weight (r - r_hat)^2, batch statistics throughout, s-bar the copy."""
+    with torch.no_grad():
+        def bn(layer, x):
+            m, v = x.mean(1, keepdim=True), x.var(1, unbiased=False, keepdim=True)
+            return (x - m) / torch.sqrt(v + 1e-5) * layer.norm.weight + layer.norm.bias
+
+        def s(layer, o):
+            return torch.relu(torch.baddbmm(layer.linear.bias, bn(layer, o), layer.linear.weight))
+        h = torch.relu(model.hidden(torch.cat((s(model.state, b.obs), b.action), -1)))
+        s_hat, r_hat = model.next_state(h), model.reward(h).squeeze(-1)
+        return ((s(model.target, b.next_obs) - s_hat).square().sum(-1).mean(-1)
+                + weight * (b.reward - r_hat).square().mean(-1))
+
+
+def test_collapse_probe_flags_a_layer_whose_units_are_all_equal():
+    rng = np.random.default_rng(2)
+    full = rng.standard_normal((500, 100))
+    got = probe.collapse(full)
+    assert got["rank_0.001"] == got["rank_0.1"] == 100 and 1 < got["condition"] < 10
+    one = np.repeat(np.abs(rng.standard_normal((500, 1))), 100, axis=1)  # every unit the same signal
+    got = probe.collapse(one)
+    assert (got["rank_0.001"], got["rank_0.01"], got["rank_0.1"]) == (1, 1, 1)
+    assert got["condition"] is None or got["condition"] > 1e6
+    assert probe.collapse(np.zeros((50, 100))) == {"rank_0.001": 0, "rank_0.01": 0, "rank_0.1": 0,
+                                                  "condition": None}
+    low = full[:, :3] @ rng.standard_normal((3, 100))  # three directions
+    assert probe.collapse(low)["rank_0.001"] == 3

@@ -58,6 +58,7 @@ OBJECTIVES: dict[str, ObjectiveEntry] = {o.name: o for o in (
     ObjectiveEntry("inverse", f"{_LOSSES}:INVERSE"),
     ObjectiveEntry("reward", f"{_LOSSES}:REWARD"),
     ObjectiveEntry("next-observation", f"{_LOSSES}:NEXT_OBSERVATION"),
+    ObjectiveEntry("self-predictive", "mlddpg.learn.pretrain:SELF_PREDICTIVE"),
 )}
 OBJECTIVE_NAMES = tuple(OBJECTIVES)
 

@@ -129,12 +129,15 @@ class PretrainConfig:
     reward_weight: float = 10.0  # [paper] lambda_m
     target_gradient: bool = False  # [ours] gradient through the target s_{t+1}
     objective: str = "predictive"  # the paper's L_m; or a contrast (mlddpg/learn/objectives.py)
+    ema: float = field(default=0.01, metadata=_OMIT)  # [ours] self-predictive: the EMA target's rate
     log_interval: int = 100
     threads: int = 1
 
     def __post_init__(self) -> None:
         positive("pretrain", steps=self.steps, batch_size=self.batch_size, lr=self.lr,
                  log_interval=self.log_interval, threads=self.threads)
+        if not 0 < self.ema <= 1:
+            raise ConfigError(f"pretrain.ema must lie in (0, 1], got {self.ema}")
         if self.objective not in OBJECTIVE_NAMES:
             raise ConfigError(f"pretrain.objective must be one of {', '.join(OBJECTIVE_NAMES)}, "
                               f"got {self.objective!r}")

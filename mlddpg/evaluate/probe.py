@@ -50,6 +50,34 @@ def few_sample_r2(features: np.ndarray, target: np.ndarray, n: int = FEW,
     return 1 - (resid ** 2).sum(axis=0) / np.maximum(total, 1e-300)
 
 
+RANK_TOLERANCES = (1e-3, 1e-2, 1e-1)  # of the largest singular value
+
+
+def collapse(features: np.ndarray) -> dict:
+    """Collapse probes of a (T, H) learned state (rows: samples): the effective rank at each of
+    ``RANK_TOLERANCES`` (singular values of the feature matrix above tol times the largest;
+    0 for an all-zero matrix) and the condition number (largest / smallest singular value,
+    None where the smallest is 0). A layer whose units all carry the same signal has rank 1."""
+    sv = np.linalg.svd(np.asarray(features, dtype=np.float64), compute_uv=False)
+    top = sv[0] if len(sv) else 0.0
+    ranks = {f"rank_{tol:g}": int((sv > tol * top).sum()) if top > 0 else 0 for tol in RANK_TOLERANCES}
+    cond = float(top / sv[-1]) if top > 0 and sv[-1] > 0 else None
+    return ranks | {"condition": cond}
+
+
+def _collapse_probes(feats: np.ndarray) -> dict:
+    """``collapse`` per seed of (K, T, H) features: per-seed lists and their means (the
+    condition number's over the seeds where it is finite, None where none is)."""
+    per = [collapse(f) for f in feats]
+    out = {}
+    for key in per[0]:
+        vals = [p[key] for p in per]
+        finite = [v for v in vals if v is not None]
+        out[key] = float(np.mean(finite)) if finite else None
+        out[f"{key}_per_seed"] = vals
+    return out
+
+
 def _rows(data, obs_type: str, size: int, samples: int):
     held_out, sl = data.held_out(size, samples)
     return held_out, data.obs(obs_type)[0][sl], data.arrays["state"][sl], \
@@ -63,6 +91,7 @@ def probe_run(policy, data, obs_type: str, size: int, samples: int, noise_index:
     - ``r2``: the internal state, linear (the paper's question what representation is learned);
     - ``next_r2``: the next internal state from [s, a], linear (a forward model's fit);
     - ``few_r2``: the internal state from only ``FEW`` samples (ridge), scored on the rest;
+    - the collapse probes (``collapse``): effective ranks and the condition number;
     - for o_unrelated the share of layer-1 weight on the noise inputs.
     """
     held_out, obs, state, nxt, act = _rows(data, obs_type, size, samples)
@@ -81,6 +110,7 @@ def probe_run(policy, data, obs_type: str, size: int, samples: int, noise_index:
                 few = [few_sample_r2(f, state).mean() for f in feats]
                 out |= {"next_r2": float(np.mean(nxt_r2)), "next_r2_per_seed": nxt_r2,
                         "few_r2": float(np.mean(few)), "few_r2_per_seed": few}
+                out |= _collapse_probes(feats)
     if noise_index:
         share = input_weight_share(policy.actor.state, noise_index)
         out["noise_weight_share"] = float(share.mean())

@@ -8,13 +8,16 @@ the others are the contrasts the paper argues against or never tested:
 - ``reconstruction``: an autoencoder, o -> s -> 100 -> o-hat (the paper's reference [7]);
 - ``inverse``: inverse dynamics, [s, s'] -> 100 -> a-hat;
 - ``reward``: [s, a] -> 100 -> r-hat only (the lambda-only ablation of L_m);
-- ``next-observation``: [s, a] -> 100 -> o'-hat (predict the observation, not the learned s').
+- ``next-observation``: [s, a] -> 100 -> o'-hat (predict the observation, not the learned s');
+- ``self-predictive``: L_m with the next learned state of a slowly moving (EMA) copy of layer 1
+  as the target (``learn.pretrain.SELF_PREDICTIVE``; the model network is ``EMAModelNetwork``).
 
 Every loss returns per-seed (K,) values (loss, first term, second term) as ``model_loss`` does.
 """
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -22,7 +25,7 @@ import torch
 from torch import nn
 
 from mlddpg.data.replay import Batch
-from mlddpg.learn.nets import Linear, StateLayer, frozen_stats
+from mlddpg.learn.nets import Linear, ModelNetwork, StateLayer, frozen_stats
 
 
 class HeadModel(nn.Module):
@@ -73,13 +76,45 @@ def next_observation_loss(model: HeadModel, b: Batch, cfg) -> tuple[torch.Tensor
     return err, err, torch.zeros_like(err)
 
 
+class EMAModelNetwork(ModelNetwork):
+    """The model network and ``target``, a copy of its layer 1 that follows it slowly,
+    s-bar <- (1 - rate) s-bar + rate s after every Adam step (``ema_update``), never by a gradient.
+
+    The copy starts equal to layer 1 (the same initial weights); its batch norm uses the batch
+    statistics in training mode, as L_m's target does, and carries layer 1's running statistics
+    (copied at every update). Its parameters are left out of the optimiser (``trainable``)."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.target = copy.deepcopy(self.state)
+        self.target.requires_grad_(False)
+
+
+@torch.no_grad()
+def ema_update(model: EMAModelNetwork, rate: float) -> None:
+    """s-bar's parameters <- lerp(s-bar, layer 1, rate); its running statistics <- layer 1's."""
+    for t, s in zip(model.target.parameters(), model.state.parameters()):
+        t.lerp_(s, rate)
+    for t, s in zip(model.target.buffers(), model.state.buffers()):
+        t.copy_(s)
+
+
+def trainable(model: nn.Module) -> list[nn.Parameter]:
+    """The parameters an objective's optimiser moves: all but an EMA copy's (``target.``)."""
+    return [p for n, p in model.named_parameters() if not n.startswith("target.")]
+
+
 @dataclass(frozen=True)
 class Objective:
     """One layer-1 objective's loss and, for a head model, its head's (in, out) widths; its
-    name is its entry in ``config.algorithms.OBJECTIVES``."""
+    name is its entry in ``config.algorithms.OBJECTIVES``. ``network``: the model network's
+    class where it is not ``ModelNetwork`` (for ``head`` None); ``after_step``: called with
+    (model, pretrain config) after every Adam step."""
 
     loss: Callable[..., tuple[torch.Tensor, ...]]
     head: Callable[[int, int, int], tuple[int, int]] | None  # (hidden, obs, act) -> (in, out)
+    network: type[ModelNetwork] = ModelNetwork
+    after_step: Callable[[nn.Module, object], None] | None = None
 
 
 RECONSTRUCTION = Objective(reconstruction_loss, lambda h, n, p: (h, n))

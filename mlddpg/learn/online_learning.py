@@ -27,7 +27,7 @@ from mlddpg.config.observation_types import OBS_TYPES
 from mlddpg.data.erd import ERD, array_fields, finish
 from mlddpg.data.erd import save as save_erd
 from mlddpg.data.replay import Batch, as_f32, uniform_indices
-from mlddpg.learn.pretrain import model_update
+from mlddpg.learn.pretrain import model_update, optimiser
 
 
 class SeedData:
@@ -217,7 +217,7 @@ class OnlineSource:
         self.obs = torch.from_numpy(data.arrays[f"obs_{obs_type}"][:, :data.n])
         self.model, self.cfg = model, pretrain_cfg
         self.model_steps, self.model_sync = model_steps, model_sync
-        self.opt = torch.optim.Adam(model.parameters(), lr=pretrain_cfg.lr) if model else None
+        self.opt = optimiser(model, pretrain_cfg) if model else None
         self.model_gens = [torch_generator(s, "online-model-batches") for s in data.seeds]
 
     def action_dim(self) -> int:

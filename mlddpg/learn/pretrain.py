@@ -25,16 +25,19 @@ from mlddpg.config.params import NetworkConfig, PretrainConfig, PretrainDefaults
 from mlddpg.data.erd import ERD
 from mlddpg.data.replay import Batch, Transitions
 from mlddpg.learn.nets import ModelNetwork, StateLayer, frozen_stats
-from mlddpg.learn.objectives import Objective, build_head_model
+from mlddpg.learn.objectives import EMAModelNetwork, Objective, build_head_model, ema_update, trainable
 
 MODEL_FORMAT = "mlddpg-model"
 
 
-def model_loss(model: ModelNetwork, o, a, r, o2, reward_weight: float, target_gradient: bool):
-    """Per-seed L_m (K,), and its state and reward terms (each (K,))."""
+def model_loss(model: ModelNetwork, o, a, r, o2, reward_weight: float, target_gradient: bool,
+               target_layer: torch.nn.Module | None = None):
+    """Per-seed L_m (K,), and its state and reward terms (each (K,)); the target s_{t+1} is
+    ``target_layer`` (o2), by default the model's own layer 1."""
     s_hat, r_hat = model(o, a)
+    layer = model.state if target_layer is None else target_layer
     with frozen_stats(model), torch.set_grad_enabled(target_gradient and torch.is_grad_enabled()):
-        target = model.state(o2)
+        target = layer(o2)
     state_term = (target - s_hat).square().sum(-1).mean(-1)
     reward_term = (r - r_hat).square().mean(-1)
     return state_term + reward_weight * reward_term, state_term, reward_term
@@ -46,6 +49,19 @@ def _predictive_loss(model: ModelNetwork, b: Batch, cfg: PretrainConfig):
 
 
 PREDICTIVE = Objective(_predictive_loss, None)
+
+
+def _self_predictive_loss(model: EMAModelNetwork, b: Batch, cfg: PretrainConfig):
+    """|| s-bar_{t+1} - s_hat_{t+1} ||^2 + lambda_m (r_{t+1} - r_hat_{t+1})^2, s-bar the EMA copy
+    of layer 1 under stop-gradient (rate ``pretrain.ema``): the paper's L_m (its ML-DDPG section)
+    with the slowly moving target of latent self-prediction (SPR, Schwarzer et al. 2021; the
+    "ZP" objective with an EMA target of Ni et al. 2024)."""
+    return model_loss(model, b.obs, b.action, b.reward, b.next_obs, cfg.reward_weight, False,
+                      target_layer=model.target)
+
+
+SELF_PREDICTIVE = Objective(_self_predictive_loss, None, network=EMAModelNetwork,
+                            after_step=lambda model, cfg: ema_update(model, cfg.ema))
 
 
 def objective(name: str) -> Objective:
@@ -61,9 +77,14 @@ def build_model(k: int, obs_dim: int, act_dim: int, net: NetworkConfig,
     gens = [torch_generator(s, "model-init") for s in seeds]
     obj = objective(name)
     if obj.head is None:
-        return ModelNetwork(k, obs_dim, act_dim, net.hidden, gens, net.batch_norm, net.bn_momentum,
-                            fixed=net.bn_placement == "fixed")
+        return obj.network(k, obs_dim, act_dim, net.hidden, gens, net.batch_norm, net.bn_momentum,
+                           fixed=net.bn_placement == "fixed")
     return build_head_model(obj, k, obs_dim, act_dim, net, gens)
+
+
+def optimiser(model: torch.nn.Module, cfg: PretrainConfig) -> torch.optim.Adam:
+    """Adam (alpha_m) on the model's trainable parameters (``learn.objectives.trainable``)."""
+    return torch.optim.Adam(trainable(model), lr=cfg.lr)
 
 
 def _check_finite(loss: torch.Tensor, seeds: Sequence[int], step: int) -> None:
@@ -102,12 +123,16 @@ def held_out_loss(model: torch.nn.Module, whole: ERD, obs_type: str, size: int,
 
 def model_update(model: torch.nn.Module, opt: torch.optim.Optimizer, batch, cfg: PretrainConfig,
                  seeds: Sequence[int], step: int) -> torch.Tensor:
-    """One Adam step of ``cfg.objective`` on ``batch``; (K, 3) losses (total, state, reward)."""
-    loss, st, rt = objective(cfg.objective).loss(model, batch, cfg)
+    """One Adam step of ``cfg.objective`` on ``batch`` (then its ``after_step``); (K, 3) losses
+    (total, state, reward)."""
+    obj = objective(cfg.objective)
+    loss, st, rt = obj.loss(model, batch, cfg)
     _check_finite(loss, seeds, step)
     opt.zero_grad(set_to_none=True)
     loss.sum().backward()
     opt.step()
+    if obj.after_step is not None:
+        obj.after_step(model, cfg)
     return torch.stack((loss, st, rt), 1).detach()
 
 
@@ -120,7 +145,7 @@ def fit(data: ERD, obs_type: str, seeds: Sequence[int], cfg: PretrainConfig, net
     if net.data_stats:
         model.state.start_stats(tr.obs)
     model.train()
-    opt = torch.optim.Adam(model.parameters(), lr=cfg.lr)
+    opt = optimiser(model, cfg)
     gens = [torch_generator(s, "model-batches") for s in seeds]
     rows = []
     for step in range(1, cfg.steps + 1):

@@ -26,7 +26,7 @@ from mlddpg.report.stats import (
 )
 from mlddpg.runs.folders import RunData
 
-PROBES = ("r2", "next_r2", "few_r2", "noise_weight_share")
+PROBES = ("r2", "next_r2", "few_r2", "noise_weight_share", "rank_0.001", "rank_0.01", "rank_0.1")
 BASE, RANDOM = "mlddpg", "mlddpg-random"
 
 
@@ -80,7 +80,9 @@ def _rows(key, algos: dict, probes: dict, losses: dict, cfg: ReportConfig) -> li
         cells = [raw_cell(n), number_cell(n["final_distance"], 3),
                  interval_cell(d and d["raw_final_return"]), method_cell(d and d["raw_final_return"]),
                  "-" if loss is None else f"{np.mean(loss):.4g}"]
-        cells += ["-" if pr.get(p) is None else f"{pr[p]:.3f}" for p in PROBES]
+        cells += ["-" if pr.get(p) is None else f"{pr[p]:.3g}" if p.startswith("rank") else f"{pr[p]:.3f}"
+                  for p in PROBES]
+        cells.append("-" if pr.get("condition") is None else f"{pr['condition']:.3g}")
         lines.append(f"| {key[0]} | {key[1]} | {key[2]} | {label(algo)} | " + " | ".join(cells) + " |")
     return lines
 
@@ -121,9 +123,12 @@ def section(table: dict, probes: dict, losses: dict, cfg: ReportConfig) -> list[
              "beside it; the values below n = 3), the objective's "
              "pre-training loss on held-out ERD episodes, and the probes of the actor's layer 1: "
              "r2 (the state, linear), next_r2 (the next state from [s, a]), few_r2 (the state from "
-             "64 samples), noise weight share (o_unrelated).", "",
+             "64 samples), noise weight share (o_unrelated), and the collapse probes: the learned "
+             "state's effective rank at 1e-3, 1e-2 and 1e-1 of its largest singular value (of "
+             "100 units; 1 where all units carry one signal) and its condition number (mean over "
+             "the seeds where it is finite).", "",
              "| env | obs | ERD | algo | raw R | tip distance | minus L_m | n, interval | held-out loss | "
-             + " | ".join(PROBES) + " |", "|" + " --- |" * (9 + len(PROBES))]
+             + " | ".join(PROBES) + " | condition |", "|" + " --- |" * (10 + len(PROBES))]
     for key in keys:
         lines += _rows(key, table[key]["algos"], probes, losses, cfg)
     disc = [row for key in keys for row in _discrimination(key, table[key]["algos"], probes)]
