@@ -114,8 +114,9 @@ pretrain:                      # model network, loss L_m (docs/method.md)
   lr: 0.001                    # [paper] alpha_m
   reward_weight: 10.0          # [paper] lambda_m
   target_gradient: false       # [ours] stop-gradient on the target s_{t+1}
-  objective: predictive        # the paper's L_m; reconstruction | inverse | reward | next-observation | self-predictive
+  objective: predictive        # the paper's L_m; reconstruction | inverse | reward | next-observation | self-predictive | sale | multistep
   ema: 0.01                    # [ours] self-predictive: the rate of the EMA copy of layer 1 it predicts
+  horizon: 5                   # [ours] multistep: steps of the latent rollout
   log_interval: 100
   threads: 1
 
@@ -126,7 +127,7 @@ train:                         # DDPG / ML-DDPG (the paper's method and Sec. IV;
   size: 30000
   seeds: "0-4"
   model: "data/models/{env}-{obs}-{size}{objective}.pt"
-  out: "data/runs/{env}-{obs}-{size}-{algo}{objective}{learner}"   # {learner}: "" for ddpg
+  out: "data/runs/{env}-{obs}-{size}-{algo}{objective}{learner}{mode}"   # {learner}: "" for ddpg, {mode}: "" for frozen
   steps: 3000                  # [quick] paper: 40000
   batch_size: 64               # [ours]
   actor_lr: 0.0001             # [paper]

@@ -139,3 +139,69 @@ def test_collapse_probe_flags_a_layer_whose_units_are_all_equal():
                                                   "condition": None}
     low = full[:, :3] @ rng.standard_normal((3, 100))  # three directions
     assert probe.collapse(low)["rank_0.001"] == 3
+
+
+def test_a_sale_layer_keeps_avg_l1_norm_in_actor_critic_and_policy_file(arm_erd, tmp_path):
+    from mlddpg.learn import policy_file
+    from mlddpg.learn.nets import avg_l1_norm
+
+    cfg = dataclasses.replace(P.pretrain, steps=20, objective="sale")
+    res = pretrain.fit(arm_erd.prefix(1000), "unrelated", (0, 1), cfg, P.network)
+    o = Transitions.from_erd(arm_erd.prefix(1000), "unrelated").obs[:50].expand(2, -1, -1)
+    res.model.eval()
+    with torch.no_grad():
+        z = res.model.state(o)
+        torch.testing.assert_close(z.abs().mean(-1), torch.ones(2, 50))  # AvgL1Norm: mean |z_i| = 1
+        torch.testing.assert_close(z, avg_l1_norm(res.model.state.pre_activation(o)))
+    assert (z < 0).any()  # not a relu output
+    blob = {"state_dict": res.model.state_dict(), "seeds": [0, 1], "network": to_dict(P.network)}
+    lr = ddpg.make_learner(18, 2, (0, 1), P.network, P.train, pretrain.state_layer(blob, (0, 1), P.network))
+    for net in (lr.actor, lr.critic, lr.actor_target, lr.critic_target):
+        assert net.state.avg_l1 and not net.state.training
+        with torch.no_grad():
+            torch.testing.assert_close(net.state(o), z)
+    from mlddpg.runs.spec import RunSpec
+
+    spec = RunSpec("arm2", "mlddpg", "unrelated", (0, 1), "erd.npz", 1000, "m.pt", "sale")
+    record = {"train": to_dict(P.train), "network": to_dict(P.network), "plant": {}, "engine": {}}
+    policy_file.save_policy(tmp_path / "policy.pt", spec, record, lr.actor, lr.critic,
+                            np.zeros(2), np.ones(2))
+    back = policy_file.load_policy(tmp_path)
+    with torch.no_grad():
+        torch.testing.assert_close(back.actor.state(o), z)
+        torch.testing.assert_close(back.actor.greedy()(o[:, :1]), lr.actor.eval()(o[:, :1]))
+
+
+def test_windows_never_cross_an_episode_boundary():
+    ep = torch.tensor([0, 0, 0, 1, 1, 2, 2, 2, 2])
+    n = len(ep)
+    tr = Transitions(torch.zeros(n, 2), torch.zeros(n, 1), torch.zeros(n), torch.zeros(n, 2), torch.zeros(n),
+                     np.zeros(1), np.ones(1), ep)
+    assert tr.window_starts(3).tolist() == [0, 5, 6]
+    assert tr.window_starts(1).tolist() == list(range(n))
+    assert len(tr.window_starts(5)) == 0
+    gens = [torch.Generator().manual_seed(s) for s in (0, 1)]
+    idx = tr.window_indices(gens, 200, 3)
+    assert idx.shape == (2, 200, 3)
+    assert (ep[idx] == ep[idx[..., :1]]).all() and (idx[..., 1:] - idx[..., :-1] == 1).all()
+    assert set(idx[..., 0].flatten().tolist()) == {0, 5, 6}
+
+
+def test_multistep_at_horizon_one_is_l_m_plus_a_termination_term(arm_erd):
+    from mlddpg.learn.objectives import multistep_loss
+
+    cfg = dataclasses.replace(P.pretrain, objective="multistep", horizon=1)
+    tr = Transitions.from_erd(arm_erd.prefix(500), "unrelated")
+    model = pretrain.build_model(2, 18, 2, P.network, (0, 1), "multistep").train()
+    gens = [torch.Generator().manual_seed(s) for s in (0, 1)]
+    idx = pretrain.sample(pretrain.objective("multistep"), tr, gens, cfg)
+    assert idx.shape == (2, 64, 1)
+    with torch.no_grad():
+        loss, first, reward = multistep_loss(model, tr.batch(idx), cfg)
+        want, state_term, reward_term = pretrain.model_loss(model, *tr.batch(idx[..., 0])[:4],
+                                                            cfg.reward_weight, False)
+    bce = torch.nn.functional.softplus(model.step(model.state(tr.batch(idx[..., 0]).obs),
+                                                  tr.batch(idx[..., 0]).action)[2]).mean(-1)
+    torch.testing.assert_close(reward, reward_term, rtol=1e-5, atol=1e-6)
+    torch.testing.assert_close(first, state_term + bce, rtol=1e-5, atol=1e-6)  # no terminations: BCE vs 0
+    torch.testing.assert_close(loss, want + bce, rtol=1e-5, atol=1e-6)

@@ -5,14 +5,16 @@ this module (``mlddpg.pipeline.deps``)."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 from mlddpg.build.inputs import pretrain_hint
 from mlddpg.common.errors import DataError, UserError
 from mlddpg.common.schema import to_dict
 from mlddpg.common.seeding import parse_seeds
-from mlddpg.config.algorithms import algorithm, objective_suffix
+from mlddpg.config.algorithms import algorithm, mode_suffix, objective_suffix
 from mlddpg.config.learners import learner, learner_suffix
 from mlddpg.config.params import Params, TrainConfig, TrainDefaults
 from mlddpg.config.plants import file_safe, plant
@@ -20,7 +22,7 @@ from mlddpg.data.erd import ERD
 from mlddpg.data.replay import Transitions
 from mlddpg.envs.make import plant_config, plant_differences, with_plant
 from mlddpg.evaluate.during_training import CurveEvaluator, NoEvaluation
-from mlddpg.learn import pretrain
+from mlddpg.learn import auxiliary, pretrain
 from mlddpg.learn import state_layer as layer1
 from mlddpg.learn.trainer import Run
 from mlddpg.runs.spec import RunSpec
@@ -36,13 +38,15 @@ class Built:
     state_layer: dict | None
     fields: dict               # the run folder template's fields (train.out)
     evaluation: bool = True    # False: the data name no env to evaluate on
+    attach: Callable | None = None  # layer-1 mode auxiliary: learner -> learner (learn/auxiliary.py)
 
 
 def run_fields(env: str, obs: str, size, algo: str, objective: str | None,
-               learner_name: str | None = None) -> dict:
+               learner_name: str | None = None, mode: str = "frozen") -> dict:
     """The fields of the run folder template (``train.out``)."""
     return dict(env=file_safe(env), obs=obs, size=size, algo=algo,
-                objective=objective_suffix(objective), learner=learner_suffix(learner_name))
+                objective=objective_suffix(objective), learner=learner_suffix(learner_name),
+                mode=mode_suffix(mode))
 
 
 def learner_settings(p: Params, name: str) -> dict:
@@ -71,8 +75,9 @@ def offline_run(p: Params, d: TrainDefaults, c: TrainConfig, erd_: ERD, data: Pa
     seed_list, algo = parse_seeds(d.seeds), algorithm(d.algo)
     env = erd_.meta["env"]
     run_params = plant_of(p, erd_, data, allow_plant)
-    pretrained = algo.layer1 == "pretrained"
-    fields = run_fields(env, d.obs, d.size, d.algo, objective if pretrained else None, c.learner)
+    pretrained, aux = algo.layer1 == "pretrained", c.layer1_mode == "auxiliary"
+    named = objective if pretrained or aux else None
+    fields = run_fields(env, d.obs, d.size, d.algo, named, c.learner, c.layer1_mode)
     model_path = Path(model or str(d.model).format(**fields)) if pretrained else None
     if model_path is not None and not model_path.is_file():
         raise DataError(f"{model_path}: model file not found; "
@@ -80,12 +85,29 @@ def offline_run(p: Params, d: TrainDefaults, c: TrainConfig, erd_: ERD, data: Pa
     req = layer1.Layer1Request(erd_, d.obs, seed_list, p.network, model_path, objective)
     state_layer = layer1.state_layer(algo.layer1, req)
     spec = RunSpec(env, d.algo, d.obs, seed_list, str(data), d.size,
-                   None if model_path is None else str(model_path),
-                   objective if pretrained else None)
+                   None if model_path is None else str(model_path), named)
     run = Run(spec, c, p.network, to_dict(plant_config(run_params, plant(env).name)),
               learner_settings=learner_settings(p, c.learner))
-    return Built(run, run_params, Transitions.from_erd(erd_, d.obs), state_layer, fields,
-                 evaluation=erd_.meta.get("evaluation", True))
+    tr = Transitions.from_erd(erd_, d.obs)
+    attach = auxiliary_attach(p, c, algo.layer1, objective, model_path, seed_list, tr) if aux else None
+    return Built(run, run_params, tr, None if aux else state_layer, fields,
+                 evaluation=erd_.meta.get("evaluation", True), attach=attach)
+
+
+def auxiliary_attach(p: Params, c: TrainConfig, kind: str, objective: str, model_path: Path | None,
+                     seeds: list[int], tr: Transitions) -> Callable:
+    """Layer-1 mode auxiliary: the objective's model network (pre-trained from the model file
+    for ``pretrained``, fresh for ``learned``) and how it joins the learner (``auxiliary.attach``);
+    a random frozen layer cannot keep learning (one line, exit 2)."""
+    if kind == "random":
+        raise UserError("--layer1-mode auxiliary keeps layer 1 learning: --algo ddpg (a fresh layer) "
+                        "or mlddpg (the pre-trained one), not mlddpg-random")
+    auxiliary.objective_for(objective)
+    blob = pretrain.load(model_path) if kind == "pretrained" else None
+    model = auxiliary.model_network(objective, len(seeds), tr.obs.shape[1], tr.action_dim(),
+                                    p.network, seeds, blob)
+    return partial(auxiliary.attach, model=model, name=objective, cfg=c, pcfg=p.pretrain,
+                   pretrained=blob is not None)
 
 
 def curve_evaluator(b: Built):

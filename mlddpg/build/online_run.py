@@ -33,10 +33,13 @@ from mlddpg.learn.trainer import Run
 from mlddpg.runs.spec import RunSpec, read_run_json
 
 
-def _algorithm(name: str, how: str, obs: str):
+def _algorithm(name: str, how: str, obs: str, c: TrainConfig):
     algo = algorithm(name)
     if algo.layer1 == "random":
         raise UserError(f"{how} trains ddpg or mlddpg, not {name}")
+    if c.layer1_mode != "frozen":
+        raise UserError(f"{how} keeps the paper's layer-1 mode; --layer1-mode {c.layer1_mode} "
+                        "learns from a fixed ERD")
     check(obs, f"{how} learns from observations: --obs", OBS_TYPES)
     return algo
 
@@ -47,6 +50,9 @@ def source_over(p: Params, data: online.SeedData, collector, obs: str, mean, std
     (``pretrain.steps``) on the data so far; it keeps learning only while collecting."""
     model = None
     if algo.layer1 == "pretrained":
+        if pretrain.objective(objective).window:
+            raise UserError(f"objective {objective} learns from windows of a fixed ERD; online runs "
+                            "pre-train with a one-step objective")
         model = pretrain.build_model(len(data.seeds), data.arrays[f"obs_{obs}"].shape[2],
                                      data.arrays["action"].shape[2], p.network, data.seeds, objective)
     o = p.online
@@ -74,7 +80,7 @@ def online_run(p: Params, d: TrainDefaults, c: TrainConfig, env: str, start_erd,
     """`mlddpg train --online` on plant ``env``: from ``start_erd`` (an ERD prefix of that
     plant, every seed; its own scaling) or from each seed's warm-up."""
     seeds, o = parse_seeds(d.seeds), p.online
-    algo = _algorithm(d.algo, "--online", d.obs)
+    algo = _algorithm(d.algo, "--online", d.obs, c)
     warmup = o.warmup if warmup is None else warmup
     cfg = plant_config(run_params, plant(env).name)  # a registered plant or a Gymnasium id
     tasks = [make_task(env, run_params, "train") for _ in seeds]
@@ -116,7 +122,7 @@ def replay_run(p: Params, d: TrainDefaults, c: TrainConfig, run_dir: Path, erds:
                run_params: Params, seeds: list[int], obs: str, objective: str) -> Built:
     """`mlddpg train --replay RUN`: offline learning, seed k on the data that online run RUN's
     seed k collected (``erds``, from ``replay_erds``), with RUN's frozen action scaling."""
-    algo = _algorithm(d.algo, "--replay", obs)
+    algo = _algorithm(d.algo, "--replay", obs, c)
     pol = load_policy(run_dir)
     data = online.SeedData.from_erds(erds, seeds, erds[0].size)
     source = source_over(p, data, None, obs, pol.action_mean, pol.action_std, algo, objective)

@@ -46,4 +46,4 @@ def train_in(b: Built, out: Path, how: trainer.Resume,
     with hold(out, "train"):
         prepare_run_folder(out, how.resume, force)
         trainer.train(b.run, b.source, curve_evaluator(b), out, b.state_layer, resume=how,
-                      progress=progress)
+                      progress=progress, attach=b.attach)

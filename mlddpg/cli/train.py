@@ -26,6 +26,7 @@ from mlddpg.cli.help import default
 from mlddpg.common.errors import UserError
 from mlddpg.config.algorithms import ALGORITHMS
 from mlddpg.config.learners import LEARNERS
+from mlddpg.config.params import LAYER1_MODES
 
 REPLAY_HELP = ("learn offline on the data an --online run collected: seed k on RUN/data-s<k>.npz, "
                "scaled as that run [default: --seeds and --obs of that run]")
@@ -34,6 +35,9 @@ REPLAY_HELP = ("learn offline on the data an --online run collected: seed k on R
 OBJECTIVE_OPT = typer.Option(None, help=default("the model's pre-training objective (path templates; "
                                                 "checked against the model) [default with --model: "
                                                 "the model's]", "pretrain.objective"))
+LAYER1_OPT = typer.Option(None, "--layer1-mode", help=default(
+    " | ".join(LAYER1_MODES) + " (auxiliary: layer 1 keeps learning with the objective's loss "
+    "beside the critic's)", "train.layer1_mode"))
 SNAPSHOT_OPT = typer.Option(None, help=default("keep the policy every n learning steps in "
                                                "OUT/policies/step-<n>.pt (0: off; for `mlddpg fqe`)",
                                                "train.snapshot_interval"))
@@ -58,12 +62,12 @@ def _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs, 
 
 
 def _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interval, tau, threads,
-              learner=None, snapshot_interval=None):
+              learner=None, snapshot_interval=None, layer1_mode=None):
     """The run's defaults and train settings: params with the flags given on top."""
-    if algo is not None and algo not in ALGORITHMS:
-        raise UserError(f"unknown --algo {algo!r}; choose one of {', '.join(ALGORITHMS)}")
-    if learner is not None and learner not in LEARNERS:
-        raise UserError(f"unknown --learner {learner!r}; choose one of {', '.join(LEARNERS)}")
+    for flag, value, names in (("algo", algo, ALGORITHMS), ("learner", learner, LEARNERS),
+                               ("layer1-mode", layer1_mode, LAYER1_MODES)):
+        if value is not None and value not in names:
+            raise UserError(f"unknown --{flag} {value!r}; choose one of {', '.join(names)}")
     if min(v for v in (steps, eval_interval, checkpoint_interval, 1) if v is not None) <= 0:
         raise UserError("--steps, --eval-interval and --checkpoint-interval must be > 0")
     if snapshot_interval is not None and snapshot_interval < 0:
@@ -71,7 +75,7 @@ def _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interv
     d = override(p.train_defaults, algo=algo, obs=obs, size=size, seeds=seeds)
     c = override(p.train, steps=steps, eval_interval=eval_interval,
                  checkpoint_interval=checkpoint_interval, tau=tau, learner=learner,
-                 snapshot_interval=snapshot_interval,
+                 snapshot_interval=snapshot_interval, layer1_mode=layer1_mode,
                  threads=threads_for(threads, p.train.threads, automatic=True))
     return d, c
 
@@ -96,6 +100,7 @@ def train(
                                                                       "train.checkpoint_interval")),
     snapshot_interval: int | None = SNAPSHOT_OPT,
     objective: str | None = OBJECTIVE_OPT,
+    layer1_mode: str | None = LAYER1_OPT,
     out: Path | None = typer.Option(None, help=default("run folder", "train_defaults.out")),
     resume: bool = typer.Option(False, help="continue from the run folder's checkpoint"),
     force: bool = typer.Option(False, help="start over in a run folder that holds a checkpoint"),
@@ -123,7 +128,7 @@ def train(
     p = load_params(params)
     obs = checked_obs(obs)
     d, c = _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interval, tau, threads,
-                     learner, snapshot_interval)
+                     learner, snapshot_interval, layer1_mode)
     objective = checked_objective(objective)  # None: --model's, else pretrain.objective
     b = _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs,
                steps, objective, plant_mismatch_ok)

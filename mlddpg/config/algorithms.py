@@ -59,6 +59,8 @@ OBJECTIVES: dict[str, ObjectiveEntry] = {o.name: o for o in (
     ObjectiveEntry("reward", f"{_LOSSES}:REWARD"),
     ObjectiveEntry("next-observation", f"{_LOSSES}:NEXT_OBSERVATION"),
     ObjectiveEntry("self-predictive", "mlddpg.learn.pretrain:SELF_PREDICTIVE"),
+    ObjectiveEntry("sale", f"{_LOSSES}:SALE"),
+    ObjectiveEntry("multistep", f"{_LOSSES}:MULTISTEP"),
 )}
 OBJECTIVE_NAMES = tuple(OBJECTIVES)
 
@@ -71,19 +73,36 @@ def algorithm(name: str) -> Algorithm:
 
 def label(name: str) -> str:
     """The report's name of an algorithm, "mlddpg:OBJECTIVE" for another layer-1 objective,
-    "ALGO+LEARNER" for another learner than DDPG ("ML-DDPG, TD3+BC")."""
+    "/aux" after it for layer-1 mode auxiliary, "ALGO+LEARNER" for another learner than DDPG
+    ("ML-DDPG (self-predictive, auxiliary), TD3+BC")."""
     name, _, learner_name = name.partition("+")
-    algo, _, objective = name.partition(":")
+    aux = name.endswith(AUX)
+    algo, _, objective = name.removesuffix(AUX).partition(":")
     base = ALGORITHMS[algo].label if algo in ALGORITHMS else algo
-    base = f"{base} ({objective})" if objective else base
+    detail = ", ".join(x for x in (objective, "auxiliary" if aux else "") if x)
+    base = f"{base} ({detail})" if detail else base
     return f"{base}, {LEARNERS[learner_name].label}" if learner_name in LEARNERS else base
 
 
-def run_algo(algo: str, objective: str | None, learner_name: str | None = None) -> str:
+AUX = "/aux"  # a run key's mark of layer-1 mode auxiliary
+
+
+def run_algo(algo: str, objective: str | None, learner_name: str | None = None,
+             mode: str | None = None) -> str:
     """How the report keys a run: the algorithm, "ALGO:OBJECTIVE" for another objective,
-    "+LEARNER" after it for another learner than DDPG."""
-    key = algo if objective in (None, OBJECTIVE_NAMES[0]) else f"{algo}:{objective}"
+    "ALGO:OBJECTIVE/aux" (the objective always named) for layer-1 mode auxiliary, "+LEARNER"
+    after it for another learner than DDPG."""
+    if mode == "auxiliary":
+        key = f"{algo}:{objective or OBJECTIVE_NAMES[0]}{AUX}"
+    else:
+        key = algo if objective in (None, OBJECTIVE_NAMES[0]) else f"{algo}:{objective}"
     return key if learner_name in (None, "ddpg") else f"{key}+{learner_name}"
+
+
+def mode_suffix(mode: str | None) -> str:
+    """How path templates spell a layer-1 mode: nothing for the paper's frozen layer, "-aux"
+    for auxiliary."""
+    return "-aux" if mode == "auxiliary" else ""
 
 
 def objective_suffix(objective: str | None) -> str:

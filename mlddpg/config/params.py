@@ -35,6 +35,7 @@ from mlddpg.config.plants import plant
 
 DEFAULT_PARAMS = Path("params.yaml")
 _OMIT = {OMIT_DEFAULT: True}  # a field added later: records written before it still load
+LAYER1_MODES = ("frozen", "auxiliary")  # train.layer1_mode: the paper's, and one that keeps learning
 _CHOICES = {"bn_init": ("unit", "data"), "bn_placement": ("input", "every-layer", "fixed"),
             "critic_action": ("layer2", "input"), "actor_output": ("linear", "tanh")}
 
@@ -109,7 +110,7 @@ class TrainDefaults:
     size: int = 30000
     seeds: str = "0-4"
     model: str = "data/models/{env}-{obs}-{size}{objective}.pt"
-    out: str = "data/runs/{env}-{obs}-{size}-{algo}{objective}{learner}"
+    out: str = "data/runs/{env}-{obs}-{size}-{algo}{objective}{learner}{mode}"
 
     def __post_init__(self) -> None:
         check(self.obs, "train.obs")
@@ -130,12 +131,13 @@ class PretrainConfig:
     target_gradient: bool = False  # [ours] gradient through the target s_{t+1}
     objective: str = "predictive"  # the paper's L_m; or a contrast (mlddpg/learn/objectives.py)
     ema: float = field(default=0.01, metadata=_OMIT)  # [ours] self-predictive: the EMA target's rate
+    horizon: int = field(default=5, metadata=_OMIT)   # [ours] multistep: steps of the latent rollout
     log_interval: int = 100
     threads: int = 1
 
     def __post_init__(self) -> None:
         positive("pretrain", steps=self.steps, batch_size=self.batch_size, lr=self.lr,
-                 log_interval=self.log_interval, threads=self.threads)
+                 log_interval=self.log_interval, threads=self.threads, horizon=self.horizon)
         if not 0 < self.ema <= 1:
             raise ConfigError(f"pretrain.ema must lie in (0, 1], got {self.ema}")
         if self.objective not in OBJECTIVE_NAMES:
@@ -166,9 +168,17 @@ class TrainConfig:
     learner: str = field(default="ddpg", metadata=_OMIT)  # ddpg | td3 | td3bc (config/learners.py)
     snapshot_interval: int = field(default=0, metadata=_OMIT)  # > 0: RUN/policies/step-<n>.pt
                                  # every n learning steps (policies for `mlddpg fqe` to rank)
+    layer1_mode: str = field(default="frozen", metadata=_OMIT)  # [paper] frozen | auxiliary: layer 1
+                                 # keeps learning with the objective beside the critic (learn/auxiliary.py)
+    aux_weight: float = field(default=1.0, metadata=_OMIT)  # [ours] auxiliary: the objective's weight
 
     def __post_init__(self) -> None:
         learner(self.learner)
+        if self.layer1_mode not in LAYER1_MODES:
+            raise ConfigError(f"train.layer1_mode must be one of {', '.join(LAYER1_MODES)}, got "
+                              f"{self.layer1_mode!r}")
+        if self.aux_weight < 0:
+            raise ConfigError(f"train.aux_weight must be >= 0, got {self.aux_weight}")
         if self.snapshot_interval < 0:
             raise ConfigError(f"train.snapshot_interval must be >= 0 (0: off), got {self.snapshot_interval}")
         positive("train", steps=self.steps, batch_size=self.batch_size, actor_lr=self.actor_lr,

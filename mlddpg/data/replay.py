@@ -45,6 +45,7 @@ class Transitions:
     terminal: torch.Tensor   # (N,) 1.0 where the episode terminated (not truncated)
     action_mean: np.ndarray
     action_std: np.ndarray
+    episode: torch.Tensor | None = None  # (N,) int64 episode index, where the data have one
 
     @classmethod
     def from_erd(cls, erd: ERD, obs_type: str,
@@ -55,7 +56,8 @@ class Transitions:
         mean, std = scaling if scaling is not None else (erd.action_mean, erd.action_std)
         a = (erd.arrays["action"] - mean) / std
         return cls(as_f32(o), as_f32(a), as_f32(erd.arrays["reward"]), as_f32(o2),
-                   as_f32(erd.arrays["terminated"]), mean, std)
+                   as_f32(erd.arrays["terminated"]), mean, std,
+                   torch.from_numpy(np.asarray(erd.arrays["episode"], dtype=np.int64)))
 
     def __len__(self) -> int:
         return len(self.reward)
@@ -63,6 +65,26 @@ class Transitions:
     def indices(self, gens: Sequence[torch.Generator], batch_size: int) -> torch.Tensor:
         """(K, B) uniform indices, row k drawn from seed k's own generator."""
         return uniform_indices(len(self), gens, batch_size)
+
+    def window_starts(self, horizon: int) -> torch.Tensor:
+        """The rows t whose next ``horizon`` transitions t .. t + horizon - 1 lie in one
+        episode (a window never crosses an episode boundary)."""
+        if self.episode is None:
+            raise ValueError("these transitions carry no episode index")
+        n = len(self) - horizon + 1
+        if n <= 0:
+            return torch.zeros(0, dtype=torch.long)
+        return torch.nonzero(self.episode[:n] == self.episode[horizon - 1:]).squeeze(1)
+
+    def window_indices(self, gens: Sequence[torch.Generator], batch_size: int,
+                       horizon: int) -> torch.Tensor:
+        """(K, B, horizon) rows of windows whose starts are uniform over ``window_starts``,
+        row k's drawn from seed k's own generator."""
+        starts = self.window_starts(horizon)
+        if len(starts) == 0:
+            raise ValueError(f"no episode holds {horizon} consecutive transitions")
+        first = starts[uniform_indices(len(starts), gens, batch_size)]
+        return first.unsqueeze(-1) + torch.arange(horizon)
 
     def action_dim(self) -> int:
         return self.action.shape[1]
@@ -84,6 +106,6 @@ class Transitions:
         pass
 
     def batch(self, idx: torch.Tensor) -> Batch:
-        """The transitions at ``idx`` (K, B)."""
+        """The transitions at ``idx`` (K, B), or windows of them at (K, B, H)."""
         return Batch(self.obs[idx], self.action[idx], self.reward[idx], self.next_obs[idx],
                      self.terminal[idx])

@@ -116,6 +116,7 @@ def _evaluate(run_dir: Path, params: Params, out: Path, rrd, record: bool) -> di
     result = {"run": str(run_dir), "env": spec.env, "algo": spec.algo, "obs_type": spec.obs_type,
               "size": spec.size, "objective": spec.objective, "steps": policy.train["steps"],
               "learner": policy.train.get("learner", "ddpg"),
+              **({"layer1_mode": "auxiliary"} if policy.train.get("layer1_mode") == "auxiliary" else {}),
               "zero_action_return": zero_action_return(spec.env, policy.params),
               "seeds": episode_numbers(roll, policy.seeds, gamma, bound)}
     result["mean_return"] = float(np.mean([s["return"] for s in result["seeds"]]))

@@ -19,6 +19,7 @@ import torch
 from mlddpg.common.seeding import torch_generator
 from mlddpg.config.params import NetworkConfig, TrainConfig
 from mlddpg.data.replay import Batch
+from mlddpg.learn.auxiliary import Auxiliary, auxiliary_loss
 from mlddpg.learn.nets import Actor, Critic, actor_critic, frozen_stats
 from mlddpg.learn.optim import Adam
 
@@ -72,6 +73,7 @@ class Learner:
     actor_opt: Adam
     critic_opt: Adam
     gens: list[torch.Generator] = field(default_factory=list)
+    aux: Auxiliary | None = None  # train.layer1_mode auxiliary (learn/auxiliary.py)
 
     def modules(self) -> dict[str, torch.nn.Module]:
         return {"actor": self.actor, "critic": self.critic, "actor_target": self.actor_target,
@@ -79,12 +81,15 @@ class Learner:
 
     def state(self) -> dict:
         out = {k: m.state_dict() for k, m in self.modules().items()}
+        out |= {} if self.aux is None else {"aux": self.aux.state()}
         return out | {"actor_opt": self.actor_opt.state(), "critic_opt": self.critic_opt.state(),
                       "gens": [g.get_state() for g in self.gens]}
 
     def load_state(self, state: dict) -> None:
         for k, m in self.modules().items():
             m.load_state_dict(state[k])
+        if self.aux is not None:
+            self.aux.load_state(state["aux"])
         self.actor_opt.load_state(state["actor_opt"])
         self.critic_opt.load_state(state["critic_opt"])
         for g, s in zip(self.gens, state["gens"], strict=True):
@@ -132,13 +137,31 @@ def make_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkC
                    [torch_generator(s, "train-batches") for s in seeds])
 
 
+def critic_update(lr: Learner, closs: torch.Tensor, batch: Batch) -> None:
+    """The critic's Adam step on sum_k L_critic; with ``lr.aux`` (layer-1 mode auxiliary) the
+    objective's loss joins the same gradient: the critic and its shared layer 1 move by
+    L_critic + aux_weight * L_objective, the objective's head by the same gradient (its own
+    Adam), then the objective's ``after_step`` (an EMA copy's update)."""
+    aux = lr.aux
+    if aux is None:
+        lr.critic_opt.step(torch.autograd.grad(closs.sum(), lr.critic_opt.params))
+        return
+    total = (closs + aux.weight * auxiliary_loss(aux, batch)).sum()
+    grads = torch.autograd.grad(total, lr.critic_opt.params + aux.opt.params)
+    n = len(lr.critic_opt.params)
+    lr.critic_opt.step(grads[:n])
+    aux.opt.step(grads[n:])
+    if aux.objective.after_step is not None:
+        aux.objective.after_step(aux.model, aux.cfg)
+
+
 def learning_step(lr: Learner, batch: Batch, cfg: TrainConfig) -> tuple[torch.Tensor, torch.Tensor]:
     """One critic update, one actor update (with the updated critic), soft target updates.
 
     Returns the per-seed losses (K,) before the updates.
     """
     closs = critic_loss(lr.critic, lr.critic_target, lr.actor_target, batch, cfg.gamma, cfg.critic_l2)
-    lr.critic_opt.step(torch.autograd.grad(closs.sum(), lr.critic_opt.params))
+    critic_update(lr, closs, batch)
     aloss = actor_loss(lr.actor, lr.critic, batch.obs, cfg.saturation_weight, cfg.saturation_bound)
     lr.actor_opt.step(torch.autograd.grad(aloss.sum(), lr.actor_opt.params))
     soft_update(lr.actor_target, lr.actor, cfg.tau)

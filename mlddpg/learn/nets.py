@@ -93,8 +93,19 @@ def frozen_stats(module: nn.Module):
             m.update_stats = True
 
 
+def avg_l1_norm(x: torch.Tensor, eps: float = 1e-8) -> torch.Tensor:
+    """AvgL1Norm(x) = x / max(mean_i |x_i|, eps) over the feature axis (TD7, Fujimoto et al.
+    2023, its SALE section)."""
+    return x / x.abs().mean(-1, keepdim=True).clamp_min(eps)
+
+
 class StateLayer(nn.Module):
-    """Layer 1, o -> s = relu(W BN(o) + b): the learned state (100 units)."""
+    """Layer 1, o -> s = relu(W BN(o) + b): the learned state (100 units).
+
+    A layer pre-trained with ``sale`` is s = AvgL1Norm(W BN(o) + b) instead (``use_avg_l1``):
+    its state dict then carries the (K,) buffer ``avg_l1``, and loading such a state dict into
+    any layer switches it to the same output, so the actor and critic a frozen SALE layer is
+    copied into (and a policy file read back) compute what pre-training computed."""
 
     def __init__(self, k: int, obs_dim: int, hidden: int, gens, batch_norm: bool, momentum: float,
                  fixed: bool = False):
@@ -102,13 +113,30 @@ class StateLayer(nn.Module):
         self.norm = BatchNorm(k, obs_dim, momentum, fixed=fixed) if batch_norm else None
         self.linear = Linear(obs_dim, hidden, gens)
         self.frozen = False
+        self.avg_l1 = False
+
+    def use_avg_l1(self) -> StateLayer:
+        """Switch the output to AvgL1Norm(W BN(o) + b), recorded in the state dict."""
+        if not self.avg_l1:
+            self.register_buffer("avg_l1_flag", torch.ones(self.linear.weight.shape[0]))
+            self.avg_l1 = True
+        return self
+
+    def _load_from_state_dict(self, state_dict, prefix, *args, **kwargs):
+        if prefix + "avg_l1_flag" in state_dict:
+            self.use_avg_l1()
+        super()._load_from_state_dict(state_dict, prefix, *args, **kwargs)
 
     def pre_activation(self, o: torch.Tensor) -> torch.Tensor:
         """W BN(o) + b."""
         return self.linear(self.norm(o) if self.norm is not None else o)
 
+    def activate(self, pre: torch.Tensor) -> torch.Tensor:
+        """The layer's output nonlinearity: relu, or AvgL1Norm for a SALE layer."""
+        return avg_l1_norm(pre) if self.avg_l1 else torch.relu(pre)
+
     def forward(self, o: torch.Tensor) -> torch.Tensor:
-        return torch.relu(self.pre_activation(o))
+        return self.activate(self.pre_activation(o))
 
     @torch.no_grad()
     def start_stats(self, obs: torch.Tensor) -> None:
@@ -151,10 +179,19 @@ class Actor(nn.Module):
         every = batch_norm and placement == "every-layer"
         self.norms = nn.ModuleList([BatchNorm(k, hidden, momentum) for _ in range(2)]) if every else None
         self.output, self.bound = output, bound
+        self.detach_state = False  # layer-1 mode auxiliary: layer 1 shared, the actor's loss kept off it
+
+    def learned_state(self, o: torch.Tensor) -> torch.Tensor:
+        """s = layer 1 (o); with ``detach_state`` detached and without moving the (shared)
+        layer's batch-norm statistics."""
+        if not self.detach_state:
+            return self.state(o)
+        with frozen_stats(self.state):
+            return self.state(o).detach()
 
     def forward(self, o: torch.Tensor) -> torch.Tensor:
         n1, n2 = (self.norms[0], self.norms[1]) if self.norms is not None else (_identity, _identity)
-        y = self.out(n2(torch.relu(self.hidden(n1(self.state(o))))))
+        y = self.out(n2(torch.relu(self.hidden(n1(self.learned_state(o))))))
         return self.bound * torch.tanh(y) if self.output == "tanh" else y
 
     @torch.no_grad()
@@ -175,7 +212,7 @@ class Actor(nn.Module):
         call overhead, which is most of the cost of a single-step forward. It reads the weights
         as they are now. Options other than the defaults take the module's own forward.
         """
-        if self.norms is not None or self.output != "linear":
+        if self.norms is not None or self.output != "linear" or self.state.avg_l1:
             return self._greedy_forward
         norm, lin = self.state.norm, self.state.linear
         w = [t.detach() for t in (lin.bias, lin.weight, self.hidden.bias, self.hidden.weight,
@@ -218,7 +255,7 @@ class Critic(nn.Module):
 
     def forward(self, o: torch.Tensor, a: torch.Tensor) -> torch.Tensor:
         if self.action_in is not None:
-            s = torch.relu(torch.baddbmm(self.state.pre_activation(o), a, self.action_in))
+            s = self.state.activate(torch.baddbmm(self.state.pre_activation(o), a, self.action_in))
             x = self.norm(s) if self.norm is not None else s
         else:
             s = self.state(o)

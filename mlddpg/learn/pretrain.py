@@ -77,9 +77,13 @@ def build_model(k: int, obs_dim: int, act_dim: int, net: NetworkConfig,
     gens = [torch_generator(s, "model-init") for s in seeds]
     obj = objective(name)
     if obj.head is None:
-        return obj.network(k, obs_dim, act_dim, net.hidden, gens, net.batch_norm, net.bn_momentum,
-                           fixed=net.bn_placement == "fixed")
-    return build_head_model(obj, k, obs_dim, act_dim, net, gens)
+        model = obj.network(k, obs_dim, act_dim, net.hidden, gens, net.batch_norm, net.bn_momentum,
+                            fixed=net.bn_placement == "fixed")
+    else:
+        model = build_head_model(obj, k, obs_dim, act_dim, net, gens)
+    if obj.layer_output == "avg-l1":
+        model.state.use_avg_l1()
+    return model
 
 
 def optimiser(model: torch.nn.Module, cfg: PretrainConfig) -> torch.optim.Adam:
@@ -116,9 +120,28 @@ def held_out_loss(model: torch.nn.Module, whole: ERD, obs_type: str, size: int,
     k = model.state.linear.weight.shape[0]
     was = model.training
     model.eval()
-    loss = objective(cfg.objective).loss(model, tr.batch(torch.arange(len(tr)).expand(k, -1)), cfg)[0]
+    obj = objective(cfg.objective)
+    rows = window_rows(tr, cfg) if obj.window else torch.arange(len(tr))
+    loss = obj.loss(model, tr.batch(rows.expand(k, *rows.shape)), cfg)[0]
     model.train(was)
     return {"held_out": bool(held), "samples": int(rows_.stop - rows_.start), "loss": loss.tolist()}
+
+
+def window_rows(tr: Transitions, cfg: PretrainConfig) -> torch.Tensor:
+    """(N, H) rows of every window of ``cfg.horizon`` transitions inside one episode."""
+    starts = tr.window_starts(cfg.horizon)
+    if len(starts) == 0:
+        raise DataError(f"no episode of these data holds pretrain.horizon = {cfg.horizon} "
+                        "transitions")
+    return starts.unsqueeze(-1) + torch.arange(cfg.horizon)
+
+
+def sample(obj: Objective, tr: Transitions, gens, cfg: PretrainConfig) -> torch.Tensor:
+    """A mini-batch's rows per seed: (K, B) uniform, or (K, B, H) windows for a window objective."""
+    if not obj.window:
+        return tr.indices(gens, cfg.batch_size)
+    window_rows(tr, cfg)  # one clear error where no window fits
+    return tr.window_indices(gens, cfg.batch_size, cfg.horizon)
 
 
 def model_update(model: torch.nn.Module, opt: torch.optim.Optimizer, batch, cfg: PretrainConfig,
@@ -147,9 +170,9 @@ def fit(data: ERD, obs_type: str, seeds: Sequence[int], cfg: PretrainConfig, net
     model.train()
     opt = optimiser(model, cfg)
     gens = [torch_generator(s, "model-batches") for s in seeds]
-    rows = []
+    rows, obj = [], objective(cfg.objective)
     for step in range(1, cfg.steps + 1):
-        vals = model_update(model, opt, tr.batch(tr.indices(gens, cfg.batch_size)), cfg, seeds, step)
+        vals = model_update(model, opt, tr.batch(sample(obj, tr, gens, cfg)), cfg, seeds, step)
         if step % cfg.log_interval == 0 or step == 1:
             rows += [(step, s, *v) for s, v in zip(seeds, vals.numpy())]
         if progress is not None:

@@ -21,7 +21,15 @@ from mlddpg.common.seeding import torch_generator
 from mlddpg.config.learners import TD3Config
 from mlddpg.config.params import NetworkConfig, TrainConfig
 from mlddpg.data.replay import Batch
-from mlddpg.learn.ddpg import Learner, actor_loss, make_learner, saturation_penalty, soft_update, with_target
+from mlddpg.learn.ddpg import (
+    Learner,
+    actor_loss,
+    critic_update,
+    make_learner,
+    saturation_penalty,
+    soft_update,
+    with_target,
+)
 from mlddpg.learn.nets import Actor, Critic, actor_critic, frozen_stats
 from mlddpg.learn.optim import Adam
 
@@ -93,8 +101,9 @@ def make_twin_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: Net
     critic2, target2 = with_target(critic2, net, state_layer, obs)
     params = base.critic_opt.params + [p for p in critic2.parameters() if p.requires_grad]
     return TwinLearner(base.seeds, base.actor, base.critic, base.actor_target, base.critic_target,
-                       base.actor_opt, Adam(params, cfg.critic_lr), base.gens, critic2, target2,
-                       [torch_generator(s, "target-noise") for s in seeds])
+                       base.actor_opt, Adam(params, cfg.critic_lr), base.gens, critic2=critic2,
+                       critic2_target=target2,
+                       noise_gens=[torch_generator(s, "target-noise") for s in seeds])
 
 
 def target_noise(lr: TwinLearner, shape: tuple[int, int], sigma: float) -> torch.Tensor:
@@ -113,7 +122,7 @@ def learning_step(lr: TwinLearner, batch: Batch, noise: torch.Tensor, cfg: Train
     critics, targets = (lr.critic, lr.critic2), (lr.critic_target, lr.critic2_target)
     closs = twin_critic_loss(critics, targets, lr.actor_target, batch, noise, cfg.gamma,
                              cfg.critic_l2, td3.noise_clip, cfg.saturation_bound)
-    lr.critic_opt.step(torch.autograd.grad(closs.sum(), lr.critic_opt.params))
+    critic_update(lr, closs, batch)
     if not update_actor:
         return closs.detach(), torch.zeros_like(closs).detach()
     if bc_alpha is None:

@@ -119,10 +119,12 @@ class Resume:
     notify: Callable[[str], None] | None = None   # e.g. "resuming from the previous checkpoint"
 
 
-def _start(run: Run, tr: Source, out: Path, state_layer, how: Resume) -> _State:
+def _start(run: Run, tr: Source, out: Path, state_layer, how: Resume, attach) -> _State:
     make = learner(run.train.learner).load().make
     lr = make(tr.obs.shape[-1], tr.action_dim(), run.spec.seeds, run.network, run.train,
               state_layer, tr.obs)
+    if attach is not None:
+        lr = attach(lr)
     if how.resume and checkpoints.exists(out):
         ck = checkpoints.load(out, run.identity(), how.code, how.allow_code_change, how.notify)
         lr.load_state(ck["learner"])
@@ -184,12 +186,15 @@ def _loop(run: Run, st: _State, tr: Source, evaluator: CurveEvaluation, out: Pat
 
 def train(run: Run, tr: Source, evaluator: CurveEvaluation, out: str | Path,
           state_layer: dict | None = None, resume: bool | Resume = False,
-          progress: Callable[[int, float | None], None] | None = None) -> Path:
+          progress: Callable[[int, float | None], None] | None = None,
+          attach: Callable[[Learner], Learner] | None = None) -> Path:
     """Train K seeds for ``run.train.steps`` learning steps into the run folder ``out``.
-    SIGINT and SIGTERM stop it at the next step, after a checkpoint (``Interrupted``)."""
+    ``attach``: applied to the fresh learner before a checkpoint is loaded into it (layer-1
+    mode auxiliary: ``learn.auxiliary.attach``). SIGINT and SIGTERM stop it at the next step,
+    after a checkpoint (``Interrupted``)."""
     out, t0 = Path(out), time.perf_counter()
     how = resume if isinstance(resume, Resume) else Resume(resume=resume)
-    st = _start(run, tr, out, state_layer, how)
+    st = _start(run, tr, out, state_layer, how, attach)
     if progress is not None and st.step:
         last = [r[2] for r in st.rows if r[0] == st.rows[-1][0]] if st.rows else None
         progress(st.step, sum(last) / len(last) if last else None)

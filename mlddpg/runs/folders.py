@@ -31,7 +31,8 @@ class RunData:
         """The algorithm, "mlddpg:OBJECTIVE" for a layer 1 pre-trained with another objective
         than the paper's, "+LEARNER" for another learner than DDPG (runs are paired by (env,
         obs, size) and this)."""
-        return run_algo(self.spec["algo"], self.spec.get("objective"), self.spec.get("learner"))
+        return run_algo(self.spec["algo"], self.spec.get("objective"), self.spec.get("learner"),
+                        self.spec.get("train", {}).get("layer1_mode"))
 
     @property
     def mode(self) -> str:
@@ -100,5 +101,6 @@ def load_evals(evals_dir: str | Path, runs: list[Path]) -> dict[tuple, dict]:
         if Path(e["run"]).resolve() not in mine and path.parent.resolve() not in mine:
             continue
         key = (e["env"], e["obs_type"], int(e["size"]))
-        out.setdefault((key, run_algo(e["algo"], e.get("objective"), e.get("learner"))), e)
+        out.setdefault((key, run_algo(e["algo"], e.get("objective"), e.get("learner"),
+                                      e.get("layer1_mode"))), e)
     return out
