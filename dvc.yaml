@@ -234,11 +234,14 @@ stages:
       - mlddpg/evaluate/recording.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/auxiliary.py
       - mlddpg/learn/ddpg.py
       - mlddpg/learn/engine.py
       - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -478,11 +481,14 @@ stages:
       - mlddpg/evaluate/recording.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/auxiliary.py
       - mlddpg/learn/ddpg.py
       - mlddpg/learn/engine.py
       - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -738,11 +744,14 @@ stages:
       - mlddpg/evaluate/recording.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/auxiliary.py
       - mlddpg/learn/ddpg.py
       - mlddpg/learn/engine.py
       - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -947,11 +956,14 @@ stages:
       - mlddpg/evaluate/recording.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/auxiliary.py
       - mlddpg/learn/ddpg.py
       - mlddpg/learn/engine.py
       - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -1304,11 +1316,14 @@ stages:
       - mlddpg/evaluate/recording.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/auxiliary.py
       - mlddpg/learn/ddpg.py
       - mlddpg/learn/engine.py
       - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -1353,11 +1368,14 @@ stages:
       - mlddpg/evaluate/recording.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/auxiliary.py
       - mlddpg/learn/ddpg.py
       - mlddpg/learn/engine.py
       - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py

@@ -38,7 +38,8 @@ def test_the_readme_commands_name_the_files_the_defaults_write():
     erd = c.out.format(env=env, seed=c.seed)
     assert f"mlddpg collect --env {env} --out {erd}" in README
     assert t.data == erd  # what `train` and `pretrain` read by default is what collect wrote
-    run = t.out.format(env=env, obs="unrelated", size=t.size, algo=t.algo, objective="", learner="")
+    run = t.out.format(env=env, obs="unrelated", size=t.size, algo=t.algo, objective="", learner="",
+                       mode="")
     assert f"mlddpg eval {run} " in README
     assert f"mlddpg view {run}/eval.rrd" in README
     assert "data/recordings/" in README and "data/recordings/" in (ROOT / "dvc.yaml").read_text()
