@@ -19,7 +19,8 @@ export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 PAPER_SET := -S 'grid.size=[15000,30000,90000]' -S grid.seeds=0-4 -S collect.size=90000 \
 	-S pretrain.steps=5000 -S train.steps=40000 -S train.tau=0.001 -S train.eval_workers=1 \
 	-S 'controls.size=[30000]' \
-	-S 'representation.objectives=[reconstruction,inverse,reward,next-observation]' \
+	-S 'representation.objectives=[reconstruction,inverse,reward,next-observation,self-predictive,sale,multistep]' \
+	-S 'representation.auxiliary=[predictive,self-predictive]' \
 	-S 'representation.obs=[unrelated,redundant]' \
 	-S 'octopus_grid.size=[90000]' -S octopus_grid.seeds=0-2 -S octopus_grid.steps=30000 \
 	-S octopus_grid.collect_size=90000 \

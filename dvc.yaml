@@ -85,6 +85,8 @@ stages:
       - pretrain.lr
       - pretrain.reward_weight
       - pretrain.target_gradient
+      - pretrain.ema
+      - pretrain.horizon
       - pretrain.log_interval
       - pretrain.threads
     outs:
@@ -332,6 +334,8 @@ stages:
       - pretrain.lr
       - pretrain.reward_weight
       - pretrain.target_gradient
+      - pretrain.ema
+      - pretrain.horizon
       - pretrain.log_interval
       - pretrain.threads
     outs:
@@ -582,6 +586,8 @@ stages:
       - pretrain.lr
       - pretrain.reward_weight
       - pretrain.target_gradient
+      - pretrain.ema
+      - pretrain.horizon
       - pretrain.log_interval
       - pretrain.threads
     outs:
@@ -811,6 +817,8 @@ stages:
       - pretrain.lr
       - pretrain.reward_weight
       - pretrain.target_gradient
+      - pretrain.ema
+      - pretrain.horizon
       - pretrain.log_interval
       - pretrain.threads
     outs:
@@ -977,6 +985,126 @@ stages:
       - data/representation/eval/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}/representation.png
       - data/recordings/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}.png
 
+  # Layer-1 mode auxiliary (params representation.auxiliary): DDPG whose layer 1 learns from the
+  # critic's loss plus the objective's (docs/objectives.md), from a fresh layer, beside the rest.
+  repr-aux:
+    matrix:
+      obs: ${representation.obs}
+      objective: ${representation.auxiliary}
+    cmd: >-
+      mlddpg train --algo ddpg --layer1-mode auxiliary --data data/erd/arm2-s${collect.seed}.npz
+      --obs ${item.obs} --size ${representation.size} --seeds ${grid.seeds} --objective ${item.objective}
+      --out data/representation/runs/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux
+    deps:
+      - data/erd/arm2-s${collect.seed}.npz
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/import_graph.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
+    params:
+      - arm2
+      - representation.size
+      - grid.seeds
+      - network
+      - train.steps
+      - train.batch_size
+      - train.actor_lr
+      - train.critic_lr
+      - train.gamma
+      - train.tau
+      - train.critic_l2
+      - train.saturation_weight
+      - train.saturation_bound
+      - train.eval_interval
+      - train.checkpoint_interval
+      - train.threads
+      - train.engine
+      - train.aux_weight
+      - pretrain.lr
+      - pretrain.reward_weight
+      - pretrain.target_gradient
+      - pretrain.ema
+    outs:
+      - data/representation/runs/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux/policy.pt
+      - data/representation/runs/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux/checkpoint.pt
+      - data/representation/runs/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux/run.json
+    plots:
+      - data/representation/runs/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux/curve.csv:
+          x: step
+          y: return
+
+  repr-aux-eval:
+    matrix:
+      obs: ${representation.obs}
+      objective: ${representation.auxiliary}
+    cmd: >-
+      mlddpg eval data/representation/runs/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux
+      --out data/representation/eval/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux
+      --rrd data/recordings/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux.rrd
+    deps:
+      - data/representation/runs/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux/policy.pt
+      - mlddpg/__init__.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/evaluate.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_run.py
+      - mlddpg/evaluate/fqe_truth.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/recording.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/auxiliary.py
+      - mlddpg/learn/ddpg.py
+      - mlddpg/learn/engine.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
+    params:
+      - arm2
+      - eval
+    metrics:
+      - data/representation/eval/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux/eval.json
+    plots:
+      - data/representation/eval/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux/fig4.png
+      - data/representation/eval/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux/representation.png
+      - data/recordings/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux.png
+
   repr-report:
     cmd: >-
       mlddpg report --runs data/runs,data/representation/runs --evals data/representation/eval
@@ -1095,6 +1223,8 @@ stages:
       - pretrain.lr
       - pretrain.reward_weight
       - pretrain.target_gradient
+      - pretrain.ema
+      - pretrain.horizon
       - pretrain.log_interval
       - pretrain.threads
       - train.steps
@@ -1431,6 +1561,8 @@ stages:
       - pretrain.lr
       - pretrain.reward_weight
       - pretrain.target_gradient
+      - pretrain.ema
+      - pretrain.horizon
       - pretrain.objective
       - train.batch_size
       - train.actor_lr
@@ -1491,6 +1623,8 @@ stages:
       - pretrain.lr
       - pretrain.reward_weight
       - pretrain.target_gradient
+      - pretrain.ema
+      - pretrain.horizon
       - pretrain.objective
       - train.batch_size
       - train.actor_lr

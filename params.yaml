@@ -12,7 +12,10 @@ controls:                      # the reproduction's controls on the arm (dvc.yam
   tau: 0.01                    # the sensitivity run's tau, both algorithms
 
 representation:                # the representation study (dvc.yaml repr-*): layer-1 objectives
-  objectives: [reconstruction] # [quick] paper protocol: [reconstruction, inverse, reward, next-observation]
+  objectives: [reconstruction] # [quick] paper protocol: [reconstruction, inverse, reward, next-observation,
+                               #   self-predictive, sale, multistep]
+  auxiliary: [predictive]      # [quick] paper protocol: [predictive, self-predictive]; DDPG with
+                               # --layer1-mode auxiliary on each (dvc.yaml repr-aux)
   obs: [unrelated]             # [quick] paper protocol: [unrelated, redundant]
   size: 30000                  # one ERD prefix (in grid.size: DDPG and ML-DDPG come from the grid)
 

@@ -40,7 +40,8 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
               for algo in ("ddpg", "mlddpg")}
     bench |= {"bench-collect@0"} | {f"bench-pretrain@bench0-{obs}" for obs in ("unrelated", "redundant")}
     repr_training = {"repr-mlddpg@unrelated-reward", "repr-random@unrelated",
-                     "repr-eval@unrelated-reward", "repr-report"}
+                     "repr-eval@unrelated-reward", "repr-report", "repr-aux@unrelated-predictive",
+                     "repr-aux-eval@unrelated-predictive"}
     bench |= repr_training | {"repr-pretrain@unrelated-reward"}
     online = {f"{stage}@run0-unrelated-{algo}" for stage in ("online", "online-replay")
               for algo in ("ddpg", "mlddpg")}

@@ -72,12 +72,14 @@ class RepresentationConfig:
     objectives: tuple[str, ...] = OBJECTIVE_NAMES[1:]
     obs: tuple[str, ...] = OBS_TYPES
     size: int = 30000
+    auxiliary: tuple[str, ...] = ("predictive", "self-predictive")  # DDPG, --layer1-mode auxiliary
 
     def __post_init__(self) -> None:
-        bad = [o for o in self.objectives if o not in OBJECTIVE_NAMES]
-        if bad:
-            raise ConfigError(f"representation.objectives has {bad[0]!r}; choose from "
-                              f"{', '.join(OBJECTIVE_NAMES)}")
+        for where, names in (("objectives", self.objectives), ("auxiliary", self.auxiliary)):
+            bad = [o for o in names if o not in OBJECTIVE_NAMES]
+            if bad:
+                raise ConfigError(f"representation.{where} has {bad[0]!r}; choose from "
+                                  f"{', '.join(OBJECTIVE_NAMES)}")
         check_all(self.obs, "representation.obs")
         positive("representation", size=self.size)
 
