@@ -12,6 +12,7 @@ from mlddpg.common.atomic import write_text
 from mlddpg.report import fqe_section
 from mlddpg.report.figures import fqe_scatter
 from mlddpg.report.stats import number_cell as fmt
+from mlddpg.runs.folders import load_runs
 
 
 def per_snapshot(doc: dict) -> list[str]:
@@ -24,13 +25,19 @@ def per_snapshot(doc: dict) -> list[str]:
     return lines
 
 
+def unevaluated(docs: list[dict]) -> list:
+    """The judged runs that trained with evaluation off (data that name no env)."""
+    roots = {Path(d["run"]).parent for d in docs}
+    return [r for root in sorted(roots) for r in load_runs(root) if not r.evaluated]
+
+
 def main(fqe_dir: str, out: str) -> None:
     docs = fqe_section.load(fqe_dir, [])
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
     lines = ["# FQE study: the tables", "", "Written by benchmarks/fqe_table.py from "
              f"{len(docs)} `mlddpg fqe` results (benchmarks/fqe_study.sh)."]
-    lines += fqe_section.section(docs, []) + ["", "## Per snapshot"]
+    lines += fqe_section.section(docs, unevaluated(docs)) + ["", "## Per snapshot"]
     for d in docs:
         lines += per_snapshot(d)
         shutil.copy(d["file"], out_dir / f"{Path(d['run']).name}.fqe.json")

@@ -87,3 +87,33 @@ def test_true_values_are_discounted_returns_from_the_training_reset():
     assert v.shape == (2, 2) and np.all(v < 0)
     np.testing.assert_array_equal(v[0], v[1])  # the same seed's starts for both
     assert v[0, 0] != v[0, 1]  # each rollout its own start and references
+
+
+def test_the_truth_runs_past_a_time_limit_as_fqe_bootstraps_through_it():
+    """Pendulum-v1 cuts episodes at 200 steps; FQE's value goes on past the cut, so the truth's
+    rollouts run until gamma^t < 1e-3: 688 steps at gamma 0.99; at 0.85 (45 steps) the env's
+    own 200 stay."""
+    from mlddpg.config.params import Params
+    from mlddpg.envs.make import lasting
+    from mlddpg.evaluate import fqe_truth
+
+    p = Params()
+    assert fqe_truth.horizon(0.99) == 688 and 0.99 ** 688 < 1e-3 <= 0.99 ** 687
+    assert lasting(p, "Pendulum-v1", 688).gym.max_episode_steps == 688
+    assert lasting(p, "Pendulum-v1", 45) is p and lasting(p, "arm2", 5000) is p
+    actor = Actor(1, 3, 1, 8, [torch.Generator().manual_seed(0)], True, 0.01)
+    with torch.no_grad():
+        actor.out.weight.zero_()
+        actor.out.bias.zero_()
+    long, short = (fqe_truth.true_values("Pendulum-v1", p, "state", actor.eval(), [0], np.zeros(1),
+                                         np.ones(1), 1, g)[0, 0] for g in (0.99, 0.85))
+    rewards = []  # the same rollout by hand: reset from the truth's stream, zero torque
+    import gymnasium as gym
+
+    from mlddpg.common.seeding import numpy_rng
+    env = gym.make("Pendulum-v1", max_episode_steps=688)
+    env.reset(seed=int(numpy_rng(0, "fqe-truth/0/eval-noise").integers(2**31 - 1)))
+    for _ in range(688):
+        rewards.append(env.step(np.zeros(1, dtype=np.float32))[1])
+    np.testing.assert_allclose(long, np.sum(0.99 ** np.arange(688) * rewards), rtol=1e-6)
+    np.testing.assert_allclose(short, np.sum(0.85 ** np.arange(200) * rewards[:200]), rtol=1e-6)

@@ -26,6 +26,19 @@ def plant_config(params: Params, name: str):
     return dataclasses.replace(cfg, id=name) if hasattr(cfg, "id") else cfg
 
 
+def lasting(params: Params, name: str, steps: int) -> Params:
+    """``params`` under which no episode of benchmark ``name`` is cut by a Gymnasium time limit
+    before ``steps`` control steps (``gym.max_episode_steps`` raised where the env's own limit is
+    shorter); a registered plant's tasks count their steps themselves (``Task.episode_steps``)."""
+    cfg = plant_config(params, name)
+    if not hasattr(cfg, "max_episode_steps"):
+        return params
+    own = cfg.max_episode_steps or (gym.spec(name).max_episode_steps or 1000)
+    if own >= steps:
+        return params
+    return dataclasses.replace(params, gym=dataclasses.replace(params.gym, max_episode_steps=steps))
+
+
 def eval_episodes(name: str, params: Params) -> int:
     """Episodes per seed in one evaluation (1 for a plant with one fixed evaluation reference)."""
     return int(getattr(plant_config(params, name), "eval_episodes", 1))

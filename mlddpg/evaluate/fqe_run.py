@@ -27,7 +27,7 @@ from mlddpg.data import erd as erd_mod
 from mlddpg.data.replay import Transitions
 from mlddpg.envs.make import plant_differences, with_plant
 from mlddpg.evaluate import fqe
-from mlddpg.evaluate.fqe_truth import true_values
+from mlddpg.evaluate.fqe_truth import horizon, true_values
 from mlddpg.learn.engine import COMPILE_FROM_STEPS, Engine
 from mlddpg.learn.policy_file import PolicyFile, load_policy
 from mlddpg.runs.spec import read_run_json
@@ -231,7 +231,8 @@ def fqe_run(run_dir: str | Path, params: Params, cfg: FQEConfig, data: Path | No
                                       truth, arr["loss"]),
            "truth": None if truth is None else {
                "episodes": cfg.truth_episodes, "what": "mean discounted return of greedy rollouts "
-               "from the plant's training reset (on the arm its training reference rule)"},
+               "from the plant's training reset (on the arm its training reference rule), past "
+               "the time limit", "min_steps": horizon(gamma)},
            "comparison": comparison}
     doc = _null(doc)
     write_text(Path(out or run_dir) / "fqe.json", json.dumps(doc, indent=2) + "\n")
