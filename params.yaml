@@ -149,6 +149,9 @@ train:                         # DDPG / ML-DDPG (the paper's method and Sec. IV;
   learner: ddpg                # [paper] ddpg | td3 | td3bc: how actor and critic learn, under
                                # any layer 1 (--algo); docs/method.md#learners
   snapshot_interval: 0         # > 0: OUT/policies/step-<n>.pt every n steps (for `mlddpg fqe`)
+  layer1_mode: frozen          # [paper] frozen | auxiliary: layer 1 keeps learning with the
+                               # objective's loss beside the critic's (docs/objectives.md)
+  aux_weight: 1.0              # [ours] auxiliary: the weight of the objective's loss
 
 td3:                           # TD3 (Fujimoto et al. 2018), `--learner td3` and td3bc; scaled action units
   target_noise: 0.2            # [found] target policy smoothing: sigma ...

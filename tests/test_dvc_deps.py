@@ -61,3 +61,22 @@ def test_listing_collapses_a_whole_subpackage():
     assert deps.listing(learn | {"mlddpg/__init__.py"}) == ["mlddpg/__init__.py", "mlddpg/learn"]
     some = {"mlddpg/learn/nets.py", "mlddpg/envs/task.py"}
     assert deps.listing(some) == ["mlddpg/envs", "mlddpg/learn/nets.py"]
+
+
+def test_every_parameter_a_stage_names_is_in_params_yaml():
+    """`dvc repro` refuses a stage whose params entry params.yaml lacks (the tiny pipeline of
+    the tests writes every default, so only this check sees params.yaml itself)."""
+    import yaml
+
+    params = yaml.safe_load((ROOT / "params.yaml").read_text())
+    stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
+    missing = set()
+    for name, stage in stages.items():
+        for key in (k for k in stage.get("params", []) if isinstance(k, str) and "${" not in k):
+            node = params
+            for part in key.split("."):
+                if not isinstance(node, dict) or part not in node:
+                    missing.add(f"{name}: {key}")
+                    break
+                node = node[part]
+    assert not missing, sorted(missing)
