@@ -25,7 +25,6 @@ from mlddpg.envs.make import lasting
 from mlddpg.evaluate.rollout import Evaluator
 from mlddpg.learn.nets import Actor
 
-
 TAIL = 1e-3  # a truth rollout runs until gamma^t < TAIL (the part of the value left out)
 
 
