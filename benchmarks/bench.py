@@ -104,8 +104,13 @@ def _child(*args: str, env: dict | None = None) -> float:
 
     out = subprocess.run([sys.executable, __file__, *args], capture_output=True, text=True, check=True,
                          env=None if env is None else os.environ | env,
-                         preexec_fn=lambda: os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count())))
+                         preexec_fn=_every_core)
     return float(out.stdout.strip().splitlines()[-1])
+
+
+def _every_core() -> None:
+    """A child process starts on every core (OpenMP binds its threads to the mask it starts with)."""
+    os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count()))
 
 
 def _child_rate(k: int, compiled: bool, threads: int, name: str = "ddpg") -> float:
@@ -419,9 +424,11 @@ def bench_busy(rounds: int = 2) -> None:
           f"when busy: {'met' if loss <= 1.5 else 'NOT met'} ({loss:.2f}x)")
 
 
-def _fqe_child(policies: int, seeds: int, compiled: bool) -> None:
+def _fqe_child(policies: int, seeds: int, compiled: bool, threads: int = 1) -> None:
     """Member-updates/s of mlddpg's FQE step: ``policies`` x ``seeds`` members in one batch,
-    on the arm's 30K o_unrelated transitions, Q hidden 100, batch 64, one thread."""
+    on the arm's 30K o_unrelated transitions, Q hidden 100, batch 64, on ``threads`` threads;
+    the one-time table of next actions (``fqe.next_action_table``) counted, spread over the
+    default 20,000 steps."""
     import torch
 
     from mlddpg.common.threads import setup_threads
@@ -430,7 +437,7 @@ def _fqe_child(policies: int, seeds: int, compiled: bool) -> None:
     from mlddpg.learn import engine
     from mlddpg.learn.nets import Actor
 
-    setup_threads(1)
+    setup_threads(threads)
     tr = Transitions.from_erd(collect.collect(Params(), "arm2", 30_000, seed=0), "unrelated")
     actors = [Actor(seeds, 18, 2, 100, [torch.Generator().manual_seed(1000 * i + k) for k in range(seeds)],
                     True, 0.01) for i in range(policies)]
@@ -438,46 +445,61 @@ def _fqe_child(policies: int, seeds: int, compiled: bool) -> None:
     members = fqe.members_of(policies, range(seeds))
     cfg = FQEConfig()  # the defaults: Q hidden 100, batch 64
     st = fqe.start_state(18, 2, members, cfg, tr.obs)
-    step = engine.wrap(engine.Engine(compiled, 1), fqe, "fqe_step")
+    step = engine.wrap(engine.Engine(compiled, threads), fqe, "fqe_step")
+    t = time.perf_counter()
+    table = fqe.next_action_table(policy, tr.next_obs, len(members))
+    once = time.perf_counter() - t  # pi(o') of every row: once per fit, spread over cfg.steps
 
     def run(n: int) -> None:
         for _ in range(n):
-            step(st, policy, tr.batch(tr.indices(st.gens, cfg.batch)), 0.99)
+            idx = tr.indices(st.gens, cfg.batch)
+            batch = tr.batch(idx)
+            step(st, fqe.next_actions(table, policy, idx, batch), batch, 0.99)
 
     run(20)  # warm up (and compile)
     rates = []
     for _ in range(3):
         t = time.perf_counter()
         run(100)
-        rates.append(len(members) * 100 / (time.perf_counter() - t))
+        rates.append(len(members) * 100 / (time.perf_counter() - t + once * 100 / cfg.steps))
     print(statistics.median(rates))
 
 
 def bench_fqe(rounds: int = 3) -> None:
     """FQE at 20 policies x 5 seeds as one batch (compiled) beside d3rlpy 2.8.1's FQE, which
-    fits one policy at a time (benchmarks/d3rlpy_fqe.py in its own venv), interleaved rounds."""
+    fits one policy at a time (benchmarks/d3rlpy_fqe.py in its own venv), on 1 and on 2 threads
+    each (the same count on both sides), interleaved rounds, medians."""
     import subprocess
     from pathlib import Path
 
     here = Path(__file__).parent
     py, erd = here / ".venv-d3rlpy" / "bin" / "python", here.parent / "data" / "erd" / "arm2-s0.npz"
-    ours, theirs = [], []
+    ours, theirs = {1: [], 2: []}, {1: [], 2: []}
     for _ in range(rounds):
-        if py.exists() and erd.exists():
-            out = subprocess.run([str(py), str(here / "d3rlpy_fqe.py"), str(erd), "300", "3"],
-                                 capture_output=True, text=True, check=True)
-            theirs.append(float(out.stdout.strip().splitlines()[-1]))
-        ours.append(_child("_fqe", "20", "5", "1"))
-    print("== fitted Q evaluation (arm 30K o_unrelated, Q hidden [100, 100], batch 64, 1 thread) ==")
-    rate = statistics.median(ours)
-    print(f"mlddpg FQE compiled, 20 policies x 5 seeds: {rate:8,.0f} policy-updates/s "
-          f"(rounds: {_rounds(ours)})")
-    if not theirs:
-        print("(d3rlpy not run: `make bench-d3rlpy-env` and `make repro` (its ERD) first)")
-        return
-    ref = statistics.median(theirs)
-    print(f"d3rlpy 2.8.1 FQE, one policy             : {ref:8,.0f} updates/s (rounds: {_rounds(theirs)})")
-    print(f"target >= 10x d3rlpy: {'met' if rate >= 10 * ref else 'NOT met'} ({rate / ref:.1f}x)")
+        for threads in (1, 2):
+            if py.exists() and erd.exists():
+                out = subprocess.run([str(py), str(here / "d3rlpy_fqe.py"), str(erd), "300", "3",
+                                      str(threads)], capture_output=True, text=True, check=True,
+                                     preexec_fn=_every_core)
+                theirs[threads].append(float(out.stdout.strip().splitlines()[-1]))
+            ours[threads].append(_child("_fqe", "20", "5", "1", str(threads)))
+    print("== fitted Q evaluation (arm 30K o_unrelated, Q hidden [100, 100], batch 64) ==")
+    for threads in (1, 2):
+        rate = statistics.median(ours[threads])
+        print(f"mlddpg FQE compiled, 20 policies x 5 seeds, {threads} thread(s): {rate:8,.0f} "
+              f"policy-updates/s (rounds: {_rounds(ours[threads])})")
+        if not theirs[threads]:
+            print("(d3rlpy not run: `make bench-d3rlpy-env` and `make repro` (its ERD) first)")
+            continue
+        ref = statistics.median(theirs[threads])
+        print(f"d3rlpy 2.8.1 FQE, one policy, {threads} thread(s)          : {ref:8,.0f} updates/s "
+              f"(rounds: {_rounds(theirs[threads])})")
+        print(f"at {threads} thread(s) each: {rate / ref:.1f}x d3rlpy")
+    if theirs[1]:
+        best = max((statistics.median(v), t) for t, v in ours.items())
+        ref = max((statistics.median(v), t) for t, v in theirs.items())
+        print(f"target >= 10x d3rlpy, each at its faster thread count (ours {best[1]}, d3rlpy's "
+              f"{ref[1]}): {'met' if best[0] >= 10 * ref[0] else 'NOT met'} ({best[0] / ref[0]:.1f}x)")
 
 
 SECTIONS = {"collect": bench_collect, "octopus": bench_octopus, "learn": bench_learn,
@@ -491,7 +513,7 @@ def main() -> None:
     if sys.argv[1:2] == ["_online"]:
         return _online_child(int(sys.argv[2]), sys.argv[3])
     if sys.argv[1:2] == ["_fqe"]:
-        return _fqe_child(int(sys.argv[2]), int(sys.argv[3]), bool(int(sys.argv[4])))
+        return _fqe_child(int(sys.argv[2]), int(sys.argv[3]), bool(int(sys.argv[4])), int(sys.argv[5]))
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("sections", nargs="*", choices=[[], *SECTIONS], default=[])
     args = ap.parse_args()

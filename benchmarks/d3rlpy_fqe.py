@@ -1,11 +1,12 @@
 """d3rlpy 2.8.1's fitted Q evaluation rate (run in benchmarks/.venv-d3rlpy: `make bench-d3rlpy-env`).
 
-    d3rlpy_fqe.py ERD UPDATES REPEATS
+    d3rlpy_fqe.py ERD UPDATES REPEATS [THREADS]
 
 One FQE (one policy: a d3rlpy DDPG built on the data, hidden [100, 100]) on the ERD's 30,000
-o_unrelated transitions as d3rlpy's MDPDataset, Q hidden [100, 100], batch 64, one thread, on
-the CPU; ``FQE.update`` on a sampled mini-batch per step (its own sampling and host syncs
-included, as its ``fit`` runs them). Prints the median of the repeats: updates per second.
+o_unrelated transitions as d3rlpy's MDPDataset, Q hidden [100, 100], batch 64, THREADS torch
+threads (default 1), on the CPU; ``FQE.update`` on a sampled mini-batch per step (its own
+sampling and host syncs included, as its ``fit`` runs them). Prints the median of the repeats:
+updates per second.
 """
 
 import statistics
@@ -28,8 +29,8 @@ def _dataset(path: str, size: int = 30000):
                                      (ends & (term == 0)).astype(np.float32))
 
 
-def main(path: str, updates: int = 300, repeats: int = 3) -> None:
-    torch.set_num_threads(1)
+def main(path: str, updates: int = 300, repeats: int = 3, threads: int = 1) -> None:
+    torch.set_num_threads(threads)
     d3rlpy.seed(0)
     data = _dataset(path)
     enc = d3rlpy.models.VectorEncoderFactory

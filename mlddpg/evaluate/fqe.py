@@ -70,13 +70,36 @@ class FQEState:
     gens: list[torch.Generator]
 
 
-def fqe_step(st: FQEState, policy: Actor, batch: Batch, gamma: float) -> torch.Tensor:
-    """One regression step of every member: pi(o') by the frozen stacked policy, the loss, Adam."""
-    with torch.no_grad():
-        next_action = policy(batch.next_obs)
+def fqe_step(st: FQEState, next_action: torch.Tensor, batch: Batch, gamma: float) -> torch.Tensor:
+    """One regression step of every member on its mini-batch, given pi(o') for it: the loss, Adam."""
     loss = fqe_loss(st.q, st.q_target, batch, next_action, gamma)
     st.opt.step(torch.autograd.grad(loss.sum(), st.opt.params))
     return loss.detach()
+
+
+TABLE_FLOATS = 1 << 26  # pi(o') of every row is kept while members x rows x p fits (256 MB)
+
+
+@torch.no_grad()
+def next_action_table(policy: Actor, next_obs: torch.Tensor, members: int,
+                      chunk: int = 2048) -> torch.Tensor | None:
+    """(members, N, p): pi_b(o'_i) of every member b for every row i, computed once (the policy
+    is fixed while Q is fitted, so every step would recompute the same values), in chunks of
+    rows; None where it would exceed ``TABLE_FLOATS``."""
+    p = policy.out.weight.shape[2]
+    if members * len(next_obs) * p > TABLE_FLOATS:
+        return None
+    return torch.cat([policy(next_obs[i:i + chunk].expand(members, -1, -1))
+                      for i in range(0, len(next_obs), chunk)], dim=1)
+
+
+@torch.no_grad()
+def next_actions(table: torch.Tensor | None, policy: Actor, idx: torch.Tensor,
+                 batch: Batch) -> torch.Tensor:
+    """pi(o') of a mini-batch: looked up in ``table`` at rows ``idx`` (K, B), or computed."""
+    if table is None:
+        return policy(batch.next_obs)
+    return torch.gather(table, 1, idx.unsqueeze(-1).expand(-1, -1, table.shape[2]))
 
 
 def start_state(obs_dim: int, act_dim: int, members: Sequence[tuple[int, int]], cfg: FQEConfig,
@@ -100,9 +123,12 @@ def fit(tr: Transitions, policy: Actor, members: Sequence[tuple[int, int]], cfg:
     the loss (members,) at every copy into Q', stacked (copies, members)."""
     st = start_state(tr.obs.shape[1], tr.action_dim(), members, cfg, tr.obs)
     step = wrap(engine, sys.modules[__name__], "fqe_step")
+    table = next_action_table(policy, tr.next_obs, len(members))
     losses = []
     for n in range(1, cfg.steps + 1):
-        loss = step(st, policy, tr.batch(tr.indices(st.gens, cfg.batch)), gamma)
+        idx = tr.indices(st.gens, cfg.batch)
+        batch = tr.batch(idx)
+        loss = step(st, next_actions(table, policy, idx, batch), batch, gamma)
         if n % cfg.target_update == 0:
             st.q_target.load_state_dict(st.q.state_dict())
             losses.append(loss.numpy())
