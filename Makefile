@@ -85,7 +85,7 @@ test: $(STAMP)
 docs: $(STAMP)
 	$(VENV)/bin/mkdocs build --strict
 
-bench: $(STAMP) bench-sb3-env
+bench: $(STAMP) bench-sb3-env bench-d3rlpy-env
 	$(PY) benchmarks/bench.py
 
 clean-venv:

@@ -17,6 +17,12 @@ representation:
   - inverse
   - reward
   - next-observation
+  - self-predictive
+  - sale
+  - multistep
+  auxiliary:
+  - predictive
+  - self-predictive
   obs:
   - unrelated
   - redundant
@@ -38,8 +44,9 @@ gym:
   noise_per_dim: 2
   frames: 4
   action_frames: 3
-  ou_theta: 0.6
-  ou_std_fraction: 0.2
+  ou:
+    theta: 0.6
+    std_fraction: 0.2
   eval_episodes: 5
   eval_seed: 20160912
   max_episode_steps: 0
@@ -51,8 +58,8 @@ arm2:
   - 0.5
   - 0.5
   gear:
-  - 15.0
-  - 7.5
+  - 24.5
+  - 12.25
   damping:
   - 1.0
   - 0.5
@@ -70,8 +77,7 @@ arm2:
   action_frames: 5
   ou:
     theta: 0.6
-    sigma: 0.3
-    mu: 0.0
+    std_fraction: 0.2
 octopus:
   food:
   - 10.0
@@ -85,8 +91,8 @@ octopus:
   action_frames: 3
   ou:
     theta: 0.05
-    sigma: 0.15
-    mu: 0.5
+    std_fraction: 0.2
+    start: stationary
 collect:
   env: arm2
   size: 90000
@@ -96,6 +102,10 @@ network:
   hidden: 100
   batch_norm: true
   bn_momentum: 0.01
+  bn_init: unit
+  bn_placement: input
+  critic_action: layer2
+  actor_output: linear
 pretrain:
   data: data/erd/arm2-s0.npz
   obs: unrelated
@@ -108,6 +118,8 @@ pretrain:
   reward_weight: 10.0
   target_gradient: false
   objective: predictive
+  ema: 0.01
+  horizon: 5
   log_interval: 100
   threads: 1
 train:
@@ -117,7 +129,7 @@ train:
   size: 30000
   seeds: 0-4
   model: data/models/{env}-{obs}-{size}{objective}.pt
-  out: data/runs/{env}-{obs}-{size}-{algo}{objective}
+  out: data/runs/{env}-{obs}-{size}-{algo}{objective}{learner}{mode}
   steps: 40000
   batch_size: 64
   actor_lr: 0.0001
@@ -132,12 +144,55 @@ train:
   threads: 0
   engine: auto
   eval_workers: 1
+  learner: ddpg
+  snapshot_interval: 0
+  layer1_mode: frozen
+  aux_weight: 1.0
+td3:
+  target_noise: 0.2
+  noise_clip: 0.5
+  policy_delay: 2
+td3bc:
+  alpha: 2.5
+fqe:
+  steps: 2000
+  lr: 0.001
+  batch: 64
+  target_update: 100
+  hidden: 100
+  truth_episodes: 5
+  bootstrap_samples: 2000
+  seed: 0
+  threads: 1
+fqe_study:
+  obs:
+  - unrelated
+  size: 30000
+  steps: 2000
+  snapshot_interval: 500
+online:
+  warmup: 1000
+  noise_fraction: 0.0
+  model_steps: 1
+  model_sync: 1000
+online_grid:
+  obs:
+  - unrelated
+  algo:
+  - ddpg
+  - mlddpg
+  runs:
+  - name: arm2
+    env: arm2
+    seeds: 0-1
+    steps: 2000
 eval:
   record: true
   threads: 1
 report:
   runs: data/runs
   evals: data/eval
+  fqe: data/fqe
   out: data/report
   final_steps: 1000
   settle_eps: 0.05
