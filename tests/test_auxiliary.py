@@ -61,7 +61,7 @@ def _reference_step(lr, opts, batch, cfg):
 @pytest.mark.slow
 @pytest.mark.parametrize("name,pretrained,compiled", [
     ("predictive", False, False), ("self-predictive", True, False), ("self-predictive", True, True),
-    ("reconstruction", False, True)])
+    ("reconstruction", False, True), ("sale", False, True)])
 def test_auxiliary_step_equals_plain_autograd(tr, name, pretrained, compiled):
     seeds = (0, 3)
     ref = _aux_learner(seeds, name, pretrained)

@@ -1,6 +1,7 @@
 """Representation objectives: each is one loss on the same layer 1, which then drops into the
 same ML-DDPG loop; the probes and the pictures of the learned state."""
 
+import copy
 import dataclasses
 
 import numpy as np
@@ -154,6 +155,17 @@ def test_a_sale_layer_keeps_avg_l1_norm_in_actor_critic_and_policy_file(arm_erd,
         torch.testing.assert_close(z.abs().mean(-1), torch.ones(2, 50))  # AvgL1Norm: mean |z_i| = 1
         torch.testing.assert_close(z, avg_l1_norm(res.model.state.pre_activation(o)))
     assert (z < 0).any()  # not a relu output
+    b = Transitions.from_erd(arm_erd.prefix(1000), "unrelated").batch(torch.arange(64).expand(2, -1))
+    model = copy.deepcopy(res.model).train()  # (a training-mode pass moves batch-norm statistics)
+    with torch.no_grad():  # the loss by hand: || head([z(o), a]) - z(o') ||^2, batch statistics
+        def z_of(o):
+            m, v = o.mean(1, keepdim=True), o.var(1, unbiased=False, keepdim=True)
+            x = (o - m) / torch.sqrt(v + 1e-5) * model.state.norm.weight + model.state.norm.bias
+            return avg_l1_norm(torch.baddbmm(model.state.linear.bias, x, model.state.linear.weight))
+        pred = model.head(torch.cat((z_of(b.obs), b.action), -1))
+        want = (z_of(b.next_obs) - pred).square().sum(-1).mean(-1)
+        got = pretrain.objective("sale").loss(model, b, cfg)[0]
+    torch.testing.assert_close(got, want, rtol=1e-5, atol=1e-6)
     blob = {"state_dict": res.model.state_dict(), "seeds": [0, 1], "network": to_dict(P.network)}
     lr = ddpg.make_learner(18, 2, (0, 1), P.network, P.train, pretrain.state_layer(blob, (0, 1), P.network))
     for net in (lr.actor, lr.critic, lr.actor_target, lr.critic_target):
