@@ -1115,6 +1115,7 @@ stages:
       - data/representation/eval
       - data/erd
       - data/models
+      - data/fqe
       - mlddpg/__init__.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py

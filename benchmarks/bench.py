@@ -100,17 +100,18 @@ def _arm_transitions():
 def _child(*args: str, env: dict | None = None) -> float:
     """One configuration (``bench.py _learn|_online ...``) in a fresh process started on every
     core (OpenMP binds its threads to the mask it starts with); its last printed number."""
+    return _last_number([sys.executable, __file__, *args], env)
+
+
+def _last_number(cmd: list[str], env: dict | None = None) -> float:
+    """Run ``cmd`` started on every core (OpenMP binds its threads to the mask it starts with);
+    the last number it prints."""
     import subprocess
 
-    out = subprocess.run([sys.executable, __file__, *args], capture_output=True, text=True, check=True,
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True,
                          env=None if env is None else os.environ | env,
-                         preexec_fn=_every_core)
+                         preexec_fn=lambda: os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count())))
     return float(out.stdout.strip().splitlines()[-1])
-
-
-def _every_core() -> None:
-    """A child process starts on every core (OpenMP binds its threads to the mask it starts with)."""
-    os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count()))
 
 
 def _child_rate(k: int, compiled: bool, threads: int, name: str = "ddpg") -> float:
@@ -450,17 +451,11 @@ def _fqe_child(policies: int, seeds: int, compiled: bool, threads: int = 1) -> N
     table = fqe.next_action_table(policy, tr.next_obs, len(members))
     once = time.perf_counter() - t  # pi(o') of every row: once per fit, spread over cfg.steps
 
-    def run(n: int) -> None:
-        for _ in range(n):
-            idx = tr.indices(st.gens, cfg.batch)
-            batch = tr.batch(idx)
-            step(st, fqe.next_actions(table, policy, idx, batch), batch, 0.99)
-
-    run(20)  # warm up (and compile)
+    fqe.regress(st, step, policy, table, tr, cfg, 0.99, range(1, 21))  # warm up (and compile)
     rates = []
-    for _ in range(3):
+    for r in range(3):
         t = time.perf_counter()
-        run(100)
+        fqe.regress(st, step, policy, table, tr, cfg, 0.99, range(21 + 100 * r, 121 + 100 * r))
         rates.append(len(members) * 100 / (time.perf_counter() - t + once * 100 / cfg.steps))
     print(statistics.median(rates))
 
@@ -469,7 +464,6 @@ def bench_fqe(rounds: int = 3) -> None:
     """FQE at 20 policies x 5 seeds as one batch (compiled) beside d3rlpy 2.8.1's FQE, which
     fits one policy at a time (benchmarks/d3rlpy_fqe.py in its own venv), on 1 and on 2 threads
     each (the same count on both sides), interleaved rounds, medians."""
-    import subprocess
     from pathlib import Path
 
     here = Path(__file__).parent
@@ -478,10 +472,8 @@ def bench_fqe(rounds: int = 3) -> None:
     for _ in range(rounds):
         for threads in (1, 2):
             if py.exists() and erd.exists():
-                out = subprocess.run([str(py), str(here / "d3rlpy_fqe.py"), str(erd), "300", "3",
-                                      str(threads)], capture_output=True, text=True, check=True,
-                                     preexec_fn=_every_core)
-                theirs[threads].append(float(out.stdout.strip().splitlines()[-1]))
+                theirs[threads].append(_last_number([str(py), str(here / "d3rlpy_fqe.py"), str(erd),
+                                                     "300", "3", str(threads)]))
             ours[threads].append(_child("_fqe", "20", "5", "1", str(threads)))
     print("== fitted Q evaluation (arm 30K o_unrelated, Q hidden [100, 100], batch 64) ==")
     for threads in (1, 2):

@@ -38,7 +38,7 @@ def main(path: str, updates: int = 300, repeats: int = 3, threads: int = 1) -> N
                                      critic_encoder_factory=enc([100, 100])).create(device="cpu:0")
     policy.build_with_dataset(data)
     fqe = d3rlpy.ope.FQE(algo=policy, config=d3rlpy.ope.FQEConfig(
-        batch_size=64, encoder_factory=enc([100, 100]), target_update_interval=1000), device="cpu:0")
+        batch_size=64, encoder_factory=enc([100, 100]), target_update_interval=100), device="cpu:0")
     fqe.build_with_dataset(data)
     for _ in range(20):
         fqe.update(data.sample_transition_batch(64))

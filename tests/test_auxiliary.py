@@ -8,12 +8,13 @@ import json
 
 import pytest
 import torch
+from reference import actor_and_targets
 from typer.testing import CliRunner
 
 from mlddpg.cli import app
 from mlddpg.config.algorithms import label, run_algo
 from mlddpg.config.params import Params
-from mlddpg.learn import auxiliary, ddpg, engine, pretrain, td3
+from mlddpg.learn import auxiliary, ddpg, engine, learners, pretrain, td3
 
 P = Params()
 NET = P.network
@@ -29,7 +30,7 @@ def _aux_learner(seeds, name, pretrained, make=ddpg.make_learner, cfg=CFG):
     lr = make(18, 2, seeds, NET, cfg, None)
     model = auxiliary.model_network(name, len(seeds), 18, 2, NET, seeds, None)
     pcfg = dataclasses.replace(P.pretrain, objective=name, ema=0.1)
-    return auxiliary.attach(lr, model, name, cfg, pcfg, pretrained)
+    return auxiliary.attach(lr, model, pretrain.objective(name), cfg, pcfg, pretrained)
 
 
 def _reference_step(lr, opts, batch, cfg):
@@ -49,13 +50,7 @@ def _reference_step(lr, opts, batch, cfg):
                 t.copy_(t + aux.cfg.ema * (s - t))
             for t, s in zip(aux.model.target.buffers(), aux.model.state.buffers()):
                 t.copy_(s)
-    aloss = ddpg.actor_loss(lr.actor, lr.critic, batch.obs, cfg.saturation_weight, cfg.saturation_bound)
-    opts[1].zero_grad()
-    aloss.sum().backward()
-    opts[1].step()
-    ddpg.soft_update(lr.actor_target, lr.actor, cfg.tau)
-    ddpg.soft_update(lr.critic_target, lr.critic, cfg.tau)
-    return closs.detach(), aloss.detach()
+    return closs.detach(), actor_and_targets(lr, opts[1], batch, cfg)
 
 
 @pytest.mark.slow
@@ -104,7 +99,7 @@ def test_the_actor_loss_never_reaches_the_shared_layer_and_the_ema_copy_gets_no_
     assert not any(p.requires_grad for p in lr.aux.model.target.parameters())  # outside the graph
     assert not {id(p) for p in lr.aux.model.target.parameters()} & \
         {id(p) for p in lr.aux.opt.params + lr.critic_opt.params}
-    # a weight of 0 leaves the objective out: the same step as the critic's loss alone
+    # the objective's weight reaches layer 1: 0 and 0.5 move it differently on the same batch
     zero = dataclasses.replace(CFG, aux_weight=0.0)
     a, b = _aux_learner((0,), "predictive", False, cfg=zero), _aux_learner((0,), "predictive", False)
     step = engine.step_function(engine.Engine(compiled=False, threads=1))
@@ -118,8 +113,7 @@ def test_an_auxiliary_learner_resumes_exactly_and_td3_shares_the_layer_with_both
     a = _aux_learner((0, 1), "self-predictive", False, make=td3.make_twin_learner)
     assert a.critic.state is a.critic2.state is a.actor.state
     assert a.critic2_target.state is not a.critic.state
-    step = pytest.importorskip("mlddpg.learn.learners").TD3.stepper(
-        engine.Engine(compiled=False, threads=1), {})
+    step = learners.TD3.stepper(engine.Engine(compiled=False, threads=1), {})
     for n in range(1, 4):
         step(a, tr.batch(tr.indices(a.gens, 64)), CFG, n)
     b = _aux_learner((0, 1), "self-predictive", False, make=td3.make_twin_learner)

@@ -193,7 +193,8 @@ def test_windows_never_cross_an_episode_boundary():
     assert tr.window_starts(1).tolist() == list(range(n))
     assert len(tr.window_starts(5)) == 0
     gens = [torch.Generator().manual_seed(s) for s in (0, 1)]
-    idx = tr.window_indices(gens, 200, 3)
+    cfg = dataclasses.replace(P.pretrain, batch_size=200, horizon=3)
+    idx = pretrain.sample(tr, gens, cfg, pretrain.window_rows(tr, cfg))
     assert idx.shape == (2, 200, 3)
     assert (ep[idx] == ep[idx[..., :1]]).all() and (idx[..., 1:] - idx[..., :-1] == 1).all()
     assert set(idx[..., 0].flatten().tolist()) == {0, 5, 6}
@@ -206,7 +207,7 @@ def test_multistep_at_horizon_one_is_l_m_plus_a_termination_term(arm_erd):
     tr = Transitions.from_erd(arm_erd.prefix(500), "unrelated")
     model = pretrain.build_model(2, 18, 2, P.network, (0, 1), "multistep").train()
     gens = [torch.Generator().manual_seed(s) for s in (0, 1)]
-    idx = pretrain.sample(pretrain.objective("multistep"), tr, gens, cfg)
+    idx = pretrain.sample(tr, gens, cfg, pretrain.window_rows(tr, cfg))
     assert idx.shape == (2, 64, 1)
     with torch.no_grad():
         loss, first, reward = multistep_loss(model, tr.batch(idx), cfg)

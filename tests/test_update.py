@@ -6,6 +6,7 @@ import dataclasses
 
 import pytest
 import torch
+from reference import actor_and_targets
 
 from mlddpg.config.params import Params
 from mlddpg.data.replay import Batch
@@ -40,13 +41,7 @@ def _reference_step(lr, opts, batch: Batch, cfg) -> tuple[torch.Tensor, torch.Te
     opts[0].zero_grad()
     closs.sum().backward()
     opts[0].step()
-    aloss = ddpg.actor_loss(lr.actor, lr.critic, batch.obs, cfg.saturation_weight, cfg.saturation_bound)
-    opts[1].zero_grad()
-    aloss.sum().backward()
-    opts[1].step()
-    ddpg.soft_update(lr.actor_target, lr.actor, cfg.tau)
-    ddpg.soft_update(lr.critic_target, lr.critic, cfg.tau)
-    return closs.detach(), aloss.detach()
+    return closs.detach(), actor_and_targets(lr, opts[1], batch, cfg)
 
 
 @pytest.mark.slow

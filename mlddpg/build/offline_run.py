@@ -102,11 +102,12 @@ def auxiliary_attach(p: Params, c: TrainConfig, kind: str, objective: str, model
     if kind == "random":
         raise UserError("--layer1-mode auxiliary keeps layer 1 learning: --algo ddpg (a fresh layer) "
                         "or mlddpg (the pre-trained one), not mlddpg-random")
-    auxiliary.objective_for(objective)
+    obj = pretrain.one_step_objective(objective, "--layer1-mode auxiliary trains it on the "
+                                      "learning step's own mini-batch")
     blob = pretrain.load(model_path) if kind == "pretrained" else None
     model = auxiliary.model_network(objective, len(seeds), tr.obs.shape[1], tr.action_dim(),
                                     p.network, seeds, blob)
-    return partial(auxiliary.attach, model=model, name=objective, cfg=c, pcfg=p.pretrain,
+    return partial(auxiliary.attach, model=model, objective=obj, cfg=c, pcfg=p.pretrain,
                    pretrained=blob is not None)
 
 

@@ -50,9 +50,7 @@ def source_over(p: Params, data: online.SeedData, collector, obs: str, mean, std
     (``pretrain.steps``) on the data so far; it keeps learning only while collecting."""
     model = None
     if algo.layer1 == "pretrained":
-        if pretrain.objective(objective).window:
-            raise UserError(f"objective {objective} learns from windows of a fixed ERD; online runs "
-                            "pre-train with a one-step objective")
+        pretrain.one_step_objective(objective, "online runs pre-train on their growing data")
         model = pretrain.build_model(len(data.seeds), data.arrays[f"obs_{obs}"].shape[2],
                                      data.arrays["action"].shape[2], p.network, data.seeds, objective)
     o = p.online

@@ -76,15 +76,9 @@ class Transitions:
             return torch.zeros(0, dtype=torch.long)
         return torch.nonzero(self.episode[:n] == self.episode[horizon - 1:]).squeeze(1)
 
-    def window_indices(self, gens: Sequence[torch.Generator], batch_size: int,
-                       horizon: int) -> torch.Tensor:
-        """(K, B, horizon) rows of windows whose starts are uniform over ``window_starts``,
-        row k's drawn from seed k's own generator."""
-        starts = self.window_starts(horizon)
-        if len(starts) == 0:
-            raise ValueError(f"no episode holds {horizon} consecutive transitions")
-        first = starts[uniform_indices(len(starts), gens, batch_size)]
-        return first.unsqueeze(-1) + torch.arange(horizon)
+    def windows(self, horizon: int) -> torch.Tensor:
+        """(W, horizon) rows of every window of ``horizon`` transitions inside one episode."""
+        return self.window_starts(horizon).unsqueeze(-1) + torch.arange(horizon)
 
     def action_dim(self) -> int:
         return self.action.shape[1]

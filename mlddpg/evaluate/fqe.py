@@ -124,8 +124,17 @@ def fit(tr: Transitions, policy: Actor, members: Sequence[tuple[int, int]], cfg:
     st = start_state(tr.obs.shape[1], tr.action_dim(), members, cfg, tr.obs)
     step = wrap(engine, sys.modules[__name__], "fqe_step")
     table = next_action_table(policy, tr.next_obs, len(members))
+    return st, np.array(regress(st, step, policy, table, tr, cfg, gamma, range(1, cfg.steps + 1),
+                                progress))
+
+
+def regress(st: FQEState, step, policy: Actor, table: torch.Tensor | None, tr: Transitions,
+            cfg: FQEConfig, gamma: float, numbers: range, progress=None) -> list[np.ndarray]:
+    """Regression steps ``numbers`` (1-based) of every member with ``step`` (``fqe_step`` under
+    an engine): each member's own mini-batch, pi(o') from ``table``, Q copied into Q' every
+    ``cfg.target_update`` steps; the losses (members,) at those copies."""
     losses = []
-    for n in range(1, cfg.steps + 1):
+    for n in numbers:
         idx = tr.indices(st.gens, cfg.batch)
         batch = tr.batch(idx)
         loss = step(st, next_actions(table, policy, idx, batch), batch, gamma)
@@ -134,7 +143,7 @@ def fit(tr: Transitions, policy: Actor, members: Sequence[tuple[int, int]], cfg:
             losses.append(loss.numpy())
         if progress is not None:
             progress(1)
-    return st, np.array(losses)
+    return losses
 
 
 @torch.no_grad()

@@ -22,7 +22,6 @@ from dataclasses import dataclass
 
 import torch
 
-from mlddpg.common.errors import UserError
 from mlddpg.config.params import NetworkConfig, PretrainConfig, TrainConfig
 from mlddpg.learn import pretrain
 from mlddpg.learn.nets import frozen_stats
@@ -56,29 +55,17 @@ def auxiliary_loss(aux: Auxiliary, batch) -> torch.Tensor:
         return aux.objective.loss(aux.model, batch, aux.cfg)[0]
 
 
-def objective_for(name: str) -> Objective:
-    """The objective of an auxiliary run; a window objective needs other batches than the
-    learning step's (one line, exit 2)."""
-    obj = pretrain.objective(name)
-    if obj.window:
-        raise UserError(f"objective {name} learns from windows of transitions; --layer1-mode "
-                        "auxiliary trains on the learning step's own mini-batch (a one-step objective)")
-    return obj
-
-
 def model_network(name: str, k: int, obs_dim: int, act_dim: int, net: NetworkConfig,
                   seeds: Sequence[int], blob: dict | None) -> torch.nn.Module:
     """The objective's model network for seeds ``seeds``: fresh (stream "model-init"), or the
-    pre-trained one of model file ``blob`` (its seeds picked out)."""
+    pre-trained one of model file ``blob`` (``pretrain.seed_state``)."""
     model = pretrain.build_model(k, obs_dim, act_dim, net, seeds, name)
     if blob is not None:
-        have = list(blob["seeds"])
-        idx = torch.tensor([have.index(s) for s in seeds])
-        model.load_state_dict({key: v.index_select(0, idx) for key, v in blob["state_dict"].items()})
+        model.load_state_dict(pretrain.seed_state(blob, seeds, net))
     return model
 
 
-def attach(lr, model: torch.nn.Module, name: str, cfg: TrainConfig, pcfg: PretrainConfig,
+def attach(lr, model: torch.nn.Module, objective: Objective, cfg: TrainConfig, pcfg: PretrainConfig,
            pretrained: bool):
     """Share one layer 1 between the learner's online networks and ``model`` (the model's own
     where ``pretrained``, else the critic's fresh one), re-copy the targets' layer 1, rebuild
@@ -100,14 +87,9 @@ def attach(lr, model: torch.nn.Module, name: str, cfg: TrainConfig, pcfg: Pretra
     shared = {id(p) for p in layer.parameters()}
     lr.actor_opt = Adam([p for p in lr.actor.parameters() if p.requires_grad and id(p) not in shared],
                         cfg.actor_lr)
-    critics = [m for k, m in nets.items() if k.startswith("critic")]
-    params, seen = [], set()
-    for c in critics:
-        for p in c.parameters():
-            if p.requires_grad and id(p) not in seen:
-                seen.add(id(p))
-                params.append(p)
-    lr.critic_opt = Adam(params, cfg.critic_lr)
+    critics = {id(p): p for k, m in nets.items() if k.startswith("critic")
+               for p in m.parameters() if p.requires_grad}  # the shared layer once, in order
+    lr.critic_opt = Adam(list(critics.values()), cfg.critic_lr)
     head = [p for p in trainable(model) if id(p) not in shared]
-    lr.aux = Auxiliary(objective_for(name), model, Adam(head, pcfg.lr), pcfg, cfg.aux_weight)
+    lr.aux = Auxiliary(objective, model, Adam(head, pcfg.lr), pcfg, cfg.aux_weight)
     return lr

@@ -103,7 +103,7 @@ class StateLayer(nn.Module):
     """Layer 1, o -> s = relu(W BN(o) + b): the learned state (100 units).
 
     A layer pre-trained with ``sale`` is s = AvgL1Norm(W BN(o) + b) instead (``use_avg_l1``):
-    its state dict then carries the (K,) buffer ``avg_l1``, and loading such a state dict into
+    its state dict then carries the (K,) buffer ``avg_l1_flag``, and loading such a state dict into
     any layer switches it to the same output, so the actor and critic a frozen SALE layer is
     copied into (and a policy file read back) compute what pre-training computed."""
 
@@ -288,8 +288,12 @@ class ModelNetwork(nn.Module):
         self.next_state = Linear(hidden, hidden, gens)
         self.reward = Linear(hidden, 1, gens)
 
+    def features(self, s: torch.Tensor, a: torch.Tensor) -> torch.Tensor:
+        """h = relu(W2 [s, a] + b2), from a learned state s (the heads' shared input)."""
+        return torch.relu(self.hidden(torch.cat((s, a), dim=-1)))
+
     def forward(self, o: torch.Tensor, a: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        h = torch.relu(self.hidden(torch.cat((self.state(o), a), dim=-1)))
+        h = self.features(self.state(o), a)
         return self.next_state(h), self.reward(h).squeeze(-1)
 
 

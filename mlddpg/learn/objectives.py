@@ -104,7 +104,7 @@ class MultiStepModel(ModelNetwork):
         self.terminal = Linear(hidden, 1, gens)
 
     def step(self, z: torch.Tensor, a: torch.Tensor) -> tuple[torch.Tensor, ...]:
-        h = torch.relu(self.hidden(torch.cat((z, a), dim=-1)))
+        h = self.features(z, a)
         return self.next_state(h), self.reward(h).squeeze(-1), self.terminal(h).squeeze(-1)
 
 

@@ -16,14 +16,14 @@ import torch
 
 import mlddpg
 from mlddpg.common.atomic import save_torch, write_text
-from mlddpg.common.errors import ConfigError, DataError, TrainingDiverged
+from mlddpg.common.errors import ConfigError, DataError, TrainingDiverged, UserError
 from mlddpg.common.schema import to_dict
 from mlddpg.common.seeding import parse_seeds, torch_generator
 from mlddpg.common.threads import setup_threads
 from mlddpg.config.algorithms import OBJECTIVES
 from mlddpg.config.params import NetworkConfig, PretrainConfig, PretrainDefaults
 from mlddpg.data.erd import ERD
-from mlddpg.data.replay import Batch, Transitions
+from mlddpg.data.replay import Batch, Transitions, uniform_indices
 from mlddpg.learn.nets import ModelNetwork, StateLayer, frozen_stats
 from mlddpg.learn.objectives import EMAModelNetwork, Objective, build_head_model, ema_update, trainable
 
@@ -128,20 +128,32 @@ def held_out_loss(model: torch.nn.Module, whole: ERD, obs_type: str, size: int,
 
 
 def window_rows(tr: Transitions, cfg: PretrainConfig) -> torch.Tensor:
-    """(N, H) rows of every window of ``cfg.horizon`` transitions inside one episode."""
-    starts = tr.window_starts(cfg.horizon)
-    if len(starts) == 0:
+    """(W, H) rows of every window of ``cfg.horizon`` transitions inside one episode
+    (``Transitions.windows``); one DataError line where there is none."""
+    rows = tr.windows(cfg.horizon)
+    if len(rows) == 0:
         raise DataError(f"no episode of these data holds pretrain.horizon = {cfg.horizon} "
                         "transitions")
-    return starts.unsqueeze(-1) + torch.arange(cfg.horizon)
+    return rows
 
 
-def sample(obj: Objective, tr: Transitions, gens, cfg: PretrainConfig) -> torch.Tensor:
-    """A mini-batch's rows per seed: (K, B) uniform, or (K, B, H) windows for a window objective."""
-    if not obj.window:
+def sample(tr: Transitions, gens, cfg: PretrainConfig, windows: torch.Tensor | None = None
+           ) -> torch.Tensor:
+    """A mini-batch's rows per seed, seed k's from its own generator: (K, B) uniform, or
+    (K, B, H) windows drawn uniformly from ``windows`` (``window_rows``, for a window objective)."""
+    if windows is None:
         return tr.indices(gens, cfg.batch_size)
-    window_rows(tr, cfg)  # one clear error where no window fits
-    return tr.window_indices(gens, cfg.batch_size, cfg.horizon)
+    return windows[uniform_indices(len(windows), gens, cfg.batch_size)]
+
+
+def one_step_objective(name: str, why: str) -> Objective:
+    """The objective ``name`` where only single transitions reach it (``why``: who batches
+    them); a window objective is one UserError line (exit 2)."""
+    obj = objective(name)
+    if obj.window:
+        raise UserError(f"objective {name} learns from windows of transitions; {why} (a one-step "
+                        "objective)")
+    return obj
 
 
 def model_update(model: torch.nn.Module, opt: torch.optim.Optimizer, batch, cfg: PretrainConfig,
@@ -170,9 +182,10 @@ def fit(data: ERD, obs_type: str, seeds: Sequence[int], cfg: PretrainConfig, net
     model.train()
     opt = optimiser(model, cfg)
     gens = [torch_generator(s, "model-batches") for s in seeds]
-    rows, obj = [], objective(cfg.objective)
+    rows = []
+    windows = window_rows(tr, cfg) if objective(cfg.objective).window else None
     for step in range(1, cfg.steps + 1):
-        vals = model_update(model, opt, tr.batch(sample(obj, tr, gens, cfg)), cfg, seeds, step)
+        vals = model_update(model, opt, tr.batch(sample(tr, gens, cfg, windows)), cfg, seeds, step)
         if step % cfg.log_interval == 0 or step == 1:
             rows += [(step, s, *v) for s, v in zip(seeds, vals.numpy())]
         if progress is not None:
@@ -241,6 +254,14 @@ def model_objective(blob: dict) -> str:
 def state_layer(blob: dict, seeds: Sequence[int], net: NetworkConfig,
                 source: str = "model") -> dict[str, torch.Tensor]:
     """Layer-1 state dict (weights, bias and batch norm) of the given seeds from a model file."""
+    return {k[len("state."):]: v for k, v in seed_state(blob, seeds, net, source).items()
+            if k.startswith("state.")}
+
+
+def seed_state(blob: dict, seeds: Sequence[int], net: NetworkConfig,
+               source: str = "model") -> dict[str, torch.Tensor]:
+    """The whole model's state dict of the given seeds from a model file (copies); a seed it
+    lacks or another network is one DataError line."""
     have = list(blob["seeds"])
     missing = [s for s in seeds if s not in have]
     if missing:
@@ -248,8 +269,7 @@ def state_layer(blob: dict, seeds: Sequence[int], net: NetworkConfig,
     if to_dict(net) != blob["network"]:
         raise DataError(f"{source}: was trained with network {blob['network']}, not {to_dict(net)}")
     idx = torch.tensor([have.index(s) for s in seeds])
-    return {k[len("state."):]: v.index_select(0, idx).clone()
-            for k, v in blob["state_dict"].items() if k.startswith("state.")}
+    return {k: v.index_select(0, idx) for k, v in blob["state_dict"].items()}
 
 
 def random_state_layer(data: ERD, obs_type: str, seeds: Sequence[int],
