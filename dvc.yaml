@@ -1157,6 +1157,182 @@ stages:
     plots:
       - data/representation/report/figures
 
+  # The learners study (params study, docs/results/modern.md; `make modern`): every learner x
+  # cell x obs on one ERD prefix of the arm, and on each entry of `benchmarks`. A cell's layer 1:
+  # learned end to end (ddpg), a pre-trained one frozen (the grid's predictive model, or
+  # repr-pretrain's for another objective: study.size in grid.size and representation.size), or
+  # mode auxiliary. Every cell depends on its model file (the grid's for cells that use none).
+  study-train:
+    matrix:
+      obs: ${study.obs}
+      learner: ${study.learners}
+      cell: ${study.cells}
+    cmd: >-
+      mlddpg train --algo ${item.cell.algo} --objective ${item.cell.objective}
+      --layer1-mode ${item.cell.mode} --learner ${item.learner}
+      --data data/erd/arm2-s${collect.seed}.npz --obs ${item.obs} --size ${study.size}
+      --seeds ${grid.seeds} --model data/models/arm2-${item.obs}-${study.size}${item.cell.model}.pt
+      --out data/study/runs/arm2-${item.obs}-${study.size}-${item.cell.name}-${item.learner}
+    deps:
+      - data/erd/arm2-s${collect.seed}.npz
+      - data/models/arm2-${item.obs}-${study.size}${item.cell.model}.pt
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/import_graph.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
+    params: &study_train_params
+      - arm2
+      - gym
+      - grid.seeds
+      - study.size
+      - benchmarks
+      - network
+      - train.steps
+      - train.batch_size
+      - train.actor_lr
+      - train.critic_lr
+      - train.gamma
+      - train.tau
+      - train.critic_l2
+      - train.saturation_weight
+      - train.saturation_bound
+      - train.eval_interval
+      - train.checkpoint_interval
+      - train.threads
+      - train.engine
+      - train.aux_weight
+      - pretrain.lr
+      - pretrain.reward_weight
+      - pretrain.target_gradient
+      - pretrain.ema
+      - td3
+      - td3bc
+    outs:
+      - data/study/runs/arm2-${item.obs}-${study.size}-${item.cell.name}-${item.learner}/policy.pt
+      - data/study/runs/arm2-${item.obs}-${study.size}-${item.cell.name}-${item.learner}/checkpoint.pt
+      - data/study/runs/arm2-${item.obs}-${study.size}-${item.cell.name}-${item.learner}/run.json
+    plots:
+      - data/study/runs/arm2-${item.obs}-${study.size}-${item.cell.name}-${item.learner}/curve.csv:
+          x: step
+          y: return
+
+  study-bench:
+    matrix:
+      bench: ${benchmarks}
+      obs: ${study.bench_obs}
+      learner: ${study.learners}
+      cell: ${study.bench_cells}
+    cmd: >-
+      mlddpg train --algo ${item.cell.algo} --objective ${item.cell.objective}
+      --layer1-mode ${item.cell.mode} --learner ${item.learner}
+      --data data/erd/${item.bench.name}-s${collect.seed}.npz --obs ${item.obs}
+      --size ${item.bench.size} --seeds ${item.bench.seeds} --steps ${item.bench.steps}
+      --model data/models/${item.bench.name}-${item.obs}-${item.bench.size}.pt
+      --out data/study/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.cell.name}-${item.learner}
+    deps:
+      - data/erd/${item.bench.name}-s${collect.seed}.npz
+      - data/models/${item.bench.name}-${item.obs}-${item.bench.size}.pt
+      - mlddpg/__init__.py
+      - mlddpg/build
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/import_graph.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
+    params: *study_train_params
+    outs:
+      - data/study/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.cell.name}-${item.learner}/policy.pt
+      - data/study/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.cell.name}-${item.learner}/checkpoint.pt
+      - data/study/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.cell.name}-${item.learner}/run.json
+    plots:
+      - data/study/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.cell.name}-${item.learner}/curve.csv:
+          x: step
+          y: return
+
+  study-report:
+    cmd: >-
+      mlddpg report --runs data/study/runs --evals data/study/eval --fqe data/study/fqe
+      --out data/study/report
+    deps:
+      - data/study/runs
+      - data/erd
+      - data/models
+      - mlddpg/__init__.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/report.py
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/interrupts.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
+      - mlddpg/config
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
+      - mlddpg/report
+      - mlddpg/runs
+    params:
+      - arm2
+      - octopus
+      - gym
+      - report
+    outs:
+      - data/study/report/report.md
+    metrics:
+      - data/study/report/metrics.json
+    plots:
+      - data/study/report/figures
+
   # Controls of the reproduction (issue 7) on the arm, with the grid's seeds: ML-DDPG with a
   # random frozen layer 1, DDPG on the 6-dim state, and both algorithms at another tau.
   # controls.size is [] in the quick default (no stages).

@@ -19,6 +19,25 @@ representation:                # the representation study (dvc.yaml repr-*): lay
   obs: [unrelated]             # [quick] paper protocol: [unrelated, redundant]
   size: 30000                  # one ERD prefix (in grid.size: DDPG and ML-DDPG come from the grid)
 
+study:                         # the learners study (dvc.yaml study-*, docs/results/modern.md; `make modern`):
+                               # every learner x cell x obs on one ERD prefix of the arm, each cell paired
+                               # seed by seed with the paper's ML-DDPG (ddpg, predictive) and with the
+                               # same learner's end-to-end cell
+  learners: [ddpg, td3bc]      # ddpg | td3 | td3bc (train.learner)
+  obs: [unrelated]             # [quick] make modern: [unrelated, redundant]
+  size: 30000                  # in grid.size (the predictive layer) and representation.size (the others)
+  cells:                       # where layer 1 comes from; model: the pre-trained file's suffix
+    - {name: end-to-end, algo: ddpg, objective: predictive, mode: frozen, model: ""}
+    - {name: predictive, algo: mlddpg, objective: predictive, mode: frozen, model: ""}
+    - {name: reconstruction, algo: mlddpg, objective: reconstruction, mode: frozen, model: "-reconstruction"}
+                               # [quick] make modern: reward (in representation.objectives)
+    - {name: predictive-aux, algo: ddpg, objective: predictive, mode: auxiliary, model: ""}
+  bench_obs: [unrelated]       # the same on every entry of `benchmarks` (its predictive layer)
+  bench_cells:
+    - {name: end-to-end, algo: ddpg, objective: predictive, mode: frozen, model: ""}
+    - {name: predictive, algo: mlddpg, objective: predictive, mode: frozen, model: ""}
+    - {name: predictive-aux, algo: ddpg, objective: predictive, mode: auxiliary, model: ""}
+
 octopus_grid:                  # the octopus's grid (the paper's Sec. IV: one ERD size)
   obs: [unrelated, redundant]
   size: [3000]                 # [quick] paper: [90000] (prefix of the collected ERD)

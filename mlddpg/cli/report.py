@@ -19,6 +19,8 @@ def report(
     evals: Path | None = typer.Option(None, help=default("folder of `mlddpg eval` outputs; only "
                                                          "those of the reported runs are used",
                                                          "report.evals")),
+    fqe: Path | None = typer.Option(None, help=default("folder of `mlddpg fqe` outputs (each "
+                                                       "<run>/fqe.json; optional)", "report.fqe")),
     probe: bool | None = typer.Option(None, "--probe/--no-probe",
                                       help=default("representation probe", "report.probe")),
     final_steps: int | None = typer.Option(None, help=default("c, the final window in learning "
@@ -31,6 +33,7 @@ def report(
 
     p = load_params(params)
     c = override(p.report, runs=runs, out=None if out is None else str(out),
-                 evals=None if evals is None else str(evals), probe=probe, final_steps=final_steps)
+                 evals=None if evals is None else str(evals),
+                 fqe=None if fqe is None else str(fqe), probe=probe, final_steps=final_steps)
     build_report(c.runs, c.out, p, c, probe=c.probe)
     err.print(f"wrote {c.out}/report.md, metrics.json and figures")

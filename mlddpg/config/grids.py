@@ -1,6 +1,6 @@
 """The pipeline's studies in params.yaml: which settings dvc.yaml's stage groups run over
 (``grid``, ``octopus_grid``, ``controls``, ``benchmarks``, ``representation``, ``online_grid``,
-``fqe_study``).
+``fqe_study``, ``study``).
 They hold selections only; each run's hyperparameters are the stage configs of
 ``config.params``."""
 
@@ -10,7 +10,8 @@ from dataclasses import dataclass
 
 from mlddpg.common.errors import ConfigError
 from mlddpg.common.schema import positive
-from mlddpg.config.algorithms import ALGORITHMS, OBJECTIVE_NAMES
+from mlddpg.config.algorithms import ALGORITHMS, OBJECTIVE_NAMES, objective_suffix
+from mlddpg.config.learners import LEARNERS
 from mlddpg.config.observation_types import OBS_TYPES, check_all
 
 
@@ -153,3 +154,78 @@ class FQEStudyConfig:
     def __post_init__(self) -> None:
         check_all(self.obs, "fqe_study.obs")
         positive("fqe_study", size=self.size, steps=self.steps, snapshot_interval=self.snapshot_interval)
+
+
+LAYER1_MODES = ("frozen", "auxiliary")
+
+
+@dataclass(frozen=True)
+class StudyCell:
+    """Where layer 1 comes from in one cell of the learners study: the algorithm (``ddpg``:
+    learned end to end, ``mlddpg``: a pre-trained layer, frozen), the objective it was
+    pre-trained (or, in mode auxiliary, keeps learning) with, and ``model``, the suffix of
+    the pre-trained file that dvc.yaml names as the cell's dependency (the grid's predictive
+    layer has none, repr-pretrain's are "-OBJECTIVE"; spelled out because dvc.yaml cannot
+    compute it, checked here)."""
+
+    name: str                    # file-safe: the cell's run folders data/study/runs/...-<name>-<learner>
+    algo: str = "mlddpg"
+    objective: str = OBJECTIVE_NAMES[0]
+    mode: str = "frozen"
+    model: str = ""
+
+    def __post_init__(self) -> None:
+        file_safe_name("study.cells", self.name)
+        if self.algo not in ("ddpg", "mlddpg"):
+            raise ConfigError(f"study cell {self.name}: algo must be ddpg or mlddpg, got {self.algo!r}")
+        if self.objective not in OBJECTIVE_NAMES:
+            raise ConfigError(f"study cell {self.name}: unknown objective {self.objective!r}; choose "
+                              f"from {', '.join(OBJECTIVE_NAMES)}")
+        if self.mode not in LAYER1_MODES or (self.mode == "auxiliary" and self.algo != "ddpg"):
+            raise ConfigError(f"study cell {self.name}: mode must be frozen, or auxiliary with algo "
+                              f"ddpg (a layer that keeps learning), got {self.algo} {self.mode!r}")
+        want = objective_suffix(self.objective) if self.uses_model else ""
+        if self.model != want:
+            raise ConfigError(f"study cell {self.name}: model must be {want!r} (the file "
+                              f"`mlddpg train` reads for it), got {self.model!r}")
+
+    @property
+    def uses_model(self) -> bool:
+        return self.algo == "mlddpg" and self.mode == "frozen"
+
+
+_CELLS = (StudyCell("end-to-end", "ddpg"), StudyCell("predictive"),
+          StudyCell("reward", objective="reward", model="-reward"),
+          StudyCell("predictive-aux", "ddpg", mode="auxiliary"))
+
+
+@dataclass(frozen=True)
+class StudyConfig:
+    """The learners study (dvc.yaml ``study-*``, docs/results/modern.md): every learner x cell
+    x observation type on one ERD prefix of the arm (``cells``), and on each benchmark
+    (``bench_cells``, whose layers are bench-pretrain's predictive ones), each cell paired
+    with the paper's ML-DDPG (learner ddpg, cell predictive) and with the same learner's
+    end-to-end cell, seed by seed."""
+
+    learners: tuple[str, ...] = ("ddpg", "td3bc")
+    obs: tuple[str, ...] = OBS_TYPES
+    size: int = 30000            # in grid.size, and representation.size for other objectives
+    cells: tuple[StudyCell, ...] = _CELLS
+    bench_obs: tuple[str, ...] = ("unrelated",)
+    bench_cells: tuple[StudyCell, ...] = (_CELLS[0], _CELLS[1], _CELLS[3])
+
+    def __post_init__(self) -> None:
+        bad = [v for v in self.learners if v not in LEARNERS]
+        if bad:
+            raise ConfigError(f"study.learners has {bad[0]!r}; choose from {', '.join(LEARNERS)}")
+        check_all(self.obs, "study.obs")
+        check_all(self.bench_obs, "study.bench_obs")
+        positive("study", size=self.size)
+        for where, cells in (("cells", self.cells), ("bench_cells", self.bench_cells)):
+            names = [c.name for c in cells]
+            if len(set(names)) != len(names):
+                raise ConfigError(f"study.{where}: the names {names} must differ (output folders)")
+        other = [c.name for c in self.bench_cells if c.model]
+        if other:
+            raise ConfigError(f"study.bench_cells: {other[0]} needs a layer pre-trained with "
+                              "another objective, which the benchmarks' stages do not make")

@@ -27,6 +27,8 @@ from mlddpg.config.grids import (  # noqa: F401
     OnlineGridConfig,
     OnlineRunConfig,
     RepresentationConfig,
+    StudyCell,
+    StudyConfig,
 )
 from mlddpg.config.learners import TD3BCConfig, TD3Config, learner
 from mlddpg.config.observation_types import check
@@ -281,6 +283,7 @@ class Params:
     online: OnlineConfig = field(default_factory=OnlineConfig)
     fqe: FQEConfig = field(default_factory=FQEConfig)
     fqe_study: FQEStudyConfig = field(default_factory=FQEStudyConfig)
+    study: StudyConfig = field(default_factory=StudyConfig)
     td3: TD3Config = field(default_factory=TD3Config)
     td3bc: TD3BCConfig = field(default_factory=TD3BCConfig)
     report: ReportConfig = field(default_factory=ReportConfig)

@@ -26,7 +26,7 @@ from mlddpg.envs.make import eval_episodes, make_builders, make_task, with_plant
 from mlddpg.evaluate.probe import probe_run
 from mlddpg.evaluate.rollout import zero_action_return
 from mlddpg.learn.policy_file import load_policy
-from mlddpg.report import fqe_section, objectives_section, online_section, policy_sections
+from mlddpg.report import fqe_section, learners_section, objectives_section, online_section, policy_sections
 from mlddpg.report.figures import fig3, online_curves, size_label
 from mlddpg.report.policy_sections import order
 from mlddpg.report.stats import interval_cell, method_cell, paired, raw_cell, run_numbers
@@ -209,6 +209,7 @@ class Parts:
     heads: dict
     fqe: list[dict]
     unevaluated: list[RunData]
+    study: dict
 
 
 def _markdown(x: Parts, cfg: ReportConfig) -> str:
@@ -217,6 +218,7 @@ def _markdown(x: Parts, cfg: ReportConfig) -> str:
              + policy_sections.evals_section(x.evals, x.runs) + policy_sections.probe_section(x.probes)
              + objectives_section.section(x.table, x.probes, x.losses, cfg)
              + objectives_section.pretraining_section(x.losses)
+             + learners_section.section(x.table, x.study)
              + fqe_section.section(x.fqe, x.unevaluated))
     lines += ["", "## Figures", ""] + [f"![{f}]({f})" for f in x.figures] + x.online + [""]
     return "\n".join(lines)
@@ -340,6 +342,9 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
         metrics["headline_percentages"] = heads
     if online_metrics:
         metrics["online"] = online_metrics
+    study = learners_section.pairs(table, cfg)
+    if study:
+        metrics["study"] = learners_section.metrics(study)
     fqe_docs = fqe_section.load(cfg.fqe, found)
     if fqe_docs:
         metrics["fqe"] = fqe_section.metrics(fqe_docs)
@@ -347,6 +352,6 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     evals = load_evals(cfg.evals, [r.path for r in runs])
     losses = objectives_section.held_out_losses(runs)
     parts = Parts(runs, table, zero, probes, evals, figures, limits, bound, losses, online_lines,
-                  heads, fqe_docs, [r for r in found if not r.evaluated])
+                  heads, fqe_docs, [r for r in found if not r.evaluated], study)
     write_text(out / "report.md", _markdown(parts, cfg))
     return metrics
