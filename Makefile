@@ -67,7 +67,7 @@ paper-set:
 	@echo "$(PAPER_SET)"
 
 # The learners study of docs/results/modern.md (params study, dvc.yaml study-*; not part of `make
-# paper`): DDPG and TD3+BC x {end to end, the predictive layer frozen, the reward layer frozen,
+# paper`): DDPG, TD3 and TD3+BC x {end to end, the predictive layer frozen, the reward layer frozen,
 # the predictive objective auxiliary} on the arm's 30K prefix of the paper's 90K ERD, both
 # observation types, 5 seeds, 40K steps, tau 1e-3; and the three cells without another objective
 # on Reacher-v5 (30K ERD, o_unrelated, 20K steps). A DVC experiment of its own ("modern"):
@@ -80,7 +80,7 @@ MODERN_CELLS := {name:end-to-end,algo:ddpg,objective:predictive,mode:frozen,mode
 MODERN_SET := -S 'grid.size=[30000]' -S grid.seeds=0-4 -S collect.size=90000 \
 	-S pretrain.steps=5000 -S train.steps=40000 -S train.tau=0.001 -S train.eval_workers=1 \
 	-S 'representation.objectives=[reward]' -S 'representation.obs=[unrelated,redundant]' \
-	-S 'study.learners=[ddpg,td3bc]' -S 'study.obs=[unrelated,redundant]' \
+	-S 'study.learners=[ddpg,td3,td3bc]' -S 'study.obs=[unrelated,redundant]' \
 	-S "study.cells=[$(MODERN_CELLS)]" \
 	-S 'benchmarks=[{name:reacher,env:Reacher-v5,size:30000,seeds:0-4,steps:20000}]'
 
@@ -89,7 +89,7 @@ modern: $(STAMP)
 	@cp params.yaml data/.params.quick.yaml && cp dvc.lock data/.dvc.lock.quick
 	@trap 'cp params.yaml data/.modern-params.yaml; cp dvc.lock data/.modern-dvc.lock; \
 	  cp data/.params.quick.yaml params.yaml; cp data/.dvc.lock.quick dvc.lock' EXIT; \
-	  env -u OMP_NUM_THREADS dvc exp run -n modern $(MODERN_SET) study-report 2>&1 \
+	  env -u OMP_NUM_THREADS dvc exp run -f -n modern $(MODERN_SET) study-report 2>&1 \
 	  | $(PY) benchmarks/stage_times.py --stamp data/modern-run.log
 	$(PY) benchmarks/stage_times.py --table data/modern-run.log
 

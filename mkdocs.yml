@@ -35,12 +35,14 @@ nav:
       - Other benchmarks (Gymnasium): results/gym.md
       - Online: results/online.md
       - Fitted Q evaluation: results/fqe.md
+      - Learners under each layer 1: results/modern.md
       - The redesign: results/redesign.md
       - Stage times: results/stage_times.md
       - Generated reports:
           - Controls: results/controls/report-30000/report.md
           - Controls at tau 1e-2: results/controls/tau-report-30000/report.md
           - Representation study: results/representation/report.md
+          - Learners study: results/modern/report.md
           - Gymnasium study: results/gym/report.md
           - Online study: results/online/report.md
           - Online, other plants: results/online/plants/report.md

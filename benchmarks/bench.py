@@ -494,14 +494,258 @@ def bench_fqe(rounds: int = 3) -> None:
               f"{ref[1]}): {'met' if best[0] >= 10 * ref[0] else 'NOT met'} ({best[0] / ref[0]:.1f}x)")
 
 
+MATMULS = ("aten::bmm", "aten::baddbmm", "aten::mm", "aten::addmm")
+
+
+def _step_products(k: int, name: str) -> tuple[list[tuple[str, list[list[int]]]], int]:
+    """The matrix products of one cycle of learner ``name``'s compiled learning step at K
+    seeds (TD3's: ``policy_delay`` steps, one with the actor update), as the profiler records
+    the graph's calls of them: (op, input shapes). (Compiled without the C++ wrapper, whose
+    calls the profiler does not see; the graph is the same.)"""
+    import torch._inductor.config as inductor
+    from torch.profiler import ProfilerActivity, profile
+
+    from mlddpg.build.offline_run import learner_settings
+    from mlddpg.config.learners import learner
+    from mlddpg.learn import engine
+
+    params = Params()
+    cfg = replace(params.train, learner=name)
+    kind = learner(name).load()
+    lr = kind.make(24, 2, tuple(range(k)), params.network, cfg)
+    step = kind.stepper(engine.Engine(True, 1), learner_settings(params, name))
+    inductor.cpp_wrapper = False
+    tr = _arm_transitions()
+    cycle = 1 if name == "ddpg" else params.td3.policy_delay
+    for n in range(1, 2 * cycle + 1):
+        step(lr, tr.batch(tr.indices(lr.gens, cfg.batch_size)), cfg, n)
+    batch = tr.batch(tr.indices(lr.gens, cfg.batch_size))
+    with profile(activities=[ProfilerActivity.CPU], record_shapes=True) as prof:
+        for n in range(1, cycle + 1):
+            step(lr, batch, cfg, n)
+    calls = [(e.name, [list(s) for s in e.input_shapes if s]) for e in prof.events() if e.name in MATMULS]
+    return calls, cycle
+
+
+def _flops(op: str, shapes: list[list[int]]) -> int:
+    a, b = (shapes[1], shapes[2]) if op in ("aten::baddbmm", "aten::addmm") else (shapes[0], shapes[1])
+    return 2 * int(np.prod(a)) * b[-1]
+
+
+def _floor_child(k: int, threads: int, name: str) -> None:
+    """Seconds per learning step of the step's matrix products alone, run back to back on
+    random operands of the recorded shapes (median of 7 repeats of 200 cycles); prints the
+    GFLOP/s they reach and the seed-updates/s they allow."""
+    import torch
+
+    from mlddpg.common.threads import setup_threads
+
+    setup_threads(threads)
+    calls, cycle = _step_products(k, name)
+    g = torch.Generator().manual_seed(0)
+    ops = []
+    for op, shapes in calls:
+        n_in = 3 if op in ("aten::baddbmm", "aten::addmm") else 2
+        t = [torch.rand(s, generator=g) for s in shapes]
+        fn = {"aten::bmm": torch.bmm, "aten::baddbmm": torch.baddbmm, "aten::mm": torch.mm,
+              "aten::addmm": torch.addmm}[op]
+        ops.append((fn, t[:n_in], {"out": t[n_in]} if len(t) > n_in else {}))
+    flops = sum(_flops(op, s) for op, s in calls) / cycle
+
+    def run(n: int) -> None:
+        for _ in range(n):
+            for fn, t, out in ops:
+                fn(*t, **out)
+
+    run(20)
+    times = []
+    for _ in range(7):
+        t0 = time.perf_counter()
+        run(200)
+        times.append((time.perf_counter() - t0) / (200 * cycle))
+    sec = statistics.median(times)
+    print(f"{len(calls) / cycle:.1f} products/step, {flops / k / 1e6:.2f} MFLOP per seed-update, "
+          f"{flops / sec / 1e9:.1f} GFLOP/s")
+    print(k / sec)
+
+
+# (K, threads, learner) of the floor: the products alone, and the compiled step beside them
+FLOOR_CASES = ((10, 1, "ddpg"), (10, 2, "ddpg"), (10, 1, "td3bc"), (10, 2, "td3bc"))
+
+
+def bench_floor(rounds: int = 3) -> None:
+    """The learning step's floor on this machine: its matrix products alone (``_floor_child``)
+    against the whole compiled step at the same K and threads, beside SB3's DDPG and TD3
+    ``train()`` on one thread, ``rounds`` interleaved rounds, medians: how far a learning step
+    at batch 64 can go here whatever else it saves."""
+    def rate(k, threads, name, what):
+        if what == "products":
+            return _child("_floor", str(k), str(threads), name)
+        return _child_rate(k, True, threads, name)
+
+    cases = [(*c, w) for c in FLOOR_CASES for w in ("products", "step")] + [("sb3-td3",)]
+    sb3, ref, seen = _interleaved(cases, lambda *c: _sb3("td3", "1000", "3") if c == ("sb3-td3",)
+                                  else rate(*c), lambda: _sb3("1000", "3"), rounds)
+    td3_rates = [v for v in seen.pop(("sb3-td3",)) if v is not None]
+    sb3_td3 = statistics.median(td3_rates) if td3_rates else None
+    print("== the learning step's floor: its matrix products alone (obs 24, act 2, hidden 100, batch 64) ==")
+    for label, v, rs in (("DDPG", sb3, ref), ("TD3 ", sb3_td3, td3_rates)):
+        if v:
+            print(f"SB3 {label} train(), 1 thread : {v:8,.0f} updates/s (rounds: {_rounds(rs)})")
+    for k, threads, name in FLOOR_CASES:
+        floor = statistics.median(seen[(k, threads, name, "products")])
+        step = statistics.median(seen[(k, threads, name, "step")])
+        base = sb3 if name == "ddpg" else sb3_td3
+        vs = (f"; floor {floor / base:5.2f}x, step {step / base:5.2f}x SB3 "
+              f"{'DDPG' if name == 'ddpg' else 'TD3'}") if base else ""
+        print(f"mlddpg {name:5s} K = {k}, {threads} thread(s): products alone {floor:8,.0f}, compiled "
+              f"step {step:8,.0f} seed-updates/s ({step / floor:.0%} of the floor){vs}")
+
+
+def _rss() -> int:
+    """Resident bytes of this process (Linux /proc/self/statm)."""
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def _tiled_erd(n: int):
+    """The arm's 30K ERD of `make repro` (collected here when missing) tiled to ``n`` rows: a
+    loaded ERD file's arrays and layout at any size (the rates do not depend on the values)."""
+    from pathlib import Path
+
+    from mlddpg.data import erd as erd_mod
+
+    path = Path("data/erd/arm2-s0.npz")
+    base = erd_mod.load(path) if path.is_file() else collect.collect(Params(), "arm2", 30_000, seed=0)
+    reps = -(-n // base.size)
+    arrays = {k: np.concatenate([v] * reps)[:n] for k, v in base.arrays.items()}
+    return erd_mod.ERD(arrays, base.meta)
+
+
+def _synthetic(n: int, width: int):
+    """``n`` transitions of observation width ``width`` and 2 actions, N(0, 1) draws."""
+    import torch
+
+    from mlddpg.data.replay import Transitions
+
+    g = torch.Generator().manual_seed(0)
+    r = lambda *shape: torch.randn(*shape, generator=g)  # noqa: E731
+    return Transitions(r(n, width), r(n, 2), r(n), r(n, width), torch.zeros(n), np.zeros(2), np.ones(2))
+
+
+def _scale_child(k: int, n: int, width: int, steps: int) -> None:
+    """One cell of the scaling table in a fresh process: K seeds' compiled DDPG step (one
+    thread), its compile time, and the seed-updates/s over ``steps`` steps on ``n`` transitions
+    of width ``width`` (0: the arm's ERD layout tiled to n rows, o_redundant, 24 wide). The
+    step is compiled on a small data set first; then the resident-memory growth from loading the
+    data and learning from it is measured against the data's own bytes. Prints
+    "rate compile_s growth_bytes data_bytes"."""
+    import torch
+
+    from mlddpg.common.threads import setup_threads
+    from mlddpg.data.replay import Transitions
+    from mlddpg.learn import ddpg, engine
+
+    setup_threads(1)
+    params = Params()
+    cfg = params.train
+    lr = ddpg.make_learner(width or 24, 2, tuple(range(k)), params.network, cfg)
+    step = engine.step_function(engine.Engine(True, 1))
+    small = _synthetic(1000, width or 24)
+    t = time.perf_counter()
+    step(lr, small.batch(small.indices(lr.gens, cfg.batch_size)), cfg)
+    compile_s = time.perf_counter() - t
+    for _ in range(20):
+        step(lr, small.batch(small.indices(lr.gens, cfg.batch_size)), cfg)
+    del small
+    before = _rss()
+    if width:
+        tr = _synthetic(n, width)
+        data_bytes = sum(x.numel() * x.element_size() for x in (tr.obs, tr.action, tr.reward,
+                                                                tr.next_obs, tr.terminal))
+    else:
+        erd = _tiled_erd(n)
+        before, data_bytes = _rss(), sum(v.nbytes for v in erd.arrays.values())
+        before -= data_bytes  # the tiled arrays stand for the file's, loaded
+        tr = Transitions.from_erd(erd, "redundant")
+    rates = []
+    for _ in range(5):
+        t = time.perf_counter()
+        for _ in range(steps):
+            step(lr, tr.batch(tr.indices(lr.gens, cfg.batch_size)), cfg)
+        rates.append(k * steps / (time.perf_counter() - t))
+    torch.set_num_threads(1)
+    print(statistics.median(rates), compile_s, _rss() - before, data_bytes)
+
+
+def _scale(k: int, n: int = 30_000, width: int = 24, steps: int | None = None) -> list[float]:
+    steps = steps or max(40, 2000 // k)
+    out = _last_line([sys.executable, __file__, "_scale", str(k), str(n), str(width), str(steps)])
+    return [float(v) for v in out.split()]
+
+
+def _last_line(cmd: list[str]) -> str:
+    import subprocess
+
+    out = subprocess.run(cmd, capture_output=True, text=True, check=True,
+                         preexec_fn=lambda: os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count())))
+    return out.stdout.strip().splitlines()[-1]
+
+
+def _processes(k: int) -> float:
+    """K single-seed processes at once (one thread each), their rates summed."""
+    import subprocess
+
+    cmd = [sys.executable, __file__, "_scale", "1", "30000", "24", "2000"]
+    procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True,
+                              preexec_fn=lambda: os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count())))
+             for _ in range(k)]
+    return sum(float(p.communicate()[0].strip().splitlines()[-1].split()[0]) for p in procs)
+
+
+SCALE_K = (1, 2, 4, 10, 30, 64)
+SCALE_N = (15_000, 90_000, 1_000_000)
+SCALE_WIDTH = (18, 24, 192, 308)
+
+
+def bench_scaling() -> None:
+    """The scaling table of docs/speed.md: DDPG's compiled step (one thread, batch 64, the arm's
+    networks) at K seeds in one process, beside K single-seed runs one after another and K
+    single-seed processes at once; over ERD sizes (rate, resident-memory growth against the
+    data's bytes) and observation widths (K = 10). One fresh process per cell."""
+    print(f"== scaling (DDPG compiled, 1 thread per process, batch 64, {os.cpu_count()} cores) ==")
+    print("| K | seed-updates/s | per seed | compile s | K one after another | K processes at once |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    one = None
+    for k in SCALE_K:
+        rate, comp, _, _ = _scale(k)
+        one = rate if k == 1 else one
+        procs = f"{_processes(k):,.0f}" if k <= 4 else "-"
+        print(f"| {k} | {rate:,.0f} | {rate / k:,.0f} | {comp:.1f} | {one:,.0f} | {procs} |")
+    print("\n| ERD transitions (K = 10) | seed-updates/s | data MB | resident growth MB | growth / data |")
+    print("| --- | --- | --- | --- | --- |")
+    for n in SCALE_N:
+        rate, _, growth, data = _scale(10, n, 0)
+        print(f"| {n:,} | {rate:,.0f} | {data / 1e6:.1f} | {growth / 1e6:.1f} | {growth / data:.2f} |")
+    print("\n| observation width (K = 10, 30K) | seed-updates/s |")
+    print("| --- | --- |")
+    for w in SCALE_WIDTH:
+        print(f"| {w} | {_scale(10, 30_000, w)[0]:,.0f} |")
+
+
 SECTIONS = {"collect": bench_collect, "octopus": bench_octopus, "learn": bench_learn,
-            "evaluate": bench_evaluate, "online": bench_online, "busy": bench_busy, "fqe": bench_fqe}
+            "evaluate": bench_evaluate, "online": bench_online, "busy": bench_busy, "fqe": bench_fqe,
+            "floor": bench_floor, "scaling": bench_scaling}
 
 
 def main() -> None:
     if sys.argv[1:2] == ["_learn"]:
         return _learn_child(int(sys.argv[2]), bool(int(sys.argv[3])), *map(int, sys.argv[4:5]),
                             *sys.argv[5:6])
+    if sys.argv[1:2] == ["_scale"]:
+        return _scale_child(*map(int, sys.argv[2:6]))
+    if sys.argv[1:2] == ["_floor"]:
+        return _floor_child(int(sys.argv[2]), int(sys.argv[3]), sys.argv[4])
     if sys.argv[1:2] == ["_online"]:
         return _online_child(int(sys.argv[2]), sys.argv[3])
     if sys.argv[1:2] == ["_fqe"]:

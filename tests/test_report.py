@@ -97,6 +97,43 @@ def test_report_reproduces_hand_computed_cells(tmp_path, params_file):
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_the_learners_study_pairs_each_cell_with_the_paper_and_its_end_to_end_run(tmp_path, params_file):
+    """Four runs on one ERD prefix, three seeds each, raw final returns by hand: every cell's
+    paired differences to the paper's ML-DDPG and to its learner's end-to-end run, with the
+    t-interval on three pairs."""
+    runs = tmp_path / "runs"
+    offsets = {("ddpg", "ddpg"): [-3, -4, -5], ("mlddpg", "ddpg"): [-2, -2, -2],
+               ("ddpg", "td3bc"): [-1, -3, -2], ("mlddpg", "td3bc"): [0, -1, 1]}
+    for (algo, learner_name), c in offsets.items():
+        d = _write_run(runs / learner_name, algo, {s: RAMP + c[s] for s in range(3)})
+        spec = json.loads((d / "run.json").read_text()) | {"learner": learner_name}
+        (d / "run.json").write_text(json.dumps(spec))
+    out = tmp_path / "report"
+    r = runner.invoke(app, ["report", "--runs", f"{runs / 'ddpg'},{runs / 'td3bc'}", "--out", str(out),
+                            "--no-probe", "--params", str(params_file)])
+    assert r.exit_code == 0, r.output
+    study = json.loads((out / "metrics.json").read_text())["study"]["arm2"]["unrelated"]["30000"]
+    assert set(study) == {"ddpg", "mlddpg", "ddpg+td3bc", "mlddpg+td3bc"}
+    half = stats.t_quantile(0.95, 2) / np.sqrt(3)   # the differences below have sample std 1
+    # raw finals (the ramp ends at -2): TD3+BC on the predictive layer (-2, -3, -1), the paper's
+    # ML-DDPG (-4, -4, -4), TD3+BC end to end (-3, -5, -4): +2, +1, +3 and +1, +2, +3 by seed
+    vs_paper = study["mlddpg+td3bc"]["vs_paper"]["raw_final_return"]
+    assert vs_paper["mean"] == pytest.approx(2.0) and vs_paper["n"] == 3
+    assert (vs_paper["ci_low"], vs_paper["ci_high"]) == pytest.approx((2 - half, 2 + half))
+    vs_e2e = study["mlddpg+td3bc"]["vs_end_to_end"]["raw_final_return"]
+    assert vs_e2e["mean"] == pytest.approx(2.0)
+    assert (vs_e2e["ci_low"], vs_e2e["ci_high"]) == pytest.approx((2 - half, 2 + half))
+    # TD3+BC end to end against the paper: (+1, -1, 0); no pair with itself
+    assert study["ddpg+td3bc"]["vs_paper"]["raw_final_return"]["mean"] == pytest.approx(0.0)
+    assert study["ddpg+td3bc"]["vs_end_to_end"] is None and study["mlddpg"]["vs_paper"] is None
+    # DDPG on the predictive layer against DDPG end to end: (+1, +2, +3)
+    assert study["mlddpg"]["vs_end_to_end"]["raw_final_return"]["mean"] == pytest.approx(2.0)
+    md = (out / "report.md").read_text()
+    assert "## Learners under each layer 1" in md
+    assert "| arm2 | unrelated | 30K | TD3+BC | predictive, frozen | -2.0 +- 1.0 | +2 [-0.484, +4.48] |" in md
+    assert "| arm2 | unrelated | 30K | TD3+BC | end to end | -4.0 +- 1.0 | +0 [-2.48, +2.48] |" in md
+
+
 def test_curves_before_the_newer_columns_read_with_nan(tmp_path):
     """curve.csv files written before limit_share and terminated_share existed still read
     (those columns NaN)."""

@@ -225,3 +225,25 @@ def test_help_shows_each_default_and_its_source(tmp_path, monkeypatch):
     finally:
         monkeypatch.undo()
         reload_cli()
+
+
+@pytest.mark.parametrize("cell, match", [
+    ("{name: r, algo: mlddpg, objective: reward, mode: frozen, model: ''}",
+     "study cell r: model must be '-reward'"),
+    ("{name: a, algo: mlddpg, objective: predictive, mode: auxiliary, model: ''}",
+     "study cell a: mode must be frozen, or auxiliary with algo ddpg"),
+    ("{name: x, algo: mlddpg, objective: telepathy, mode: frozen, model: ''}",
+     "study cell x: unknown objective 'telepathy'"),
+])
+def test_a_study_cell_that_dvc_yaml_cannot_run_is_one_line(tmp_path, cell, match):
+    """params study names each cell's model file for dvc.yaml; a cell whose file `mlddpg train`
+    would not read (or that no learner can run) stops every command before it starts."""
+    params = _params(tmp_path, f"study: {{cells: [{cell}]}}\n")
+    _fails(["report", "--runs", str(tmp_path), "--params", params], match=match)
+
+
+def test_a_benchmark_study_cell_needs_the_benchmarks_own_layer(tmp_path):
+    cell = "{name: r, algo: mlddpg, objective: reward, mode: frozen, model: '-reward'}"
+    params = _params(tmp_path, f"study: {{bench_cells: [{cell}]}}\n")
+    _fails(["report", "--runs", str(tmp_path), "--params", params],
+           match="study.bench_cells: r needs a layer pre-trained with another objective")

@@ -19,6 +19,7 @@ from mlddpg.envs.batch import SeedBatch
 from mlddpg.envs.observations import (
     Parts,
     RedundantObservation,
+    RowsAhead,
     StateObservation,
     UnrelatedObservation,
 )
@@ -267,10 +268,13 @@ class TwoLinkArmBatch(SeedBatch):
         self.p_ref = np.stack([t.p_ref for t in self.tasks])
 
     def reset(self, rngs):
+        rngs = list(rngs)
         for task, rng in zip(self.tasks, rngs):
             task.reset(rng)
         self._references()
-        obs, state, _ = self._observe(self.builder.reset, list(rngs))
+        # on the evaluation reference the tasks never draw again: the noise may read ahead
+        noise = RowsAhead(rngs) if all(t.reference == "eval" for t in self.tasks) else rngs
+        obs, state, _ = self._observe(self.builder.reset, noise)
         return obs, state
 
     def step(self, u: np.ndarray, rows):

@@ -11,8 +11,9 @@ the plant:
   the frame history is filled with the first frame and the action history with zeros.
 
 Every builder also takes a batch: parts with a leading dimension K (K episodes at once, as the
-evaluator steps them) and, for o_unrelated, a sequence of K generators, one per row. Row k then
-equals what the builder gives for episode k alone.
+evaluator steps them) and, for o_unrelated, a sequence of K generators, one per row, or their
+``RowsAhead`` (the same draws, taken in blocks). Row k then equals what the builder gives for
+episode k alone.
 """
 
 from __future__ import annotations
@@ -36,6 +37,30 @@ class ObservationBuilder(Protocol):
     def step(self, parts: Parts, action: np.ndarray) -> np.ndarray: ...
 
 
+class RowsAhead:
+    """K generators of which only the observation noise draws, read ahead in blocks: ``next(n)``
+    is (K, n), row k the next n standard normals of generator k. Numpy's ``standard_normal``
+    fills a block in the order one draw per step consumes the stream, so the values are those
+    of one ``standard_normal(n)`` per row and step (one array operation a step instead of K
+    generator calls). Only for generators nothing else draws from while the batch runs; the
+    stream's position past the last value used is not kept."""
+
+    BLOCK = 250
+
+    def __init__(self, gens):
+        self.gens, self.buf, self.i = list(gens), None, 0
+
+    def __len__(self) -> int:
+        return len(self.gens)
+
+    def next(self, n: int) -> np.ndarray:
+        if self.buf is None or self.i == self.BLOCK:
+            self.buf = np.stack([g.standard_normal((self.BLOCK, n)) for g in self.gens])
+            self.i = 0
+        self.i += 1
+        return self.buf[:, self.i - 1]
+
+
 class StateObservation:
     """[core, tail]: the internal state itself (the control "DDPG on the state")."""
 
@@ -55,14 +80,16 @@ class UnrelatedObservation:
     def __init__(self, core_dim: int, tail_dim: int, n_noise: int):
         self.core_dim, self.tail_dim, self.n_noise = core_dim, tail_dim, n_noise
         self.dim = core_dim + n_noise + tail_dim
-        self._rng: np.random.Generator | list[np.random.Generator] | None = None
+        self._rng: np.random.Generator | list[np.random.Generator] | RowsAhead | None = None
 
     def _build(self, parts: Parts) -> np.ndarray:
         assert self._rng is not None, "reset() first"
         out = np.empty(parts.core.shape[:-1] + (self.dim,), dtype=np.float64)
         c, n = self.core_dim, self.n_noise
         out[..., :c] = parts.core
-        if isinstance(self._rng, list):  # a batch: row k's noise from generator k
+        if isinstance(self._rng, RowsAhead):  # a batch, its noise read ahead
+            out[:, c : c + n] = self._rng.next(n)
+        elif isinstance(self._rng, list):  # a batch: row k's noise from generator k
             for row, g in zip(out, self._rng):
                 row[c : c + n] = g.standard_normal(n)
         else:
@@ -71,8 +98,9 @@ class UnrelatedObservation:
         return out
 
     def reset(self, parts: Parts, rng) -> np.ndarray:
-        """``rng``: one generator, or a sequence of K for parts with a leading K."""
-        self._rng = rng if isinstance(rng, np.random.Generator) else list(rng)
+        """``rng``: one generator, or a sequence of K (or their ``RowsAhead``) for parts with a
+        leading K."""
+        self._rng = rng if isinstance(rng, (np.random.Generator, RowsAhead)) else list(rng)
         return self._build(parts)
 
     def step(self, parts: Parts, action: np.ndarray) -> np.ndarray:

@@ -173,7 +173,9 @@ class Evaluator:
             return ((u - self.mean) / self.std).astype(np.float32), u, np.zeros(u.shape, bool)
         a = policy(current).numpy().reshape(-1, p)
         raw = self.mean + self.std * a
-        return a, np.clip(raw, lo, hi), (raw < lo) | (raw > hi)
+        low, high = raw < lo, raw > hi
+        # np.clip's values through two plain ufuncs (a third of its per-call cost here)
+        return a, np.minimum(np.maximum(raw, lo), hi), low | high
 
     def _run(self, policy) -> _Buffers:
         n, task = len(self.tasks), self.tasks[0]
@@ -192,10 +194,11 @@ class Evaluator:
             b.current[rows], b.rew[rows, t], b.dist[rows, t], b.state[rows, t + 1] = o, r, d, s
             b.valid[rows, t] = True
             over = terminated | truncated
-            b.ended[alive[over]] = terminated[over]
-            alive = alive[~over]
-            if not len(alive):
-                break
+            if over.any():
+                b.ended[alive[over]] = terminated[over]
+                alive = alive[~over]
+                if not len(alive):
+                    break
         return b
 
     def _per_seed(self, x: np.ndarray) -> torch.Tensor:
