@@ -532,16 +532,38 @@ def _flops(op: str, shapes: list[list[int]]) -> int:
     return 2 * int(np.prod(a)) * b[-1]
 
 
-def _floor_child(k: int, threads: int, name: str) -> None:
+def _gemm_rate(threads: int) -> float:
+    """FLOP/s of one large matrix product (1024 x 1024 x 1024, float32) on ``threads``
+    threads, median of 5: what this CPU's matrix kernels reach at their best."""
+    import torch
+
+    a, b = torch.rand(1024, 1024), torch.rand(1024, 1024)
+    torch.mm(a, b)
+    times = []
+    for _ in range(5):
+        t = time.perf_counter()
+        torch.mm(a, b)
+        times.append(time.perf_counter() - t)
+    return 2 * 1024**3 / statistics.median(times)
+
+
+def _floor_child(k: int, threads: int, name: str, what: str = "products") -> None:
     """Seconds per learning step of the step's matrix products alone, run back to back on
     random operands of the recorded shapes (median of 7 repeats of 200 cycles); prints the
-    GFLOP/s they reach and the seed-updates/s they allow."""
+    GFLOP/s they reach and the seed-updates/s they allow. ``what`` "bound": the seed-updates/s
+    the step's FLOPs allow at this CPU's large-product rate (``_gemm_rate``) instead."""
     import torch
 
     from mlddpg.common.threads import setup_threads
 
     setup_threads(threads)
     calls, cycle = _step_products(k, name)
+    if what == "bound":
+        flops = sum(_flops(op, s) for op, s in calls) / cycle / k
+        peak = _gemm_rate(threads)
+        print(f"{flops / 1e6:.2f} MFLOP per seed-update, large products at {peak / 1e9:.1f} GFLOP/s")
+        print(peak / flops)
+        return
     g = torch.Generator().manual_seed(0)
     ops = []
     for op, shapes in calls:
@@ -579,11 +601,11 @@ def bench_floor(rounds: int = 3) -> None:
     ``train()`` on one thread, ``rounds`` interleaved rounds, medians: how far a learning step
     at batch 64 can go here whatever else it saves."""
     def rate(k, threads, name, what):
-        if what == "products":
-            return _child("_floor", str(k), str(threads), name)
+        if what in ("products", "bound"):
+            return _child("_floor", str(k), str(threads), name, what)
         return _child_rate(k, True, threads, name)
 
-    cases = [(*c, w) for c in FLOOR_CASES for w in ("products", "step")] + [("sb3-td3",)]
+    cases = [(*c, w) for c in FLOOR_CASES for w in ("bound", "products", "step")] + [("sb3-td3",)]
     sb3, ref, seen = _interleaved(cases, lambda *c: _sb3("td3", "1000", "3") if c == ("sb3-td3",)
                                   else rate(*c), lambda: _sb3("1000", "3"), rounds)
     td3_rates = [v for v in seen.pop(("sb3-td3",)) if v is not None]
@@ -593,13 +615,15 @@ def bench_floor(rounds: int = 3) -> None:
         if v:
             print(f"SB3 {label} train(), 1 thread : {v:8,.0f} updates/s (rounds: {_rounds(rs)})")
     for k, threads, name in FLOOR_CASES:
+        bound = statistics.median(seen[(k, threads, name, "bound")])
         floor = statistics.median(seen[(k, threads, name, "products")])
         step = statistics.median(seen[(k, threads, name, "step")])
         base = sb3 if name == "ddpg" else sb3_td3
-        vs = (f"; floor {floor / base:5.2f}x, step {step / base:5.2f}x SB3 "
-              f"{'DDPG' if name == 'ddpg' else 'TD3'}") if base else ""
-        print(f"mlddpg {name:5s} K = {k}, {threads} thread(s): products alone {floor:8,.0f}, compiled "
-              f"step {step:8,.0f} seed-updates/s ({step / floor:.0%} of the floor){vs}")
+        vs = (f"; bound {bound / base:5.2f}x, floor {floor / base:5.2f}x, step {step / base:5.2f}x "
+              f"SB3 {'DDPG' if name == 'ddpg' else 'TD3'}") if base else ""
+        print(f"mlddpg {name:5s} K = {k}, {threads} thread(s): FLOP bound {bound:8,.0f}, products alone "
+              f"{floor:8,.0f}, compiled step {step:8,.0f} seed-updates/s ({step / floor:.0%} of the "
+              f"floor){vs}")
 
 
 def _rss() -> int:
@@ -745,7 +769,7 @@ def main() -> None:
     if sys.argv[1:2] == ["_scale"]:
         return _scale_child(*map(int, sys.argv[2:6]))
     if sys.argv[1:2] == ["_floor"]:
-        return _floor_child(int(sys.argv[2]), int(sys.argv[3]), sys.argv[4])
+        return _floor_child(int(sys.argv[2]), int(sys.argv[3]), *sys.argv[4:6])
     if sys.argv[1:2] == ["_online"]:
         return _online_child(int(sys.argv[2]), sys.argv[3])
     if sys.argv[1:2] == ["_fqe"]:

@@ -164,6 +164,8 @@ class TwoLinkArmTask(ConfiguredExploration):
         self.cfg, self.reference = cfg, reference
         self.plant = TwoLinkArmPlant(cfg)
         self.episode_steps = cfg.episode_steps
+        # the schedule's counts once (each a division and a rounding of the config's)
+        self.substeps, self.reference_steps = cfg.substeps, cfg.reference_steps
         n_refs = -(-self.episode_steps // cfg.reference_steps)
         self.eval_references = reference_sequence(
             cfg, np.random.default_rng(cfg.eval_reference_seed), n_refs)
@@ -174,7 +176,7 @@ class TwoLinkArmTask(ConfiguredExploration):
 
     def _next_reference(self) -> np.ndarray:
         if self.reference == "eval":
-            return self.eval_references[self.t // self.cfg.reference_steps]
+            return self.eval_references[self.t // self.reference_steps]
         return reference_sequence(self.cfg, self._rng, 1)[0]
 
     def reset(self, rng: np.random.Generator) -> None:
@@ -195,7 +197,7 @@ class TwoLinkArmTask(ConfiguredExploration):
 
     def step(self, u: np.ndarray) -> tuple[float, bool, bool]:
         """Apply u for one control period; returns (reward, terminated, truncated)."""
-        self.plant.step(u, self.cfg.substeps)
+        self.plant.step(u, self.substeps)
         d, reward = reward_terms(self.plant.tip, self.p_ref, self.plant.thetadot,
                                  self.cfg.velocity_weight)
         self._distance = float(d)
@@ -206,7 +208,7 @@ class TwoLinkArmTask(ConfiguredExploration):
     def _advance(self) -> bool:
         """Count the step; move to the next reference every reference period (True then)."""
         self.t += 1
-        if self.t % self.cfg.reference_steps == 0 and self.t < self.episode_steps:
+        if self.t % self.reference_steps == 0 and self.t < self.episode_steps:
             self.p_ref = self._next_reference()
             self.plant.set_reference(self.p_ref)
             return True
@@ -282,7 +284,7 @@ class TwoLinkArmBatch(SeedBatch):
         if len(rows) != k:
             raise ValueError("TwoLinkArmBatch steps all of its arms (equal episode lengths)")
         for task, uk in zip(self.tasks, u):
-            task.plant.step(uk, task.cfg.substeps)
+            task.plant.step(uk, task.substeps)
         p_ref = self.p_ref  # the reference the action was taken for
         if any([task._advance() for task in self.tasks]):
             self._references()

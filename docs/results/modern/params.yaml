@@ -34,6 +34,7 @@ study:                         # the learners study (dvc.yaml study-*, docs/resu
                                # same learner's end-to-end cell
   learners:                    # ddpg | td3 | td3bc (train.learner)
   - ddpg
+  - td3
   - td3bc
   obs:                         # [quick] make modern: [unrelated, redundant]
   - unrelated
