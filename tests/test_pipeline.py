@@ -48,10 +48,10 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
     fqe = {f"fqe-{algo}@unrelated" for algo in ("ddpg", "mlddpg")} | {
         f"fqe@unrelated-{algo}" for algo in ("ddpg", "mlddpg")} | {
         f"fqe-bench@bench0-{obs}-{algo}" for obs in ("unrelated", "redundant") for algo in ("ddpg", "mlddpg")}
-    study = {f"study-train@unrelated-{lrn}-cell{i}" for lrn in ("ddpg", "td3bc") for i in range(3)}
-    study |= {f"study-bench@bench0-unrelated-{lrn}-cell0" for lrn in ("ddpg", "td3bc")} | {"study-report"}
-    every = training | bench | online | fqe | study | {"collect@arm2", f"pretrain@{arm}", "octopus-collect",
-                                               f"octopus-pretrain@{octo}"}
+    learners = {f"study-train@unrelated-td3bc-cell{i}" for i in range(2)}
+    learners |= {"study-bench@bench0-unrelated-td3bc-cell0", "study-report"}
+    every = training | bench | online | fqe | learners | {
+        "collect@arm2", f"pretrain@{arm}", "octopus-collect", f"octopus-pretrain@{octo}"}
     assert ran == every
     # the FQE study: snapshots every 50 steps of 100, each judged with the final policy
     assert sorted(p.name for p in (repo / f"data/fqe/runs/{arm}-mlddpg/policies").iterdir()) == [
@@ -98,7 +98,7 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
 
     _set(repo, "train", "actor_lr", 2e-4)
     ran, _ = repro(repo)
-    assert ran == training | repr_training | online | fqe | study | {b for b in bench if b.startswith(
+    assert ran == training | repr_training | online | fqe | learners | {b for b in bench if b.startswith(
         ("bench-ddpg", "bench-mlddpg", "bench-eval"))}
 
     # a model parameter: only the pre-training stages are out of date (their dependants follow
@@ -112,11 +112,11 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
         f"{stage}@run0-unrelated-{algo}" for stage in ("online", "online-replay")
         for algo in ("ddpg", "mlddpg")}  # ML-DDPG's model pre-trains inside the stage (one
     # params list for both algorithms of the matrix)
-    # the learners study: TD3+BC on the reward layer against the paper's ML-DDPG and against
-    # TD3+BC end to end, on the same two seeds
+    # the learners study: TD3+BC on the reward layer against TD3+BC end to end on the same two
+    # seeds (the study's folder holds no run of the paper's ML-DDPG here: no pair with it)
     pairs = json.loads((repo / "data/study/report/metrics.json").read_text())["study"]
     cell = pairs["arm2"]["unrelated"]["1000"]["mlddpg:reward+td3bc"]
-    assert cell["vs_paper"]["n_pairs"] == 2 and cell["vs_end_to_end"]["n_pairs"] == 2
+    assert cell["vs_end_to_end"]["n_pairs"] == 2 and cell["vs_paper"] is None
     assert "ddpg:predictive/aux+td3bc" in pairs["Pendulum-v1"]["unrelated"]["600"]
     assert "| arm2 | unrelated | 1K | TD3+BC | reward, frozen |" in (
         repo / "data/study/report/report.md").read_text()

@@ -16,6 +16,11 @@ from mlddpg.config.params import Params
 ROOT = Path(__file__).resolve().parents[1]
 BIN = Path(sys.executable).parent
 
+def _cell(name: str, algo: str = "mlddpg", objective: str = "predictive", mode: str = "frozen",
+          model: str = "") -> dict:
+    return {"name": name, "algo": algo, "objective": objective, "mode": mode, "model": model}
+
+
 TINY = {
     "grid": {"obs": ["unrelated"], "size": [1000], "seeds": "0-1"},
     "octopus_grid": {"obs": ["redundant"], "size": [200], "seeds": "0", "steps": 200, "collect_size": 200},
@@ -27,10 +32,10 @@ TINY = {
     "representation": {"objectives": ["reward"], "obs": ["unrelated"], "size": 1000,
                        "auxiliary": ["predictive"]},
     "benchmarks": [{"name": "pendulum", "env": "Pendulum-v1", "size": 600, "seeds": "0", "steps": 100}],
-    "study": {"learners": ["ddpg", "td3bc"], "obs": ["unrelated"], "size": 1000,
-              "cells": [{"name": "end-to-end", "algo": "ddpg"}, {"name": "predictive"},
-                        {"name": "reward", "objective": "reward", "model": "-reward"}],
-              "bench_cells": [{"name": "predictive-aux", "algo": "ddpg", "mode": "auxiliary"}]},
+    "study": {"learners": ["td3bc"], "obs": ["unrelated"], "size": 1000,
+              # every key spelled: dvc.yaml interpolates each one
+              "cells": [_cell("end-to-end", "ddpg"), _cell("reward", objective="reward", model="-reward")],
+              "bench_cells": [_cell("predictive-aux", "ddpg", mode="auxiliary")]},
     "online": {"warmup": 200},
     "fqe": {"steps": 40, "target_update": 20, "truth_episodes": 1, "bootstrap_samples": 200},
     "fqe_study": {"obs": ["unrelated"], "size": 1000, "steps": 100, "snapshot_interval": 50},
