@@ -103,25 +103,28 @@ def _child(*args: str, env: dict | None = None) -> float:
     return _last_number([sys.executable, __file__, *args], env)
 
 
-def _last_number(cmd: list[str], env: dict | None = None) -> float:
-    """Run ``cmd`` started on every core (OpenMP binds its threads to the mask it starts with);
-    the last number it prints."""
+def _every_core() -> None:
+    """A child's start: every core (OpenMP binds its threads to the mask it starts with)."""
+    os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count()))
+
+
+def _last_line(cmd: list[str], env: dict | None = None) -> str:
+    """Run ``cmd`` started on every core; the last line it prints."""
     import subprocess
 
     out = subprocess.run(cmd, capture_output=True, text=True, check=True,
-                         env=None if env is None else os.environ | env,
-                         preexec_fn=lambda: os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count())))
-    return float(out.stdout.strip().splitlines()[-1])
+                         env=None if env is None else os.environ | env, preexec_fn=_every_core)
+    return out.stdout.strip().splitlines()[-1]
+
+
+def _last_number(cmd: list[str], env: dict | None = None) -> float:
+    """Run ``cmd`` started on every core; the last number it prints."""
+    return float(_last_line(cmd, env))
 
 
 def _child_rate(k: int, compiled: bool, threads: int, name: str = "ddpg") -> float:
     """The learning step of learner ``name`` at K seeds on ``threads`` threads."""
     return _child("_learn", str(k), str(int(compiled)), str(threads), name)
-
-
-def _learn_rate(*case) -> float | None:
-    """A case of ``LEARN_CASES``: SB3's TD3 ``train()`` for ("sb3-td3",), else ours."""
-    return _sb3("td3", "1000", "3") if case == ("sb3-td3",) else _child_rate(*case)
 
 
 def _learn_child(k: int, compiled: bool, threads: int = 0, name: str = "ddpg") -> None:
@@ -164,6 +167,26 @@ def _interleaved(cases, rate, sb3, rounds: int) -> tuple[float | None, list[floa
     return (statistics.median(ref) if ref else None), ref, seen
 
 
+SB3_TD3 = ("sb3-td3",)  # the case of SB3's TD3 train() among a section's cases
+
+
+def _with_sb3(cases, rate, rounds: int) -> tuple[dict, dict]:
+    """``rounds`` interleaved rounds of SB3's DDPG, SB3's TD3 and every case (``rate(*case)``):
+    SB3's {"DDPG": (median, rounds), "TD3": (median, rounds)} (median None without SB3) and
+    each case's rounds."""
+    every = (*cases, SB3_TD3)
+    sb3, ref, seen = _interleaved(every, lambda *c: _sb3("td3", "1000", "3") if c == SB3_TD3
+                                  else rate(*c), lambda: _sb3("1000", "3"), rounds)
+    td3 = [v for v in seen.pop(SB3_TD3) if v is not None]
+    return {"DDPG": (sb3, ref), "TD3": (statistics.median(td3) if td3 else None, td3)}, seen
+
+
+def _print_sb3(sb3: dict, pad: str = "") -> None:
+    for name, (v, rs) in sb3.items():
+        if v:
+            print(f"SB3 {name:4s} train(), 1 thread{pad} : {v:8,.0f} updates/s (rounds: {_rounds(rs)})")
+
+
 def _rounds(rates: list[float]) -> str:
     return ", ".join(f"{v:,.0f}" for v in rates)
 
@@ -172,20 +195,17 @@ def _rounds(rates: list[float]) -> str:
 # quiet machine; TD3 and TD3+BC at K = 10 beside SB3's TD3
 LEARN_CASES = ((1, True, 1, "ddpg"), (10, True, 1, "ddpg"), (10, True, 2, "ddpg"),
                (30, True, 2, "ddpg"), (10, False, 2, "ddpg"), (10, True, 1, "td3"),
-               (10, True, 1, "td3bc"), ("sb3-td3",))
+               (10, True, 1, "td3bc"))
 
 
 def bench_learn(rounds: int = 3) -> None:
     """Seed-updates/s of each learner's one learning step (compiled; DDPG eager at K = 10 for
     reference) at the K and threads of ``LEARN_CASES``, beside SB3's DDPG and TD3 ``train()`` on
     one thread: ``rounds`` interleaved rounds of every case, medians."""
-    sb3, ref, seen = _interleaved(LEARN_CASES, _learn_rate, lambda: _sb3("1000", "3"), rounds)
-    td3_rates = [v for v in seen.pop(("sb3-td3",)) if v is not None]
-    sb3_td3 = statistics.median(td3_rates) if td3_rates else None
+    base, seen = _with_sb3(LEARN_CASES, _child_rate, rounds)
+    sb3, sb3_td3 = base["DDPG"][0], base["TD3"][0]
     print("== learning updates (obs 24, act 2, hidden 100, batch 64) ==")
-    for label, v, rs in (("DDPG", sb3, ref), ("TD3 ", sb3_td3, td3_rates)):
-        if v:
-            print(f"SB3 {label} train(), 1 thread          : {v:8,.0f} updates/s (rounds: {_rounds(rs)})")
+    _print_sb3(base, " " * 10)
     for (k, compiled, threads, name), rates in seen.items():
         rate, base = statistics.median(rates), sb3 if name == "ddpg" else sb3_td3
         ratio = f"   {rate / base:5.2f}x SB3 {'DDPG' if name == 'ddpg' else 'TD3'}" if base else ""
@@ -605,15 +625,11 @@ def bench_floor(rounds: int = 3) -> None:
             return _child("_floor", str(k), str(threads), name, what)
         return _child_rate(k, True, threads, name)
 
-    cases = [(*c, w) for c in FLOOR_CASES for w in ("bound", "products", "step")] + [("sb3-td3",)]
-    sb3, ref, seen = _interleaved(cases, lambda *c: _sb3("td3", "1000", "3") if c == ("sb3-td3",)
-                                  else rate(*c), lambda: _sb3("1000", "3"), rounds)
-    td3_rates = [v for v in seen.pop(("sb3-td3",)) if v is not None]
-    sb3_td3 = statistics.median(td3_rates) if td3_rates else None
+    cases = [(*c, w) for c in FLOOR_CASES for w in ("bound", "products", "step")]
+    base, seen = _with_sb3(cases, rate, rounds)
+    sb3, sb3_td3 = base["DDPG"][0], base["TD3"][0]
     print("== the learning step's floor: its matrix products alone (obs 24, act 2, hidden 100, batch 64) ==")
-    for label, v, rs in (("DDPG", sb3, ref), ("TD3 ", sb3_td3, td3_rates)):
-        if v:
-            print(f"SB3 {label} train(), 1 thread : {v:8,.0f} updates/s (rounds: {_rounds(rs)})")
+    _print_sb3(base)
     for k, threads, name in FLOOR_CASES:
         bound = statistics.median(seen[(k, threads, name, "bound")])
         floor = statistics.median(seen[(k, threads, name, "products")])
@@ -664,8 +680,6 @@ def _scale_child(k: int, n: int, width: int, steps: int) -> None:
     step is compiled on a small data set first; then the resident-memory growth from loading the
     data and learning from it is measured against the data's own bytes. Prints
     "rate compile_s growth_bytes data_bytes"."""
-    import torch
-
     from mlddpg.common.threads import setup_threads
     from mlddpg.data.replay import Transitions
     from mlddpg.learn import ddpg, engine
@@ -698,7 +712,6 @@ def _scale_child(k: int, n: int, width: int, steps: int) -> None:
         for _ in range(steps):
             step(lr, tr.batch(tr.indices(lr.gens, cfg.batch_size)), cfg)
         rates.append(k * steps / (time.perf_counter() - t))
-    torch.set_num_threads(1)
     print(statistics.median(rates), compile_s, _rss() - before, data_bytes)
 
 
@@ -708,21 +721,12 @@ def _scale(k: int, n: int = 30_000, width: int = 24, steps: int | None = None) -
     return [float(v) for v in out.split()]
 
 
-def _last_line(cmd: list[str]) -> str:
-    import subprocess
-
-    out = subprocess.run(cmd, capture_output=True, text=True, check=True,
-                         preexec_fn=lambda: os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count())))
-    return out.stdout.strip().splitlines()[-1]
-
-
 def _processes(k: int) -> float:
     """K single-seed processes at once (one thread each), their rates summed."""
     import subprocess
 
     cmd = [sys.executable, __file__, "_scale", "1", "30000", "24", "2000"]
-    procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True,
-                              preexec_fn=lambda: os.sched_setaffinity(0, _ALL_CORES or range(os.cpu_count())))
+    procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True, preexec_fn=_every_core)
              for _ in range(k)]
     return sum(float(p.communicate()[0].strip().splitlines()[-1].split()[0]) for p in procs)
 
