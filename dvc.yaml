@@ -76,6 +76,7 @@ stages:
       - mlddpg/learn/__init__.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
       - mlddpg/learn/pretrain.py
     params:
       - grid.seeds
@@ -325,6 +326,7 @@ stages:
       - mlddpg/learn/__init__.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
       - mlddpg/learn/pretrain.py
     params:
       - octopus_grid.seeds
@@ -577,6 +579,7 @@ stages:
       - mlddpg/learn/__init__.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
       - mlddpg/learn/pretrain.py
     params:
       - benchmarks
@@ -807,6 +810,7 @@ stages:
       - mlddpg/learn/__init__.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
       - mlddpg/learn/pretrain.py
     params:
       - representation.size
@@ -1141,6 +1145,7 @@ stages:
       - mlddpg/learn/__init__.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
       - mlddpg/learn/pretrain.py
       - mlddpg/report
@@ -1317,6 +1322,7 @@ stages:
       - mlddpg/learn/__init__.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
       - mlddpg/learn/pretrain.py
       - mlddpg/report
@@ -1859,6 +1865,7 @@ stages:
       - mlddpg/learn/__init__.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
       - mlddpg/learn/pretrain.py
       - mlddpg/report

@@ -225,8 +225,8 @@ def bench_learn(rounds: int = 3) -> None:
 def _online_child(k: int, algo: str) -> None:
     """Seed-steps/s of `mlddpg train --online` on the arm (o_unrelated): before each update
     every seed's environment takes one step with its actor's action plus the OU noise and the
-    transition joins its data (ML-DDPG: and one model update); the source and the learner are
-    built as the CLI builds them, after the CLI's 1,000-step warm-up, for a 40,000-step run."""
+    transition joins its data (ML-DDPG: and one model update, on the same engine); the source and
+    the learner are built as the CLI builds them, after the CLI's 1,000-step warm-up, for a 40,000-step run."""
     from mlddpg.build import online_run as online_build
     from mlddpg.common.threads import setup_threads
     from mlddpg.learn import ddpg, engine
@@ -240,6 +240,7 @@ def _online_child(k: int, algo: str) -> None:
     lr = ddpg.make_learner(source.obs.shape[-1], source.action_dim(), b.run.spec.seeds, p.network,
                            c, b.state_layer, source.obs)
     step_fn, at = engine.step_function(eng), 0
+    source.set_engine(eng)  # as the trainer hands it over: ML-DDPG's model update on the engine
 
     def go(n: int) -> None:
         nonlocal at
@@ -284,6 +285,8 @@ def bench_online(rounds: int = 3) -> None:
     if sb3:
         ten = statistics.median(seen[(10, "ddpg")])
         print(f"target DDPG K = 10 >= 5x SB3: {'met' if ten >= 5 * sb3 else 'NOT met'} ({ten / sb3:.2f}x)")
+        ml = statistics.median(seen[(10, "mlddpg")])
+        print(f"target ML-DDPG K = 10 >= 8x SB3: {'met' if ml >= 8 * sb3 else 'NOT met'} ({ml / sb3:.2f}x)")
 
 
 def bench_octopus(repeats: int = 5) -> None:

@@ -27,7 +27,7 @@ from mlddpg.envs.make import with_plant
 from mlddpg.report.document import build_report
 from mlddpg.report.figures import mean_curves
 from mlddpg.report.metrics import curve_metrics, final_window
-from mlddpg.report.stats import interval, interval_cell, raw_cell
+from mlddpg.report.stats import hierarchical_bootstrap, interval, interval_cell, raw_cell
 from mlddpg.runs.folders import load_runs
 
 OCTOPUS_BEFORE = {"ou": {"theta": 0.05, "std_fraction": 0.9608}}  # sigma 0.15: std 0.48
@@ -35,14 +35,15 @@ OCTOPUS_BEFORE = {"ou": {"theta": 0.05, "std_fraction": 0.9608}}  # sigma 0.15: 
 
 def _stage(exp: Path, baseline: Path) -> Path:
     """A runs folder for the report: the experiment's runs, plus for an octopus experiment
-    the defaults' DDPG runs (links) to pair with."""
+    without DDPG runs of its own the defaults' DDPG runs (links) to pair with."""
     staged = exp / "report-runs"
     staged.mkdir(exist_ok=True)
     for run in sorted((exp / "data" / "runs").iterdir()):
         link = staged / run.name
         if not link.exists():
             link.symlink_to(run.resolve())
-        if run.name.startswith("octopus-") and run.name.endswith("-mlddpg"):
+        own = exp / "data" / "runs" / run.name.replace("-mlddpg", "-ddpg")
+        if run.name.startswith("octopus-") and run.name.endswith("-mlddpg") and not own.is_dir():
             ddpg = baseline / run.name.replace("-mlddpg", "-ddpg")
             if not ddpg.is_dir():
                 sys.exit(f"{exp.name}: no baseline DDPG run {ddpg} to pair with (run `make paper`)")
@@ -52,7 +53,8 @@ def _stage(exp: Path, baseline: Path) -> Path:
 
 
 def _report(exp: Path, baseline: Path, params) -> dict:
-    cfg = dataclasses.replace(params.report, evals=str(exp / "data" / "eval"))
+    cfg = dataclasses.replace(params.report, evals=str(exp / "data" / "eval"),
+                              fqe=str(exp / "data" / "fqe"))  # the experiment's own (none)
     return build_report(_stage(exp, baseline), exp / "report", params, cfg, probe=False)
 
 
@@ -221,6 +223,48 @@ def change_tables(runs: dict, samples: int = 10000) -> list[str]:
     return lines
 
 
+def _hier(groups: list[np.ndarray], name: str, samples: int) -> str:
+    """"mean [hierarchical 95%] / [t over ERD means]" of per-ERD per-seed values."""
+    h = hierarchical_bootstrap(groups, numpy_rng(0, f"fidelity/{name}"), samples)
+    cell = lambda m: interval_cell(m, digits=1, signed=True)  # noqa: E731
+    return f"{cell(h)} / {cell(h['over_groups'])}"
+
+
+def erd_tables(runs: dict, samples: int = 10000) -> list[str]:
+    """The independent ERDs (erd-s*): ML-DDPG minus DDPG seed by seed inside every ERD, and
+    each algorithm's data-size trend (the larger prefix minus the smaller, the same learner
+    seed on nested prefixes of one ERD), each over ERDs then seeds (``hierarchical_bootstrap``)."""
+    erds = sorted(n for n in runs if n.startswith("erd-"))
+    if len(erds) < 2:
+        return []
+    keys = sorted({k for n in erds for (k, _) in runs[n]})
+    raw = {(n, k, a): runs[n][(k, a)]["raw"] for n in erds for (k, a) in runs[n]}
+    lines = [f"Independent ERDs: {', '.join(erds)}; raw final return per 1000 control steps; "
+             "mean [95% hierarchical bootstrap, ERDs then seeds] / [95% t-interval over the ERD "
+             "means, df = ERDs - 1]", "",
+             "| setting | ERDs x seeds | ML-DDPG - DDPG | per ERD (mean of 5 paired differences) |",
+             "| --- | --- | --- | --- |"]
+    for k in keys:
+        diffs = [raw[(n, k, "mlddpg")] - raw[(n, k, "ddpg")] for n in erds]
+        per = ", ".join(f"{d.mean():+.1f}" for d in diffs)
+        lines.append(f"| {k[0]} o_{k[1]} {k[2] // 1000}K | {len(erds)} x {len(diffs[0])} | "
+                     f"{_hier(diffs, f'erd/{k}', samples)} | {per} |")
+    sizes = sorted({k[2] for k in keys})
+    lines += ["", "| algo | prefix | mean raw R | change from the smaller prefix |",
+              "| --- | --- | --- | --- |"]
+    for algo in ("ddpg", "mlddpg"):
+        for i, size in enumerate(sizes):
+            k = next(x for x in keys if x[2] == size)
+            level = _hier([raw[(n, k, algo)] for n in erds], f"erd/{algo}/{size}", samples)
+            change = "-"
+            if i:
+                small = next(x for x in keys if x[2] == sizes[i - 1])
+                change = _hier([raw[(n, k, algo)] - raw[(n, small, algo)] for n in erds],
+                               f"erd/{algo}/{size}-{sizes[i - 1]}", samples)
+            lines.append(f"| {algo} | {size // 1000}K | {level} | {change} |")
+    return lines
+
+
 FAMILIES = ("abl-", "erd-", "octo-abl-")  # experiments drawn together, one figure each
 
 
@@ -256,7 +300,7 @@ def main() -> None:
         run = next(r for r in load_runs(exp / "report-runs") if r.spec.get("plant"))
         plants[exp.name] = (run.key[0], run.spec["plant"])
         runs[exp.name] = per_run(exp)
-    lines = tables(results) + [""] + change_tables(runs) + [""] \
+    lines = tables(results) + [""] + change_tables(runs) + [""] + erd_tables(runs) + [""] \
         + data_tables(params, plants)
     text = "\n".join(lines) + "\n"
     print(text)

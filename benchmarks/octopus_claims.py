@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from mlddpg.report.stats import interval, interval_cell
 from mlddpg.runs.folders import load_evals, load_runs
 
 FINAL_EVALS = 10
@@ -58,12 +59,42 @@ def rows(runs_dir: str, evals_dir: Path) -> list[str]:
     return lines
 
 
+def _actions(e: dict | None, warmup: int = 0) -> float | None:
+    return float(e["steps"] - warmup) if e is not None and e["terminated"] else None
+
+
+def summary(runs_dir: str, evals_dir: Path) -> list[str]:
+    """Per octopus run, over its seeds: how many final policies touch the food and their
+    actions to it (mean [95% t-interval], n the seeds that touched), the same after the random
+    excitation, and the first learning step whose evaluation touched."""
+    lines = ["| run | seeds | final policy touches | actions to the food | after 2 s random: touches "
+             "| actions after the excitation | first touching evaluation [steps] |",
+             "| --- | --- | --- | --- | --- | --- | --- |"]
+    runs = [r for r in load_runs(runs_dir) if r.key[0] == "octopus"]
+    evals = load_evals(evals_dir, [r.path for r in runs])
+    for r in runs:
+        ev = evals.get((r.key, r.algo)) or {}
+        gen = ev.get("generalisation") or {}
+        warm = gen.get("random_actions", 0)
+        final = [_actions(next((s for s in ev.get("seeds", []) if s["seed"] == seed), None))
+                 for seed in r.seeds]
+        after = [_actions(next((s for s in gen.get("seeds", []) if s["seed"] == seed), None), warm)
+                 for seed in r.seeds]
+        first = [float(r.steps[np.flatnonzero(e > 0)[0]]) for e in r.curve["terminated_share"]
+                 if (e > 0).any()]
+        cell = lambda xs: interval_cell(interval([x for x in xs if x is not None]), digits=0)  # noqa: E731
+        lines.append(f"| {r.path.name} | {len(r.seeds)} | {sum(x is not None for x in final)} | "
+                     f"{cell(final)} | {sum(x is not None for x in after)} | {cell(after)} | "
+                     f"{interval_cell(interval(first), digits=0)} ({len(first)} touched) |")
+    return lines
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", default="data/runs")
     ap.add_argument("--evals", default="data/eval", type=Path)
     args = ap.parse_args()
-    print("\n".join(rows(args.runs, args.evals)))
+    print("\n".join(rows(args.runs, args.evals) + [""] + summary(args.runs, args.evals)))
 
 
 if __name__ == "__main__":

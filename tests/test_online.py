@@ -31,9 +31,10 @@ def _params(base: Params | None = None, **train) -> Params:
                                                 "checkpoint_interval": 10, "tau": 0.01} | train)))
 
 
-def _build(p: Params, algo: str = "mlddpg", seeds: str = "0-1", obs: str = "unrelated"):
+def _build(p: Params, algo: str = "mlddpg", seeds: str = "0-1", obs: str = "unrelated",
+           objective: str = "predictive"):
     d = dataclasses.replace(p.train_defaults, algo=algo, seeds=seeds, obs=obs)
-    b = online_build.online_run(p, d, p.train, "arm2", None, p, None, None, "predictive")
+    b = online_build.online_run(p, d, p.train, "arm2", None, p, None, None, objective)
     return b.run, b.params, b.source, b.state_layer, b.fields
 
 
@@ -255,3 +256,23 @@ def test_online_and_replay_run_on_the_octopus_and_a_gymnasium_env(tmp_path, para
     _invoke("train", "--replay", out, "--out", rep, *common)
     assert json.loads((rep / "run.json").read_text())["size"] == 90
     assert _curve(rep).shape[0] == 2 * 2  # 2 evaluations x 2 seeds
+
+
+@pytest.mark.parametrize("objective", ["predictive", "self-predictive"])
+def test_the_compiled_model_update_equals_the_eager_one(objective):
+    """Online ML-DDPG's model update on the compiled engine (one graph: the objective's loss,
+    its autograd gradient, learn.optim.Adam, the objective's after_step) follows the eager
+    update of the same function over 5 steps (tests/test_update.py checks learn.optim.Adam
+    against torch.optim.Adam)."""
+    from mlddpg.learn.engine import Engine
+    sources = [_build(_params(), objective=objective)[2] for _ in range(2)]
+    start = {k: v.clone() for k, v in sources[0].model.state_dict().items()}
+    for k, v in sources[1].model.state_dict().items():
+        assert torch.equal(v, start[k]), k   # the same pre-trained start
+    sources[1].set_engine(Engine(compiled=True, threads=1))
+    for s in sources:
+        s.fit_model(5, first=51)
+    eager, compiled = (s.model.state_dict() for s in sources)
+    assert not torch.equal(eager["state.linear.weight"], start["state.linear.weight"])
+    for k in eager:
+        torch.testing.assert_close(compiled[k], eager[k], rtol=1e-5, atol=1e-6, msg=k)

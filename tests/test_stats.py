@@ -91,3 +91,27 @@ def test_gain_over_zero_action_reads_the_same_for_either_sign_of_reward():
     assert stats.gain_over_zero_action(-150.0, -600.0) == pytest.approx(0.75)   # arm: 1 = perfect
     assert stats.gain_over_zero_action(-900.0, -600.0) == pytest.approx(-0.5)
     assert stats.gain_over_zero_action(5.0, 0.0) is None
+
+
+def test_hierarchical_bootstrap_resamples_groups_then_seeds():
+    """Two levels: with every seed equal inside its group only the groups vary, so the interval
+    lies between the smallest and largest group mean and matches a bootstrap of the group
+    means; with equal groups only the seeds vary; identical values give a zero-width interval."""
+    from mlddpg.report.stats import hierarchical_bootstrap, paired_bootstrap
+    rng = np.random.default_rng(0)
+    groups = [np.full(5, 1.0), np.full(5, 2.0), np.full(5, 6.0)]
+    h = hierarchical_bootstrap(groups, rng)
+    assert h["mean"] == 3.0 and h["n"] == 15 and h["groups"] == 3
+    assert 1.0 <= h["ci_low"] < 3.0 < h["ci_high"] <= 6.0
+    _, lo, hi = paired_bootstrap(np.array([1.0, 2.0, 6.0]), np.random.default_rng(1))
+    assert abs(h["ci_low"] - lo) < 0.2 and abs(h["ci_high"] - hi) < 0.2
+    # the t-interval over the three group means, df 2: 3 +- 4.303 * s / sqrt(3)
+    s = np.std([1.0, 2.0, 6.0], ddof=1)
+    assert h["over_groups"]["ci_high"] == pytest.approx(3.0 + 4.3027 * s / np.sqrt(3), rel=1e-4)
+    same = [np.array([0.0, 1.0, 2.0, 3.0, 4.0])] * 3
+    w = hierarchical_bootstrap(same, np.random.default_rng(2))
+    assert w["mean"] == 2.0 and 0.5 < w["ci_low"] < 2.0 < w["ci_high"] < 3.5
+    flat = hierarchical_bootstrap([np.full(4, 7.0)] * 3, np.random.default_rng(3))
+    assert flat["ci_low"] == flat["ci_high"] == 7.0
+    with pytest.raises(ValueError):
+        hierarchical_bootstrap([np.ones(3)], rng)

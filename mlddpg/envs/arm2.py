@@ -256,12 +256,15 @@ class TwoLinkArmBatch(SeedBatch):
         self.w = tasks[0].cfg.velocity_weight
         self.p_ref = np.zeros((len(tasks), 2))
 
-    def _observe(self, step, arg) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Read [theta, thetadot, tip] of every arm; build the observation with ``step``
-        (the builder's reset or step); returns (obs, state, tip)."""
-        buf = np.empty((len(self.tasks), 6))
-        for task, row in zip(self.tasks, buf):
-            task.plant.read(row)
+    def _observe(self, step, arg, buf: np.ndarray | None = None
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Read [theta, thetadot, tip] of every arm into ``buf`` (unless it holds them already);
+        build the observation with ``step`` (the builder's reset or step); returns
+        (obs, state, tip)."""
+        if buf is None:
+            buf = np.empty((len(self.tasks), 6))
+            for task, row in zip(self.tasks, buf):
+                task.plant.read(row)
         core = buf[:, 0:4]  # the builders copy what they keep
         obs = step(Parts(core, buf[:, 0:2], self.p_ref), arg)
         return obs, np.concatenate((core, self.p_ref), axis=1), buf[:, 4:6]
@@ -283,12 +286,15 @@ class TwoLinkArmBatch(SeedBatch):
         k = len(self.tasks)
         if len(rows) != k:
             raise ValueError("TwoLinkArmBatch steps all of its arms (equal episode lengths)")
-        for task, uk in zip(self.tasks, u):
-            task.plant.step(uk, task.substeps)
         p_ref = self.p_ref  # the reference the action was taken for
-        if any([task._advance() for task in self.tasks]):
+        buf, new_reference = np.empty((k, 6)), False
+        for task, uk, row in zip(self.tasks, u, buf):  # one pass per arm: step, read, count
+            task.plant.step(uk, task.substeps)
+            task.plant.read(row)
+            new_reference |= task._advance()
+        if new_reference:
             self._references()
-        obs, state, tip = self._observe(self.builder.step, u)
+        obs, state, tip = self._observe(self.builder.step, u, buf)
         d, r = reward_terms(tip, p_ref, state[:, 2:4], self.w)
         if self.p_ref is not p_ref:  # a new reference: D measures to it
             d = tip_distance(tip, self.p_ref)

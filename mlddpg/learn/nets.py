@@ -222,8 +222,7 @@ class Actor(nn.Module):
                 scale = torch.rsqrt(norm.running_var + norm.eps) * norm.weight
                 shift = norm.bias - norm.running_mean * scale
 
-        @torch.no_grad()
-        def act(o: torch.Tensor) -> torch.Tensor:
+        def act(o: torch.Tensor) -> torch.Tensor:  # detached weights: no graph is recorded
             x = torch.addcmul(shift, o, scale) if norm is not None else o
             h = torch.baddbmm(w[0], x, w[1]).relu_()
             h = torch.baddbmm(w[2], h, w[3]).relu_()

@@ -27,7 +27,10 @@ from mlddpg.config.observation_types import OBS_TYPES
 from mlddpg.data.erd import ERD, array_fields, finish
 from mlddpg.data.erd import save as save_erd
 from mlddpg.data.replay import Batch, as_f32, uniform_indices
-from mlddpg.learn.pretrain import model_update, optimiser
+from mlddpg.learn import pretrain
+from mlddpg.learn.engine import Engine, wrap
+from mlddpg.learn.objectives import trainable
+from mlddpg.learn.optim import Adam
 
 
 class SeedData:
@@ -207,6 +210,10 @@ class OnlineSource:
     Without a ``collector`` the data stays as given: offline learning on each seed's own data
     (``mlddpg train --replay``, an online run's final data); ML-DDPG's layer 1 then stays the
     one pre-trained on it.
+
+    The model's update is ``learn.pretrain.model_step`` with ``learn.optim.Adam``, run on the
+    run's engine (``set_engine``: compiled as one graph like the learning step, or eager); the
+    pre-training before the first learning step runs eagerly (the engine is not chosen yet).
     """
 
     def __init__(self, data: SeedData, collector: Collector | None, obs_type: str, mean, std,
@@ -217,7 +224,9 @@ class OnlineSource:
         self.obs = torch.from_numpy(data.arrays[f"obs_{obs_type}"][:, :data.n])
         self.model, self.cfg = model, pretrain_cfg
         self.model_steps, self.model_sync = model_steps, model_sync
-        self.opt = optimiser(model, pretrain_cfg) if model else None
+        self.opt = Adam(trainable(model), pretrain_cfg.lr) if model else None
+        self.objective = pretrain.objective(pretrain_cfg.objective) if model else None
+        self._model_step = wrap(Engine(False, 1), pretrain, "model_step")
         self.model_gens = [torch_generator(s, "online-model-batches") for s in data.seeds]
 
     def action_dim(self) -> int:
@@ -227,13 +236,18 @@ class OnlineSource:
         idx = uniform_indices(self.data.n, gens, batch_size).numpy()
         return self.data.batch(idx, self.obs_type, self.action_mean, self.action_std)
 
+    def set_engine(self, engine: Engine) -> None:
+        """Run the model's updates during the run on the trainer's engine."""
+        self._model_step = wrap(engine, pretrain, "model_step")
+
     def fit_model(self, steps: int, first: int = 1) -> None:
         """``steps`` updates of the model's loss on the data so far (the pre-training, and the
         updates during the run)."""
         self.model.train()
         for i in range(steps):
             batch = self.sample(self.model_gens, self.cfg.batch_size)
-            model_update(self.model, self.opt, batch, self.cfg, self.data.seeds, first + i)
+            vals = self._model_step(self.model, self.opt, batch, self.cfg, self.objective)
+            pretrain.check_finite(vals[:, 0], self.data.seeds, first + i)
 
     def layer1(self) -> dict[str, torch.Tensor]:
         """The model's layer 1, for make_learner (its initial copy)."""
@@ -269,7 +283,7 @@ class OnlineSource:
         out = {"data": self.data.state(), "collector": self.collector.state(),
                "model_gens": [g.get_state() for g in self.model_gens]}
         if self.model is not None:
-            out |= {"model": self.model.state_dict(), "model_opt": self.opt.state_dict()}
+            out |= {"model": self.model.state_dict(), "model_opt": self.opt.state()}
         return out
 
     def load_state(self, state: dict) -> None:
@@ -281,4 +295,4 @@ class OnlineSource:
             g.set_state(s)
         if self.model is not None:
             self.model.load_state_dict(state["model"])
-            self.opt.load_state_dict(state["model_opt"])
+            self.opt.load_state(state["model_opt"])

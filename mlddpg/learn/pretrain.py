@@ -26,6 +26,7 @@ from mlddpg.data.erd import ERD
 from mlddpg.data.replay import Batch, Transitions, uniform_indices
 from mlddpg.learn.nets import ModelNetwork, StateLayer, frozen_stats
 from mlddpg.learn.objectives import EMAModelNetwork, Objective, build_head_model, ema_update, trainable
+from mlddpg.learn.optim import Adam
 
 MODEL_FORMAT = "mlddpg-model"
 
@@ -91,7 +92,8 @@ def optimiser(model: torch.nn.Module, cfg: PretrainConfig) -> torch.optim.Adam:
     return torch.optim.Adam(trainable(model), lr=cfg.lr)
 
 
-def _check_finite(loss: torch.Tensor, seeds: Sequence[int], step: int) -> None:
+def check_finite(loss: torch.Tensor, seeds: Sequence[int], step: int) -> None:
+    """One TrainingDiverged line for the first seed whose model loss (K,) is not finite."""
     bad = ~torch.isfinite(loss.detach())
     if bad.any():
         k = int(torch.nonzero(bad)[0, 0])
@@ -156,19 +158,33 @@ def one_step_objective(name: str, why: str) -> Objective:
     return obj
 
 
-def model_update(model: torch.nn.Module, opt: torch.optim.Optimizer, batch, cfg: PretrainConfig,
-                 seeds: Sequence[int], step: int) -> torch.Tensor:
-    """One Adam step of ``cfg.objective`` on ``batch`` (then its ``after_step``); (K, 3) losses
-    (total, state, reward)."""
-    obj = objective(cfg.objective)
+def model_step(model: torch.nn.Module, opt, batch, cfg: PretrainConfig, obj: Objective
+               ) -> torch.Tensor:
+    """One Adam step (alpha_m) of ``obj``'s loss summed over seeds, then its ``after_step``;
+    (K, 3) losses (total, state, reward) before the step.
+
+    ``opt`` is ``torch.optim.Adam`` (`mlddpg pretrain`) or ``learn.optim.Adam``, whose step the
+    engine compiles with this function as one graph (online ML-DDPG's model update,
+    ``learn.online_learning``): the gradient then comes from ``torch.autograd.grad``.
+    """
     loss, st, rt = obj.loss(model, batch, cfg)
-    _check_finite(loss, seeds, step)
-    opt.zero_grad(set_to_none=True)
-    loss.sum().backward()
-    opt.step()
+    if isinstance(opt, Adam):
+        opt.step(torch.autograd.grad(loss.sum(), opt.params))
+    else:
+        opt.zero_grad(set_to_none=True)
+        loss.sum().backward()
+        opt.step()
     if obj.after_step is not None:
         obj.after_step(model, cfg)
     return torch.stack((loss, st, rt), 1).detach()
+
+
+def model_update(model: torch.nn.Module, opt, batch, cfg: PretrainConfig,
+                 seeds: Sequence[int], step: int) -> torch.Tensor:
+    """``model_step`` of ``cfg.objective`` (eager), its loss checked finite."""
+    vals = model_step(model, opt, batch, cfg, objective(cfg.objective))
+    check_finite(vals[:, 0], seeds, step)
+    return vals
 
 
 def fit(data: ERD, obs_type: str, seeds: Sequence[int], cfg: PretrainConfig, net: NetworkConfig,

@@ -41,7 +41,9 @@ from mlddpg.runs.spec import TIMING, RunSpec, write_run_json, write_timing
 
 class Source(Protocol):
     """Where the mini-batches come from. ``advance`` runs before every learning step (a fixed
-    ERD does nothing; an online source steps its environments); its state joins checkpoints."""
+    ERD does nothing; an online source steps its environments); its state joins checkpoints.
+    A source that learns as well (online ML-DDPG's model network) may have ``set_engine``,
+    called with the run's engine before the first step."""
 
     obs: torch.Tensor            # the initial observations, (N, n) or per seed (K, N, n)
                                  # (batch-norm statistics, shapes)
@@ -160,6 +162,8 @@ def _loop(run: Run, st: _State, tr: Source, evaluator: CurveEvaluation, out: Pat
     checkpoint of that step (``Interrupted``)."""
     cfg, seeds = run.train, run.spec.seeds
     step_fn = learner(cfg.learner).load().stepper(st.engine, run.learner_settings)
+    if hasattr(tr, "set_engine"):   # a source that learns too (online ML-DDPG's model)
+        tr.set_engine(st.engine)
     while st.step < cfg.steps:
         tr.advance(st.learner, st.step)
         batch = tr.sample(st.learner.gens, cfg.batch_size)

@@ -131,6 +131,37 @@ def paired_bootstrap(diff: np.ndarray, rng: np.random.Generator, samples: int = 
     return float(d.mean()), float(lo), float(hi)
 
 
+HIERARCHICAL = "hierarchical bootstrap"
+
+
+def hierarchical_bootstrap(groups, rng: np.random.Generator, samples: int = 10000,
+                           level: float = LEVEL) -> dict:
+    """The mean over groups (ERDs) of each group's mean per-seed value, with a two-level
+    percentile bootstrap interval: draw the groups with replacement, then inside every drawn
+    group its seeds with replacement (Davison and Hinkley 1997, Sec. 3.8; resampling at both
+    levels). Beside it a t-interval on the G group means (df G - 1), which covers the
+    group-to-group variance at small G; the bootstrap's top level covers less there (MIN_N's
+    note: about 75% at G = 3)."""
+    gs = [np.asarray(g, dtype=np.float64) for g in groups]
+    if len(gs) < 2 or any(len(g) < 1 for g in gs):
+        raise ValueError("a hierarchical bootstrap needs at least two non-empty groups")
+    n_groups = len(gs)
+    pick = rng.integers(0, n_groups, size=(samples, n_groups))
+    # inner[s, i, j]: sample s's seeds of group j drawn afresh for position i (a group drawn
+    # twice into one sample gets two independent draws of its seeds)
+    inner = np.empty((samples, n_groups, n_groups))
+    for i in range(n_groups):
+        for j, g in enumerate(gs):
+            inner[:, i, j] = g[rng.integers(0, len(g), size=(samples, len(g)))].mean(axis=1)
+    means = np.take_along_axis(inner, pick[:, :, None], axis=2)[:, :, 0].mean(axis=1)
+    a = (1 - level) / 2
+    lo, hi = np.quantile(means, [a, 1 - a])
+    group_means = [float(g.mean()) for g in gs]
+    return {"mean": float(np.mean(group_means)), "n": sum(len(g) for g in gs), "groups": len(gs),
+            "method": HIERARCHICAL, "ci_low": float(lo), "ci_high": float(hi),
+            "group_means": group_means, "over_groups": interval(group_means)}
+
+
 def gain_over_zero_action(ret: float, zero: float) -> float | None:
     """(R - R_zero) / |R_zero|: 0 = no better than doing nothing, > 0 better, < 0 worse, for
     any sign of reward (for rewards <= 0 with 0 at the goal, as on the arm, 1 = perfect);
