@@ -22,8 +22,9 @@ ABL=(ddpg@arm2-unrelated-30000 mlddpg@arm2-unrelated-30000
      eval@arm2-redundant-30000-ddpg eval@arm2-redundant-30000-mlddpg)
 ABL_SET="-S grid.seeds=0-9 -S train.eval_workers=0"
 # Independent ERDs (erd-s*): the ERD's own seed, o_unrelated, the three prefixes, 5 seeds each.
-ERDS=(ddpg@arm2-unrelated-15000 mlddpg@arm2-unrelated-15000 ddpg@arm2-unrelated-30000
-      mlddpg@arm2-unrelated-30000 ddpg@arm2-unrelated-90000 mlddpg@arm2-unrelated-90000)
+# ERD_SIZES=30000 runs the 30K prefix alone (the ML-DDPG minus DDPG comparison without the trend).
+ERDS=()
+for n in ${ERD_SIZES:-15000 30000 90000}; do ERDS+=("ddpg@arm2-unrelated-$n" "mlddpg@arm2-unrelated-$n"); done
 # The octopus's controls (octo-abl-*): both algorithms, both observation types, 3 seeds.
 OCTO_BOTH=("${OCTO[@]}" octopus-ddpg@octopus-unrelated-90000 octopus-ddpg@octopus-redundant-90000
            octopus-eval@octopus-unrelated-90000-ddpg octopus-eval@octopus-redundant-90000-ddpg)
