@@ -26,7 +26,7 @@ from mlddpg.data.collect import collect
 from mlddpg.envs.make import with_plant
 from mlddpg.report.document import build_report
 from mlddpg.report.figures import mean_curves
-from mlddpg.report.metrics import curve_metrics, final_window
+from mlddpg.report.metrics import curve_metrics, final_window, first_reach
 from mlddpg.report.stats import hierarchical_bootstrap, interval, interval_cell, raw_cell
 from mlddpg.runs.folders import load_runs
 
@@ -183,11 +183,31 @@ def per_run(exp: Path) -> dict:
                                     "worst": float(run.curve["return"].mean(axis=0).min())
                                     * 1000 / steps,
                                     "q_over_g": float(np.mean(q / g)),
+                                    "reach": [first_reach(run.curve["return"] * 1000 / steps,
+                                                          level, run.eval_interval)
+                                              for level in LEVELS],
                                     "rise": np.array([m.rise_time for m in per_seed]),
                                     "settle": np.array([m.settling_time for m in per_seed])}
     return out
 
 
+def reach_tables(runs: dict) -> list[str]:
+    """Per experiment, setting and algorithm: the first learning step (thousands) at which the
+    seed-mean curve, averaged over 1,000 steps, reaches each raw return level
+    (``metrics.first_reach``; the arm only, where the do-nothing policy scores about -585)."""
+    lines = ["| experiment | setting | algo | " + " | ".join(f"first reaches {v}" for v in LEVELS)
+             + " |", "| --- | --- | --- | " + " | ".join("---" for _ in LEVELS) + " |"]
+    for name, by_run in runs.items():
+        for (key, algo), r in sorted(by_run.items()):
+            if key[0] != "arm2":
+                continue
+            cells = ["never" if at is None else f"{at / 1000:.1f}" for at in r["reach"]]
+            lines.append(f"| {name} | {key[0]} o_{key[1]} {key[2] // 1000}K | {algo} | "
+                         + " | ".join(cells) + " |")
+    return lines
+
+
+LEVELS = (-500, -400, -300, -200)  # the arm's raw return levels of the SB3 control's table
 BASE = {"arm2": "arm-defaults", "octopus": "octo-defaults"}  # each plant's defaults experiment
 # the ablations' own defaults (10 seeds on the arm; the octopus's with both algorithms)
 BASE_OF = {"abl-": "abl-defaults", "octo-abl-": "octo-abl-defaults"}
@@ -300,7 +320,8 @@ def main() -> None:
         run = next(r for r in load_runs(exp / "report-runs") if r.spec.get("plant"))
         plants[exp.name] = (run.key[0], run.spec["plant"])
         runs[exp.name] = per_run(exp)
-    lines = tables(results) + [""] + change_tables(runs) + [""] + erd_tables(runs) + [""] \
+    lines = tables(results) + [""] + change_tables(runs) + [""] + reach_tables(runs) + [""] \
+        + erd_tables(runs) + [""] \
         + data_tables(params, plants)
     text = "\n".join(lines) + "\n"
     print(text)

@@ -40,7 +40,7 @@ from mlddpg.data.erd import load  # noqa: E402
 from mlddpg.envs.make import with_plant  # noqa: E402
 from mlddpg.evaluate.rollout import Evaluator  # noqa: E402
 from mlddpg.report.figures import mean_curves  # noqa: E402
-from mlddpg.report.metrics import curve_metrics  # noqa: E402
+from mlddpg.report.metrics import curve_metrics, first_reach  # noqa: E402
 from mlddpg.report.stats import interval, interval_cell, t_quantile  # noqa: E402
 from mlddpg.runs.curve import read_curve  # noqa: E402
 
@@ -169,12 +169,9 @@ LEVELS = (-500, -400, -300, -200)  # raw return levels (the arm's do-nothing pol
 
 
 def _first(curves: np.ndarray, level: float, every: int) -> str:
-    """The first learning step at which the seed-mean curve, averaged over 1,000 steps,
-    reaches ``level`` (thousands; "-" if never)."""
-    w = max(1, 1000 // every)
-    smooth = np.convolve(curves.mean(0), np.ones(w) / w, mode="valid")
-    hit = np.flatnonzero(smooth >= level)
-    return "-" if not len(hit) else f"{(hit[0] + w) * every / 1000:.1f}"
+    """``metrics.first_reach`` in thousands of steps ("-" if never)."""
+    at = first_reach(curves, level, every)
+    return "-" if at is None else f"{at / 1000:.1f}"
 
 
 def _row(name: str, curves: np.ndarray, every: int) -> tuple[str, np.ndarray]:

@@ -81,3 +81,15 @@ def test_robust_settling_time_widens_the_band_to_the_final_jitter():
     # jitter does not hide a late dip: a dip of 0.3 normalised after settling still counts
     r[19] = -5.0
     assert curve_metrics(r).settling_time_robust == 2000
+
+
+def test_first_reach_of_a_ramp_by_hand():
+    """A seed mean rising linearly from -600 to 0 over 400 evaluations (every 100 steps):
+    its 1,000-step average at window start j is -600 + 600 (j + 4.5) / 399, which first
+    reaches -300.5 at j = 195, i.e. after (195 + 10) x 100 steps."""
+    from mlddpg.report.metrics import first_reach
+    ramp = -600 + 600 * np.arange(400) / 399
+    curves = np.stack((ramp - 50, ramp + 50))   # two seeds around it
+    assert first_reach(curves, -300.5, 100) == 20500.0   # a hair below the tie at j = 195
+    assert first_reach(curves, 1.0, 100) is None
+    assert first_reach(np.zeros((3, 50)), -1.0, 100) == 1000.0   # reached in the first window

@@ -87,3 +87,15 @@ def curve_metrics(returns, eval_interval: int = 100, c: int = 1000,
         ratio = (rn - rn[0]) / span
         rise = float(eval_interval * (_first_reaching(ratio, 0.9) - _first_reaching(ratio, 0.1)))
     return CurveMetrics(rise, settling, r_f, robust)
+
+
+def first_reach(curves: np.ndarray, level: float, eval_interval: int, window: int = 1000
+                ) -> float | None:
+    """The first learning step at which the seed-mean curve (curves: (K, T), one evaluation
+    every ``eval_interval`` steps), averaged over ``window`` steps, reaches raw return
+    ``level``; None if it never does [ours: a speed measure that, unlike tau_rise, does not
+    depend on the curve's own final level]."""
+    w = max(1, window // eval_interval)
+    smooth = np.convolve(np.asarray(curves, dtype=np.float64).mean(0), np.ones(w) / w, mode="valid")
+    hit = np.flatnonzero(smooth >= level)
+    return None if not len(hit) else float((hit[0] + w) * eval_interval)
