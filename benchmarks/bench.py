@@ -225,8 +225,9 @@ def bench_learn(rounds: int = 3) -> None:
 def _online_child(k: int, algo: str) -> None:
     """Seed-steps/s of `mlddpg train --online` on the arm (o_unrelated): before each update
     every seed's environment takes one step with its actor's action plus the OU noise and the
-    transition joins its data (ML-DDPG: and one model update, on the same engine); the source and
-    the learner are built as the CLI builds them, after the CLI's 1,000-step warm-up, for a 40,000-step run."""
+    transition joins its data (ML-DDPG: and one model update, on the same engine); the source
+    and the learner are built as the CLI builds them, after the CLI's 1,000-step warm-up, for a
+    40,000-step run."""
     from mlddpg.build import online_run as online_build
     from mlddpg.common.threads import setup_threads
     from mlddpg.learn import ddpg, engine
