@@ -84,12 +84,14 @@ class TwoLinkArmPlant:
                           int(mujoco.mjtWarning.mjWARN_BADQVEL),
                           int(mujoco.mjtWarning.mjWARN_BADCTRL))  # MuJoCo zeroes a NaN control
         # Views into MjData, made once (the per-step reads are the evaluation's hot path), and
-        # the joints' addresses as slices where they are contiguous (they are in arm2.xml).
+        # the joints' and actuators' addresses as slices where they are contiguous (they are in
+        # arm2.xml).
         d = self.data
         self._qpos, self._qvel, self._ctrl = d.qpos, d.qvel, d.ctrl
         self._xpos = d.site_xpos[self._tip]
         self._warn = d.warning.number
         self._qsl, self._vsl = _as_slice(self._qadr), _as_slice(self._vadr)
+        self._asl = _as_slice(self._act)
 
     def reset(self, theta: np.ndarray) -> None:
         mujoco.mj_resetData(self.model, self.data)
@@ -101,7 +103,7 @@ class TwoLinkArmPlant:
 
     def step(self, u: np.ndarray, nstep: int) -> None:
         d, warn = self.data, self._warn
-        self._ctrl[self._act] = u
+        self._ctrl[self._asl] = u
         mujoco.mj_step(self.model, d, nstep=nstep)
         mujoco.mj_kinematics(self.model, d)  # site positions for the new qpos
         w = self._warnings  # MuJoCo checks qpos, qvel and qacc for NaN / huge values itself
@@ -298,8 +300,8 @@ class TwoLinkArmBatch(SeedBatch):
         d, r = reward_terms(tip, p_ref, state[:, 2:4], self.w)
         if self.p_ref is not p_ref:  # a new reference: D measures to it
             d = tip_distance(tip, self.p_ref)
-        done = np.array([t.t >= t.episode_steps for t in self.tasks])
-        return obs, r, d, state, np.zeros(k, bool), done
+        first = self.tasks[0]  # every arm is at the same step
+        return obs, r, d, state, np.zeros(k, bool), np.full(k, first.t >= first.episode_steps)
 
 
 def make_task(cfg, reference: str = "train", episode: int = 0) -> TwoLinkArmTask:

@@ -163,19 +163,26 @@ class Evaluator:
             return [numpy_rng(s, name) for s in self.seeds]
         return [numpy_rng(s, f"{name}/{e}") for s in self.seeds for e in range(self.episodes)]
 
-    def _act(self, t: int, policy, current: torch.Tensor, warm) -> tuple[np.ndarray, np.ndarray,
-                                                                           np.ndarray]:
-        """(scaled action a, applied control u, u was clipped) for every episode at step t."""
+    def _act(self, t: int, policy, current: torch.Tensor, warm) -> tuple[np.ndarray, np.ndarray]:
+        """(scaled action a, applied control u) for every episode at step t."""
         task = self.tasks[0]
         lo, hi, p = task.action_low, task.action_high, task.action_dim
         if t < self.warmup:
             u = np.stack([g.uniform(lo, hi, p) for g in warm])
-            return ((u - self.mean) / self.std).astype(np.float32), u, np.zeros(u.shape, bool)
+            return ((u - self.mean) / self.std).astype(np.float32), u
         a = policy(current).numpy().reshape(-1, p)
-        raw = self.mean + self.std * a
-        low, high = raw < lo, raw > hi
         # np.clip's values through two plain ufuncs (a third of its per-call cost here)
-        return a, np.minimum(np.maximum(raw, lo), hi), low | high
+        return a, np.minimum(np.maximum(self.mean + self.std * a, lo), hi)
+
+    def _masks(self, b: _Buffers, length: np.ndarray) -> None:
+        """After the loop: which steps each episode reached, and where the policy's command
+        mean + std a lay beyond the actuator's limits (the same arithmetic as ``_act``'s, so
+        the same values; never in the random warm-up, never past an episode's end)."""
+        task = self.tasks[0]
+        b.valid[:] = np.arange(b.valid.shape[1]) < length[:, None]
+        raw = self.mean + self.std * b.act
+        b.clipped[:] = ((raw < task.action_low) | (raw > task.action_high)) & b.valid[..., None]
+        b.clipped[:, :self.warmup] = False
 
     def _run(self, policy) -> _Buffers:
         n, task = len(self.tasks), self.tasks[0]
@@ -184,21 +191,21 @@ class Evaluator:
         warm = self._streams("eval-warmup")
         b.current[:], b.state[:, 0] = self.batch.reset(self._streams("eval-noise"))
         current_t = torch.from_numpy(b.current).view(len(self.seeds), self.episodes, -1)  # a view
-        alive = np.arange(n)
+        alive, length = np.arange(n), np.full(n, t_max)
         for t in range(t_max):
             b.obs[:, t] = b.current
-            a, u, clipped = self._act(t, policy, current_t, warm)
-            b.act[:, t], b.ctrl[:, t], b.clipped[:, t] = a, u, clipped
+            b.act[:, t], b.ctrl[:, t] = a, u = self._act(t, policy, current_t, warm)
             o, r, d, s, terminated, truncated = self.batch.step(u, alive)
             rows = alive if len(alive) < n else slice(None)  # basic indexing while all run
             b.current[rows], b.rew[rows, t], b.dist[rows, t], b.state[rows, t + 1] = o, r, d, s
-            b.valid[rows, t] = True
             over = terminated | truncated
             if over.any():
                 b.ended[alive[over]] = terminated[over]
+                length[alive[over]] = t + 1
                 alive = alive[~over]
                 if not len(alive):
                     break
+        self._masks(b, length)
         return b
 
     def _per_seed(self, x: np.ndarray) -> torch.Tensor:
