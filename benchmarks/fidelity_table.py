@@ -318,11 +318,12 @@ def main() -> None:
     for exp in exps:
         results[exp.name] = _report(exp, args.baseline, params)
         run = next(r for r in load_runs(exp / "report-runs") if r.spec.get("plant"))
-        plants[exp.name] = (run.key[0], run.spec["plant"])
+        if not exp.name.startswith("erd-"):  # the data table collects ERD seed 0 (the defaults')
+            plants[exp.name] = (run.key[0], run.spec["plant"])
         runs[exp.name] = per_run(exp)
     lines = tables(results) + [""] + change_tables(runs) + [""] + reach_tables(runs) + [""] \
         + erd_tables(runs) + [""] \
-        + data_tables(params, plants)
+        + (data_tables(params, plants) if plants else [])
     text = "\n".join(lines) + "\n"
     print(text)
     write_text(args.fidelity / "summary.md", text)
