@@ -30,8 +30,6 @@ from mlddpg.report.metrics import curve_metrics, final_window, first_reach
 from mlddpg.report.stats import hierarchical_bootstrap, interval, interval_cell, raw_cell
 from mlddpg.runs.folders import load_runs
 
-OCTOPUS_BEFORE = {"ou": {"theta": 0.05, "std_fraction": 0.9608}}  # sigma 0.15: std 0.48
-
 
 def _stage(exp: Path, baseline: Path) -> Path:
     """A runs folder for the report: the experiment's runs, plus for an octopus experiment
@@ -145,19 +143,18 @@ def data_tables(params, results_plants: dict) -> list[str]:
             d = arm_data(params, plant)
             lines.append(f"| {name} | {d['theta1_std']:.3f} | {d['theta1_beyond_0.5']:.3f} | "
                          f"{', '.join(f'{s:.3f}' for s in d['action_std'])} | {d['limit_in_std']:.2f} |")
-        elif env == "octopus" and not octo:
-            octo = ["", "| octopus exploration | episodes | touch share | nearest D per episode: "
-                    "median, min | steps within 1 m / 1.5 m | activation mean / std | at 0 or 1 |",
-                    "| --- | --- | --- | --- | --- | --- | --- |"]
-            for label, p in (("before: sigma 0.15 (std 0.48)", {**plant, **OCTOPUS_BEFORE}),
-                             ("defaults: std 0.1 around 0.5", plant)):
-                d = octopus_data(params, p)
-                octo.append(f"| {label} | {d['episodes']} | {d['touch_share']:.3f} | "
-                            f"{d['nearest_median']:.2f}, {d['nearest_min']:.2f} | "
-                            f"{d['steps_within_1m']:.4f} / {d['steps_within_1.5m']:.3f} | "
-                            f"{d['activation_mean']:.3f} / {d['activation_std']:.3f} | "
-                            f"{d['at_bounds']:.3f} |")
-    return lines + octo
+        elif env == "octopus":   # one row per experiment, with its own exploration
+            octo = octo or ["", "| octopus exploration | OU | episodes | touch share | nearest D "
+                            "per episode: median, min | steps within 1 m / 1.5 m | activation "
+                            "mean / std | at 0 or 1 |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+            d = octopus_data(params, plant)
+            ou = ", ".join(f"{k} {v}" for k, v in plant.get("ou", {}).items())
+            octo.append(f"| {name} | {ou} | {d['episodes']} | {d['touch_share']:.3f} | "
+                        f"{d['nearest_median']:.2f}, {d['nearest_min']:.2f} | "
+                        f"{d['steps_within_1m']:.4f} / {d['steps_within_1.5m']:.3f} | "
+                        f"{d['activation_mean']:.3f} / {d['activation_std']:.3f} | "
+                        f"{d['at_bounds']:.3f} |")
+    return (lines if len(lines) > 2 else []) + octo
 
 
 def _final(run, col: str) -> np.ndarray:
@@ -185,29 +182,35 @@ def per_run(exp: Path) -> dict:
                                     "q_over_g": float(np.mean(q / g)),
                                     "reach": [first_reach(run.curve["return"] * 1000 / steps,
                                                           level, run.eval_interval)
-                                              for level in LEVELS],
+                                              for level in LEVELS.get(run.key[0], ())],
                                     "rise": np.array([m.rise_time for m in per_seed]),
                                     "settle": np.array([m.settling_time for m in per_seed])}
     return out
 
 
 def reach_tables(runs: dict) -> list[str]:
-    """Per experiment, setting and algorithm: the first learning step (thousands) at which the
-    seed-mean curve, averaged over 1,000 steps, reaches each raw return level
-    (``metrics.first_reach``; the arm only, where the do-nothing policy scores about -585)."""
-    lines = ["| experiment | setting | algo | " + " | ".join(f"first reaches {v}" for v in LEVELS)
-             + " |", "| --- | --- | --- | " + " | ".join("---" for _ in LEVELS) + " |"]
-    for name, by_run in runs.items():
-        for (key, algo), r in sorted(by_run.items()):
-            if key[0] != "arm2":
-                continue
+    """Per plant, experiment, setting and algorithm: the first learning step (thousands) at
+    which the seed-mean curve, averaged over 1,000 steps, reaches each raw return level of
+    ``LEVELS`` (``metrics.first_reach``)."""
+    lines: list[str] = []
+    for env, levels in LEVELS.items():
+        rows = [(name, key, algo, r) for name, by_run in runs.items()
+                for (key, algo), r in sorted(by_run.items()) if key[0] == env]
+        if not rows:
+            continue
+        lines += ["| experiment | setting | algo | " + " | ".join(f"first reaches {v}" for v in levels)
+                  + " |", "| --- | --- | --- | " + " | ".join("---" for _ in levels) + " |"]
+        for name, key, algo, r in rows:
             cells = ["never" if at is None else f"{at / 1000:.1f}" for at in r["reach"]]
             lines.append(f"| {name} | {key[0]} o_{key[1]} {key[2] // 1000}K | {algo} | "
                          + " | ".join(cells) + " |")
+        lines.append("")
     return lines
 
 
-LEVELS = (-500, -400, -300, -200)  # the arm's raw return levels of the SB3 control's table
+# raw return levels: the arm's of the SB3 control's table (its do-nothing policy scores about
+# -585), the octopus's between its do-nothing -178 and its best policies' -60
+LEVELS = {"arm2": (-500, -400, -300, -200), "octopus": (-150, -125, -100, -75)}
 BASE = {"arm2": "arm-defaults", "octopus": "octo-defaults"}  # each plant's defaults experiment
 # the ablations' own defaults (10 seeds on the arm; the octopus's with both algorithms)
 BASE_OF = {"abl-": "abl-defaults", "octo-abl-": "octo-abl-defaults"}
