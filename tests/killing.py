@@ -15,3 +15,11 @@ def kill_after(steps: int):
             raise Kill
 
     return progress
+
+
+def ctrl_c_default() -> None:
+    """A child's ``preexec_fn``: SIGINT back to its default action, so that a child started
+    from a shell that ignores it (a background job) still takes Ctrl-C as the tests send it."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_DFL)

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from killing import ctrl_c_default
 from typer.testing import CliRunner
 
 from mlddpg.cli import app
@@ -72,7 +73,8 @@ def _sums(folder: Path) -> dict[str, str]:
 
 def _cli(args, **kw) -> subprocess.Popen:
     return subprocess.Popen([sys.executable, "-m", "mlddpg", *args], stderr=subprocess.PIPE,
-                            text=True, env=os.environ | {"COLUMNS": "200"}, **kw)
+                            text=True, env=os.environ | {"COLUMNS": "200"},
+                            preexec_fn=ctrl_c_default, **kw)
 
 
 def test_a_second_writer_is_refused_with_the_holders_pid(arm_erd_file, params, tmp_path):

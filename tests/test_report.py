@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import torch
+from killing import ctrl_c_default
 from typer.testing import CliRunner
 
 from mlddpg.cli import app
@@ -308,7 +309,8 @@ def test_view_serves_the_recording_over_http_and_stops_on_ctrl_c(trained_run, tm
     web, grpc = _free_port(), _free_port()
     proc = subprocess.Popen([sys.executable, "-m", "mlddpg", "view", str(tmp_path / "eval.rrd"),
                              "--port", str(web), "--grpc-port", str(grpc)],
-                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+                            stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            preexec_fn=ctrl_c_default)
     try:
         page, t0 = None, time.time()
         while page is None and time.time() - t0 < 60 and proc.poll() is None:

@@ -9,6 +9,7 @@ import time
 
 import pytest
 import torch
+from killing import ctrl_c_default
 from typer.testing import CliRunner
 
 from mlddpg.cli import app
@@ -102,7 +103,7 @@ def test_report_takes_only_the_evaluations_of_its_runs(arm_erd_file, tmp_path):
 def _interrupt(cmd: list[str], ready, timeout: float = 120) -> tuple[int, str]:
     """Run ``cmd``, send Ctrl-C (SIGINT) once ``ready()`` holds, return (exit code, stderr)."""
     proc = subprocess.Popen([sys.executable, "-m", "mlddpg", *cmd], stderr=subprocess.PIPE, text=True,
-                            env=os.environ | {"COLUMNS": "200"})
+                            env=os.environ | {"COLUMNS": "200"}, preexec_fn=ctrl_c_default)
     t0 = time.time()
     while not ready() and time.time() - t0 < timeout and proc.poll() is None:
         time.sleep(0.05)
