@@ -71,10 +71,14 @@ def _sums(folder: Path) -> dict[str, str]:
             if p.is_file() and p.name != ".lock"}
 
 
-def _cli(args, **kw) -> subprocess.Popen:
+def _cli(args, preexec_fn=None, **kw) -> subprocess.Popen:
+    def preexec() -> None:   # Ctrl-C at its default, then the test's own limits
+        ctrl_c_default()
+        if preexec_fn is not None:
+            preexec_fn()
+
     return subprocess.Popen([sys.executable, "-m", "mlddpg", *args], stderr=subprocess.PIPE,
-                            text=True, env=os.environ | {"COLUMNS": "200"},
-                            preexec_fn=ctrl_c_default, **kw)
+                            text=True, env=os.environ | {"COLUMNS": "200"}, preexec_fn=preexec, **kw)
 
 
 def test_a_second_writer_is_refused_with_the_holders_pid(arm_erd_file, params, tmp_path):
