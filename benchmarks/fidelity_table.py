@@ -40,9 +40,10 @@ def _stage(exp: Path, baseline: Path) -> Path:
         link = staged / run.name
         if not link.exists():
             link.symlink_to(run.resolve())
-        own = exp / "data" / "runs" / run.name.replace("-mlddpg", "-ddpg")
-        if run.name.startswith("octopus-") and run.name.endswith("-mlddpg") and not own.is_dir():
-            ddpg = baseline / run.name.replace("-mlddpg", "-ddpg")
+        pair = run.name.replace("-mlddpg", "-ddpg")
+        if run.name.startswith("octopus-") and run.name.endswith("-mlddpg") \
+                and not (exp / "data" / "runs" / pair).is_dir():
+            ddpg = baseline / pair
             if not ddpg.is_dir():
                 sys.exit(f"{exp.name}: no baseline DDPG run {ddpg} to pair with (run `make paper`)")
             if not (staged / ddpg.name).exists():
@@ -326,7 +327,7 @@ def main() -> None:
         runs[exp.name] = per_run(exp)
     lines = tables(results) + [""] + change_tables(runs) + [""] + reach_tables(runs) + [""] \
         + erd_tables(runs) + [""] \
-        + (data_tables(params, plants) if plants else [])
+        + data_tables(params, plants)
     text = "\n".join(lines) + "\n"
     print(text)
     write_text(args.fidelity / "summary.md", text)

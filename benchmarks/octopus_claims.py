@@ -25,9 +25,20 @@ from mlddpg.runs.folders import load_evals, load_runs
 FINAL_EVALS = 10
 
 
-def _first_touch(steps: np.ndarray, ended: np.ndarray) -> str:
+def _first_touch_step(steps: np.ndarray, ended: np.ndarray) -> int | None:
+    """The learning step of the first evaluation that touched the food; None if none did."""
     hits = np.flatnonzero(ended > 0)
-    return f"{int(steps[hits[0]]):,}" if len(hits) else "never"
+    return int(steps[hits[0]]) if len(hits) else None
+
+
+def _first_touch(steps: np.ndarray, ended: np.ndarray) -> str:
+    at = _first_touch_step(steps, ended)
+    return "never" if at is None else f"{at:,}"
+
+
+def _of_seed(entries: list[dict], seed: int) -> dict | None:
+    """The entry of ``seed`` in an eval.json list of per-seed results."""
+    return next((s for s in entries if s["seed"] == seed), None)
 
 
 def _episode(e: dict | None, warmup: int = 0) -> str:
@@ -37,19 +48,22 @@ def _episode(e: dict | None, warmup: int = 0) -> str:
     return f"{e['steps'] - warmup} actions" if e["terminated"] else "no touch"
 
 
-def rows(runs_dir: str, evals_dir: Path) -> list[str]:
+def _episodes(ev: dict | None) -> tuple[list[dict], dict | None, int]:
+    """A run's eval.json: its final per-seed entries, the generalisation test (or None) and
+    that test's random actions."""
+    gen = ev.get("generalisation") if ev else None
+    return (ev["seeds"] if ev else []), gen, (gen["random_actions"] if gen else 0)
+
+
+def rows(runs: list, evals: dict) -> list[str]:
     lines = ["| run | seed | first touch at step | last 10 evaluations touching | final policy "
              "| after 2 s random | beyond +-5 std | max abs command [std] |",
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    runs = [r for r in load_runs(runs_dir) if r.key[0] == "octopus"]
-    evals = load_evals(evals_dir, [r.path for r in runs])  # the report's rule: the run's own
     for r in runs:
-        ev = evals.get((r.key, r.algo))
+        finals, gen, warm = _episodes(evals.get((r.key, r.algo)))
         for i, seed in enumerate(r.seeds):
-            final = next((s for s in ev["seeds"] if s["seed"] == seed), None) if ev else None
-            gen = ev.get("generalisation") if ev else None
-            warm = gen["random_actions"] if gen else 0
-            after = next((s for s in gen["seeds"] if s["seed"] == seed), None) if gen else None
+            final = _of_seed(finals, seed)
+            after = _of_seed(gen["seeds"], seed) if gen else None
             ended = r.curve["terminated_share"][i]
             sat = "-" if final is None else f"{final['saturation_share']:.2f}"
             top = "-" if final is None else f"{final['max_abs_action']:.1f}"
@@ -63,25 +77,19 @@ def _actions(e: dict | None, warmup: int = 0) -> float | None:
     return float(e["steps"] - warmup) if e is not None and e["terminated"] else None
 
 
-def summary(runs_dir: str, evals_dir: Path) -> list[str]:
+def summary(runs: list, evals: dict) -> list[str]:
     """Per octopus run, over its seeds: how many final policies touch the food and their
     actions to it (mean [95% t-interval], n the seeds that touched), the same after the random
     excitation, and the first learning step whose evaluation touched."""
     lines = ["| run | seeds | final policy touches | actions to the food | after 2 s random: touches "
              "| actions after the excitation | first touching evaluation [steps] |",
              "| --- | --- | --- | --- | --- | --- | --- |"]
-    runs = [r for r in load_runs(runs_dir) if r.key[0] == "octopus"]
-    evals = load_evals(evals_dir, [r.path for r in runs])
     for r in runs:
-        ev = evals.get((r.key, r.algo)) or {}
-        gen = ev.get("generalisation") or {}
-        warm = gen.get("random_actions", 0)
-        final = [_actions(next((s for s in ev.get("seeds", []) if s["seed"] == seed), None))
-                 for seed in r.seeds]
-        after = [_actions(next((s for s in gen.get("seeds", []) if s["seed"] == seed), None), warm)
-                 for seed in r.seeds]
-        first = [float(r.steps[np.flatnonzero(e > 0)[0]]) for e in r.curve["terminated_share"]
-                 if (e > 0).any()]
+        finals, gen, warm = _episodes(evals.get((r.key, r.algo)))
+        final = [_actions(_of_seed(finals, seed)) for seed in r.seeds]
+        after = [_actions(_of_seed(gen["seeds"], seed) if gen else None, warm) for seed in r.seeds]
+        first = [at for e in r.curve["terminated_share"]
+                 if (at := _first_touch_step(r.steps, e)) is not None]
         cell = lambda xs: interval_cell(interval([x for x in xs if x is not None]), digits=0)  # noqa: E731
         lines.append(f"| {r.path.name} | {len(r.seeds)} | {sum(x is not None for x in final)} | "
                      f"{cell(final)} | {sum(x is not None for x in after)} | {cell(after)} | "
@@ -94,7 +102,9 @@ def main() -> None:
     ap.add_argument("--runs", default="data/runs")
     ap.add_argument("--evals", default="data/eval", type=Path)
     args = ap.parse_args()
-    print("\n".join(rows(args.runs, args.evals) + [""] + summary(args.runs, args.evals)))
+    runs = [r for r in load_runs(args.runs) if r.key[0] == "octopus"]
+    evals = load_evals(args.evals, [r.path for r in runs])  # the report's rule: the run's own
+    print("\n".join(rows(runs, evals) + [""] + summary(runs, evals)))
 
 
 if __name__ == "__main__":

@@ -258,15 +258,9 @@ class TwoLinkArmBatch(SeedBatch):
         self.w = tasks[0].cfg.velocity_weight
         self.p_ref = np.zeros((len(tasks), 2))
 
-    def _observe(self, step, arg, buf: np.ndarray | None = None
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Read [theta, thetadot, tip] of every arm into ``buf`` (unless it holds them already);
-        build the observation with ``step`` (the builder's reset or step); returns
-        (obs, state, tip)."""
-        if buf is None:
-            buf = np.empty((len(self.tasks), 6))
-            for task, row in zip(self.tasks, buf):
-                task.plant.read(row)
+    def _observe(self, step, arg, buf: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """From ``buf``, every arm's [theta, thetadot, tip] (K, 6): the observation built with
+        ``step`` (the builder's reset or step); returns (obs, state, tip)."""
         core = buf[:, 0:4]  # the builders copy what they keep
         obs = step(Parts(core, buf[:, 0:2], self.p_ref), arg)
         return obs, np.concatenate((core, self.p_ref), axis=1), buf[:, 4:6]
@@ -281,7 +275,10 @@ class TwoLinkArmBatch(SeedBatch):
         self._references()
         # on the evaluation reference the tasks never draw again: the noise may read ahead
         noise = RowsAhead(rngs) if all(t.reference == "eval" for t in self.tasks) else rngs
-        obs, state, _ = self._observe(self.builder.reset, noise)
+        buf = np.empty((len(self.tasks), 6))
+        for task, row in zip(self.tasks, buf):
+            task.plant.read(row)
+        obs, state, _ = self._observe(self.builder.reset, noise, buf)
         return obs, state
 
     def step(self, u: np.ndarray, rows):
