@@ -16,16 +16,9 @@ export NO_MKDOCS_2_WARNING := 1
 export PATH := $(CURDIR)/$(VENV)/bin:$(PATH)
 
 # The paper's protocol (its Sec. IV, docs/method.md): every [quick] value of params.yaml back to the paper.
-PAPER_SET := -S 'grid.size=[15000,30000,90000]' -S grid.seeds=0-4 -S collect.size=90000 \
-	-S pretrain.steps=5000 -S train.steps=40000 -S train.tau=0.001 -S train.eval_workers=1 \
-	-S 'controls.size=[30000]' \
-	-S 'representation.objectives=[reconstruction,inverse,reward,next-observation,self-predictive,sale,multistep]' \
-	-S 'representation.auxiliary=[predictive,self-predictive]' \
-	-S 'representation.obs=[unrelated,redundant]' \
-	-S 'octopus_grid.size=[90000]' -S octopus_grid.seeds=0-2 -S octopus_grid.steps=30000 \
-	-S octopus_grid.collect_size=90000 \
-	-S 'online_grid.obs=[unrelated,redundant]' \
-	-S 'online_grid.runs=[{name:arm2,env:arm2,seeds:0-4,steps:40000}]'
+# Written once, in mlddpg/config/protocol.py (from the config's defaults); expanded when a recipe
+# runs, after its $(STAMP) prerequisite has installed the package.
+PAPER_SET = $(shell $(PY) -m mlddpg.config.protocol)
 
 .PHONY: install repro paper paper-set modern fidelity fqe test docs bench bench-sb3-env bench-d3rlpy-env clean-venv
 
@@ -47,7 +40,7 @@ $(PIPELINE_STAMP): pyproject.toml
 
 # The whole pipeline on params.yaml (the quick default); cached stages are skipped.
 repro: $(PIPELINE_STAMP)
-	env -u OMP_NUM_THREADS dvc repro
+	dvc repro
 
 # The paper's protocol as a DVC experiment. dvc exp run writes its values into params.yaml and
 # dvc.lock; both go back to the quick default afterwards (also after a failure or Ctrl-C), so
@@ -59,11 +52,11 @@ paper: $(STAMP)
 	@cp params.yaml data/.params.quick.yaml && cp dvc.lock data/.dvc.lock.quick
 	@trap 'cp params.yaml data/.paper-params.yaml; cp dvc.lock data/.paper-dvc.lock; \
 	  cp data/.params.quick.yaml params.yaml; cp data/.dvc.lock.quick dvc.lock' EXIT; \
-	  env -u OMP_NUM_THREADS dvc exp run $(PAPER_SET) 2>&1 | $(PY) benchmarks/stage_times.py --stamp data/paper-run.log
+	  dvc exp run $(PAPER_SET) 2>&1 | $(PY) benchmarks/stage_times.py --stamp data/paper-run.log
 	$(PY) benchmarks/stage_times.py --table data/paper-run.log
 
 # The -S values of the paper's protocol (benchmarks/fidelity.sh reads them from here).
-paper-set:
+paper-set: $(STAMP)
 	@echo "$(PAPER_SET)"
 
 # The learners study of docs/results/modern.md (params study, dvc.yaml study-*; not part of `make
@@ -89,7 +82,7 @@ modern: $(STAMP)
 	@cp params.yaml data/.params.quick.yaml && cp dvc.lock data/.dvc.lock.quick
 	@trap 'cp params.yaml data/.modern-params.yaml; cp dvc.lock data/.modern-dvc.lock; \
 	  cp data/.params.quick.yaml params.yaml; cp data/.dvc.lock.quick dvc.lock' EXIT; \
-	  env -u OMP_NUM_THREADS dvc exp run -f -n modern $(MODERN_SET) study-report 2>&1 \
+	  dvc exp run -f -n modern $(MODERN_SET) study-report 2>&1 \
 	  | $(PY) benchmarks/stage_times.py --stamp data/modern-run.log
 	$(PY) benchmarks/stage_times.py --table data/modern-run.log
 
@@ -100,7 +93,7 @@ fidelity: $(STAMP)
 # The FQE study of docs/results/fqe.md (fitted Q evaluation against the truth; about 45 minutes
 # here, not part of `make paper`): outputs in data/fqe-study, tables in docs/results/fqe.
 fqe: $(STAMP)
-	env -u OMP_NUM_THREADS PATH="$(CURDIR)/$(VENV)/bin:$$PATH" benchmarks/fqe_study.sh
+	PATH="$(CURDIR)/$(VENV)/bin:$$PATH" benchmarks/fqe_study.sh
 
 test: $(STAMP)
 	$(VENV)/bin/ruff check mlddpg tests benchmarks

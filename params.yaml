@@ -161,7 +161,7 @@ train:                         # DDPG / ML-DDPG (the paper's method and Sec. IV;
   saturation_bound: 5.0        # [paper]
   eval_interval: 100           # [paper]
   checkpoint_interval: 5000
-  threads: 0                   # 0: the engine's rule, 1 thread (2 are opt-in: bench.py busy, engine.py)
+  threads: 0                   # 0: the engine's rule, 1 thread (2 are opt-in: bench.py busy, common/threads.py)
   engine: auto                 # auto: compiled from 10,000 learning steps on; eager | compiled
   eval_workers: 0              # 1: a second process on the other core shares the evaluations
                                # with the trainer (bit-identical curves; `make paper` uses it)

@@ -8,7 +8,7 @@ with the committed one, stage by stage and output by output, and lists what `git
 shows in the clone. Exit 0 when every hash matches and the clone is clean, 1 otherwise.
 
 The promise holds on the machine kind that wrote the lock, with the thread counts of
-params.yaml (`make repro` unsets OMP_NUM_THREADS); the Rerun recordings are not DVC outputs
+params.yaml (OMP_NUM_THREADS is not read); the Rerun recordings are not DVC outputs
 (their bytes differ on every write), see docs/reliability.md#a-reproducible-dvclock.
 """
 

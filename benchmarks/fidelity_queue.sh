@@ -14,6 +14,6 @@ for name in "$@"; do
   git -C "$clone" checkout -q HEAD -- params.yaml dvc.lock
   git -C "$clone" fetch -q origin "$ref"
   git -C "$clone" checkout -q --detach FETCH_HEAD
-  (cd "$clone" && env -u OMP_NUM_THREADS PYTHONPATH="$clone" PATH="$here/.venv/bin:$PATH" \
+  (cd "$clone" && PYTHONPATH="$clone" PATH="$here/.venv/bin:$PATH" \
      benchmarks/fidelity.sh "$name")
 done

@@ -131,20 +131,20 @@ def test_train_takes_the_objective_from_the_model(arm_erd_file, tmp_path, params
 
 
 def test_threads_flag_and_omp_num_threads(arm_erd_file, tmp_path, params_file, monkeypatch):
-    """The engine's rule takes 1 thread (4 seeds too); OMP_NUM_THREADS=2 in the shell replaces
-    the rule, --threads replaces both; pretrain and eval take --threads; run.json records the count."""
+    """The engine's rule takes 1 thread (4 seeds too) whatever OMP_NUM_THREADS says (it is not
+    read), --threads replaces it; pretrain and eval take --threads; run.json records the count."""
     args = ["train", "--algo", "ddpg", "--obs", "unrelated", "--data", str(arm_erd_file), "--size",
             "2000", "--seeds", "0-3", "--steps", "10", "--eval-interval", "10", "--params",
             str(params_file)]
     monkeypatch.delenv("OMP_NUM_THREADS", raising=False)
     used = {}
-    for name, extra, env in [("rule", [], None), ("shell", [], "2"), ("flag", ["--threads", "1"], "2")]:
+    for name, extra, env in [("rule", [], None), ("shell", [], "2"), ("flag", ["--threads", "2"], "1")]:
         if env is not None:
             monkeypatch.setenv("OMP_NUM_THREADS", env)
         r = runner.invoke(app, args + extra + ["--out", str(tmp_path / name)])
         assert r.exit_code == 0, r.output
         used[name] = json_load(tmp_path / name / "run.json")["engine"]["threads"]
-    assert used == {"rule": 1, "shell": 2, "flag": 1}
+    assert used == {"rule": 1, "shell": 1, "flag": 2}
     # the thread count is how, not what: a checkpoint's run is the same under another count
     from mlddpg.learn.checkpoint import same_run
     ident = json_load(tmp_path / "rule" / "run.json")
@@ -155,9 +155,9 @@ def test_threads_flag_and_omp_num_threads(arm_erd_file, tmp_path, params_file, m
     (tmp_path / "rule" / "eval.json").write_text("{}")
     r = runner.invoke(app, args + ["--force", "--out", str(tmp_path / "rule")])
     assert r.exit_code == 0 and not (tmp_path / "rule" / "eval.json").exists()
-    monkeypatch.setenv("OMP_NUM_THREADS", "many")
+    monkeypatch.setenv("OMP_NUM_THREADS", "many")  # not read: no error
     r = runner.invoke(app, args + ["--out", str(tmp_path / "bad")])
-    assert r.exit_code == 2 and "OMP_NUM_THREADS='many'" in r.stderr
+    assert r.exit_code == 0, r.output
     r = runner.invoke(app, ["eval", str(tmp_path / "rule"), "--threads", "0", "--no-record",
                             "--params", str(params_file)])
     assert r.exit_code == 2 and "--threads must be >= 1" in r.stderr

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from mlddpg.config.params import load_params
+from mlddpg.common import threads
 from mlddpg.learn import engine
 
 ROOT = Path(__file__).parents[1]
@@ -76,13 +77,13 @@ def test_the_zero_action_return_quoted_is_the_arms():
 def test_the_thread_rule_quoted_is_the_engines():
     words = {1: "one", 2: "two"}
     m = _one(r"`train.threads: 0` is the engine's rule: (\w+) thread", RELIABILITY, "reliability.md")
-    assert m.group(1) == words[engine.RULE_THREADS]
+    assert m.group(1) == words[threads.RULE_THREADS]
     for doc in ("speed.md", "architecture.md"):
         m = _one(r"rule[^.]*? takes (\w+) thread|uses (\w+) thread", (ROOT / "docs" / doc).read_text(), doc)
-        assert words[engine.RULE_THREADS] in (m.group(1), m.group(2)), doc
+        assert words[threads.RULE_THREADS] in (m.group(1), m.group(2)), doc
     m = _one(r"threads: 0 +# 0: the engine's rule, (\d) thread", (ROOT / "params.yaml").read_text(),
              "params.yaml")
-    assert int(m.group(1)) == engine.RULE_THREADS
+    assert int(m.group(1)) == threads.RULE_THREADS
     assert P.train.threads == 0  # the rule is the default
 
 

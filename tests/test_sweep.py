@@ -48,7 +48,7 @@ def test_folder_outputs_are_swapped_in_whole(tmp_path):
 
 
 def test_a_task_asks_for_the_threads_its_stage_uses():
-    """The training engine's threads (engine.choose) plus the evaluation worker: the rule's one
+    """The one thread rule (common.threads.thread_count) plus the evaluation worker: the rule's one
     thread for any seed count, train.threads = 2 two; with train.eval_workers = 1 the worker's too."""
     train = "mlddpg train --seeds 0-4 --steps 40000"
     assert sw.cpus(_stage(train), P) == 1
@@ -58,6 +58,10 @@ def test_a_task_asks_for_the_threads_its_stage_uses():
     assert sw.cpus(_stage(train), worker) == 2
     assert sw.cpus(_stage("mlddpg train --seeds 0 --steps 100"), worker) == 2
     assert sw.cpus(_stage("mlddpg collect --env arm2 && mlddpg pretrain --seeds 0-4"), P) == 1
+    # a call's --threads wins over its setting; fqe counts as every command does
+    assert sw.cpus(_stage(train + " --threads 2"), P) == 2
+    assert sw.cpus(_stage("mlddpg fqe data/runs --threads 2"), P) == 2
+    assert sw.cpus(_stage("mlddpg fqe data/runs"), Params(fqe=P.fqe.__class__(threads=2))) == 2
 
 
 def test_a_retried_training_call_resumes_its_checkpoint(tmp_path):

@@ -13,6 +13,7 @@ from pathlib import Path
 from mlddpg.build.inputs import pretrain_hint
 from mlddpg.common.errors import DataError, UserError
 from mlddpg.common.schema import to_dict
+from mlddpg.common.threads import EVALUATION_THREADS
 from mlddpg.common.seeding import parse_seeds
 from mlddpg.config.algorithms import algorithm, mode_suffix, objective_suffix
 from mlddpg.config.learners import learner, learner_suffix
@@ -119,4 +120,4 @@ def curve_evaluator(b: Built):
     run, c = b.run, b.run.train
     return CurveEvaluator(run.spec.env, b.params, run.spec.obs_type, run.spec.seeds,
                           b.source.action_mean, b.source.action_std, c.gamma, c.saturation_bound,
-                          workers=c.eval_workers, threads=1)
+                          workers=c.eval_workers, threads=EVALUATION_THREADS)

@@ -112,25 +112,16 @@ def seeds_opt(section: str):
 
 
 def threads_opt(section: str, automatic: bool = False):
-    what = "torch threads" + (" (0: the engine's rule; OMP_NUM_THREADS, when set, replaces the "
-                              "rule)" if automatic else "")
+    what = "torch threads" + (" (0: the one-thread rule of common/threads.py)" if automatic else "")
     return typer.Option(None, help=default(what, f"{section}.threads"))
 
 
-def threads_for(flag: int | None, configured: int, automatic: bool = False) -> int | None:
-    """The thread count a command overrides its params with: ``--threads`` where given; for a
-    setting whose 0 means the automatic rule (``train.threads``), OMP_NUM_THREADS from the shell
-    where it is set; else None (the params file's)."""
-    if flag is not None:
-        if flag < (0 if automatic else 1):
-            raise UserError(f"--threads must be >= {0 if automatic else 1}, got {flag}")
-        return flag
-    shell = os.environ.get("OMP_NUM_THREADS", "").strip()
-    if not (automatic and configured == 0 and shell):
-        return None
-    if not shell.isdigit() or int(shell) < 1:
-        raise UserError(f"OMP_NUM_THREADS={shell!r} is not a positive thread count")
-    return int(shell)
+def threads_for(flag: int | None, automatic: bool = False) -> int | None:
+    """``--threads`` checked, to override the params setting with (None: the params file's);
+    the count itself is ``common.threads.thread_count``'s, the shell's OMP_NUM_THREADS is not read."""
+    if flag is not None and flag < (0 if automatic else 1):
+        raise UserError(f"--threads must be >= {0 if automatic else 1}, got {flag}")
+    return flag
 
 
 def checked_obs(obs: str | None) -> str | None:

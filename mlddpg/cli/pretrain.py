@@ -54,7 +54,7 @@ def pretrain(
     p = load_params(params)
     d = override(p.pretrain_defaults, obs=checked_obs(obs), size=size, seeds=seeds)
     c = override(p.pretrain, steps=steps, objective=checked_objective(objective),
-                 threads=threads_for(threads, p.pretrain.threads))
+                 threads=threads_for(threads))
     parse_seeds(d.seeds)  # bad seeds fail before the ERD loads
     data = Path(data or d.data)
     whole = load_prefix(data, None, p)

@@ -76,7 +76,7 @@ def _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interv
     c = override(p.train, steps=steps, eval_interval=eval_interval,
                  checkpoint_interval=checkpoint_interval, tau=tau, learner=learner,
                  snapshot_interval=snapshot_interval, layer1_mode=layer1_mode,
-                 threads=threads_for(threads, p.train.threads, automatic=True))
+                 threads=threads_for(threads, automatic=True))
     return d, c
 
 

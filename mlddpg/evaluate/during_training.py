@@ -16,6 +16,7 @@ from collections.abc import Sequence
 import numpy as np
 import torch
 
+from mlddpg.common.threads import EVALUATION_THREADS, setup_threads
 from mlddpg.config.params import Params
 from mlddpg.evaluate.rollout import Evaluator
 from mlddpg.learn.nets import Actor, Critic
@@ -39,8 +40,7 @@ def _evaluation_worker(jobs, done, args: tuple, threads: int) -> None:
     for s in (signal.SIGINT, signal.SIGTERM):  # the trainer checkpoints on them and closes us
         signal.signal(s, signal.SIG_IGN)
     parent = os.getppid()
-    torch.set_num_threads(threads)
-    torch.set_flush_denormal(True)
+    setup_threads(threads)
     *evaluator_args, gamma, bound = args
     evaluator = Evaluator(*evaluator_args)
     while True:
@@ -81,7 +81,7 @@ class CurveEvaluator:
 
     def __init__(self, env: str, params: Params, obs_type: str, seeds: Sequence[int],
                  action_mean: np.ndarray, action_std: np.ndarray, gamma: float, bound: float,
-                 workers: int = 0, threads: int = 1):
+                 workers: int = 0, threads: int = EVALUATION_THREADS):
         self.gamma, self.bound = gamma, bound
         self.done: list[tuple[int, np.ndarray]] = []
         self.waiting: list[int] = []  # steps handed to the worker, oldest first
@@ -103,12 +103,12 @@ class CurveEvaluator:
 
     def _evaluate_here(self, step: int, actor: Actor, critic: Critic) -> None:
         threads = torch.get_num_threads()
-        if threads != 1:  # the worker's rollout is single-threaded: keep the numbers identical
-            torch.set_num_threads(1)
+        if threads != EVALUATION_THREADS:  # as in the worker's rollout: the same numbers
+            torch.set_num_threads(EVALUATION_THREADS)
         try:
             self.done.append((step, self.inline.rollout(actor, critic).summary(self.gamma, self.bound)))
         finally:
-            if threads != 1:
+            if threads != EVALUATION_THREADS:
                 torch.set_num_threads(threads)
         self.here += 1
 

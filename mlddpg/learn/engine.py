@@ -4,14 +4,13 @@ There is one learning step per learner (``learn.ddpg.learning_step``, ``learn.td
 ``compiled`` hands exactly that function (the named losses, their autograd gradients, Adam and
 the soft updates) to ``torch.compile`` as one graph. Nothing here restates a loss or a gradient.
 
-The rule (``train.engine: auto``, ``train.threads: 0``) reads only the run's configuration,
-never the machine's load, so one command gives the same numbers every time; a run records the
+The rule (``train.engine: auto``; ``train.threads: 0`` is ``common.threads``' one thread rule)
+reads only the run's configuration, never the machine's load or environment, so one command gives the same numbers every time; a run records the
 choice in run.json and its checkpoint, and a resume reuses it. Measured with
 ``benchmarks/bench.py learn`` (README, "Benchmarks"): compiling costs about 15-25 s once and
-pays from about 9,000 steps on at K = 10 (2.3 ms saved per step). The rule takes one thread:
-a second one gains 1.2x at K = 10 on a quiet 2-core machine but loses 2.6x when another
-process takes one of the cores (``benchmarks/bench.py busy``: two OpenMP threads on one free
-core wait on each other at every small kernel of the step); ``train.threads: 2`` (or
+pays from about 9,000 steps on at K = 10 (2.3 ms saved per step). The thread rule takes one
+thread (``common.threads``; ``benchmarks/bench.py busy``: two OpenMP threads on one free core
+wait on each other at every small kernel of the step); ``train.threads: 2`` (or
 ``--threads 2``) opts in.
 """
 
@@ -20,11 +19,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import asdict, dataclass
 
+from mlddpg.common.threads import thread_count
 from mlddpg.config.params import TrainConfig
 from mlddpg.learn import ddpg
 
 COMPILE_FROM_STEPS = 10000   # auto: compile runs of at least this many learning steps
-RULE_THREADS = 1             # auto: one thread for any seed count (two are opt-in)
 
 
 @dataclass(frozen=True)
@@ -43,7 +42,7 @@ class Engine:
 def choose(cfg: TrainConfig, k: int) -> Engine:
     """The engine for K seeds and ``cfg.steps`` learning steps (explicit settings win)."""
     compiled = cfg.engine == "compiled" or (cfg.engine == "auto" and cfg.steps >= COMPILE_FROM_STEPS)
-    return Engine(compiled, cfg.threads if cfg.threads > 0 else RULE_THREADS)
+    return Engine(compiled, thread_count(None, cfg.threads))
 
 
 def step_function(engine: Engine) -> Callable:

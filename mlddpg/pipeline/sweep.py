@@ -11,8 +11,8 @@ stages, commands and dependencies that `dvc repro` would, side by side where the
   itself, no second copy of its logic), and returns every output as bytes.
 - The driver writes the outputs atomically at the paths `dvc repro` uses and records the stage
   in dvc.lock (``dvc commit``), so `dvc repro` afterwards reruns nothing.
-- A task asks Ray for the threads its stage uses (``cpus``: the training engine's rule of
-  ``learn.engine.choose`` plus its evaluation worker, ``pretrain.threads``, ``eval.threads``).
+- A task asks Ray for the threads its stage uses (``cpus``: the one thread rule,
+  ``common.threads.thread_count``, of each call, plus train's evaluation workers).
 - A task whose worker dies is retried (Ray's ``max_retries``); the work folder is keyed by the
   stage's command and inputs, so a retry on the same node finds the run's last checkpoint
   and continues it with ``--resume`` (bit-identical to an uninterrupted run).
@@ -31,16 +31,15 @@ import signal
 import subprocess
 import sys
 import tempfile
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from mlddpg.common.atomic import atomic_open
 from mlddpg.common.errors import UserError
 from mlddpg.common.interrupts import deferred_stop, handling
-from mlddpg.common.seeding import parse_seeds
+from mlddpg.common.threads import thread_count
 from mlddpg.config.params import Params
 from mlddpg.learn import checkpoint as checkpoints
-from mlddpg.learn.engine import choose
 
 CODE = "mlddpg"  # deps under the package travel as code (the workers run the same package)
 PARAMS = "params.yaml"
@@ -163,20 +162,18 @@ def _option(call: list[str], name: str) -> str | None:
 
 
 def cpus(stage: Stage, params: Params) -> int:
-    """Threads the stage's heaviest call uses: the rule `mlddpg train` applies
-    (``learn.engine.choose`` plus an evaluation worker process), else the command's threads setting."""
+    """Threads the stage's heaviest call uses: ``common.threads.thread_count`` of its
+    ``--threads`` and params setting (train: plus its evaluation worker processes)."""
     need = 1
+    settings = {"train": params.train.threads, "pretrain": params.pretrain.threads,
+                "eval": params.eval.threads, "fqe": params.fqe.threads}
     for call in stage.calls:
         command = call[1] if len(call) > 1 else ""
-        if command == "train":
-            steps = _option(call, "steps")
-            cfg = params.train if steps is None else replace(params.train, steps=int(steps))
-            seeds = parse_seeds(_option(call, "seeds") or params.train_defaults.seeds)
-            need = max(need, choose(cfg, len(seeds)).threads + cfg.eval_workers)
-        elif command == "pretrain":
-            need = max(need, params.pretrain.threads)
-        elif command == "eval":
-            need = max(need, params.eval.threads)
+        if command not in settings:
+            continue
+        flag = _option(call, "threads")
+        n = thread_count(None if flag is None else int(flag), settings[command])
+        need = max(need, n + (params.train.eval_workers if command == "train" else 0))
     return need
 
 
@@ -205,11 +202,9 @@ def run_in(work: Path, stage_calls: list[list[str]], inputs: dict[str, bytes],
         path = work / rel
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_bytes(blob)
-    # Ray sets OMP_NUM_THREADS per task; the stages take their thread counts from the params,
-    # as under `make repro` (which unsets it too), so the sweep and the pipeline compute the
-    # same bits
-    env = {k: v for k, v in os.environ.items() if k != "OMP_NUM_THREADS"}
-    env |= {"PYTHONPATH": pythonpath, PARENT_ENV: str(os.getpid())}
+    # Ray sets OMP_NUM_THREADS per task; no stage reads it (common/threads.py), so the sweep
+    # and the pipeline compute the same bits
+    env = dict(os.environ) | {"PYTHONPATH": pythonpath, PARENT_ENV: str(os.getpid())}
     resumed = []
     for call in stage_calls:
         call = _resumable(call, work)

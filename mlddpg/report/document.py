@@ -17,7 +17,7 @@ import numpy as np
 
 from mlddpg.common.atomic import write_text
 from mlddpg.common.errors import DataError
-from mlddpg.common.threads import setup_threads
+from mlddpg.common.threads import RULE_THREADS, setup_threads
 from mlddpg.config.algorithms import label
 from mlddpg.config.params import Params, ReportConfig
 from mlddpg.config.plants import file_safe
@@ -321,7 +321,7 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     for the runs it reports on. Online and replay runs (``RunData.mode``) have a section of
     their own (``report.online_section``). One thread: the probe's fits are then the same
     bits on every machine of a kind."""
-    setup_threads(1)
+    setup_threads(RULE_THREADS)
     found, out = load_runs(runs_dir), Path(out)
     everything = [r for r in found if r.evaluated]   # the rest: judged by FQE alone
     runs = [r for r in everything if r.mode == "offline"]
