@@ -53,16 +53,16 @@ repro: $(PIPELINE_STAMP)
 # dvc.lock; both go back to the quick default afterwards (also after a failure or Ctrl-C), so
 # the next `make repro` stays quick. The experiment keeps the paper's values (`dvc exp show`);
 # the run's own params.yaml and dvc.lock are kept as data/.paper-params.yaml and
-# data/.paper-dvc.lock (benchmarks/publish_results.sh copies them into docs/results).
+# data/.paper-dvc.lock (tools/publish_results.sh copies them into docs/results).
 paper: $(STAMP)
 	@mkdir -p data
 	@cp params.yaml data/.params.quick.yaml && cp dvc.lock data/.dvc.lock.quick
 	@trap 'cp params.yaml data/.paper-params.yaml; cp dvc.lock data/.paper-dvc.lock; \
 	  cp data/.params.quick.yaml params.yaml; cp data/.dvc.lock.quick dvc.lock' EXIT; \
-	  env -u OMP_NUM_THREADS dvc exp run $(PAPER_SET) 2>&1 | $(PY) benchmarks/stage_times.py --stamp data/paper-run.log
-	$(PY) benchmarks/stage_times.py --table data/paper-run.log
+	  env -u OMP_NUM_THREADS dvc exp run $(PAPER_SET) 2>&1 | $(PY) tools/stage_times.py --stamp data/paper-run.log
+	$(PY) tools/stage_times.py --table data/paper-run.log
 
-# The -S values of the paper's protocol (benchmarks/fidelity.sh reads them from here).
+# The -S values of the paper's protocol (studies/fidelity/fidelity.sh reads them from here).
 paper-set:
 	@echo "$(PAPER_SET)"
 
@@ -90,20 +90,20 @@ modern: $(STAMP)
 	@trap 'cp params.yaml data/.modern-params.yaml; cp dvc.lock data/.modern-dvc.lock; \
 	  cp data/.params.quick.yaml params.yaml; cp data/.dvc.lock.quick dvc.lock' EXIT; \
 	  env -u OMP_NUM_THREADS dvc exp run -f -n modern $(MODERN_SET) study-report 2>&1 \
-	  | $(PY) benchmarks/stage_times.py --stamp data/modern-run.log
-	$(PY) benchmarks/stage_times.py --table data/modern-run.log
+	  | $(PY) tools/stage_times.py --stamp data/modern-run.log
+	$(PY) tools/stage_times.py --table data/modern-run.log
 
 # The fidelity experiments of docs/results/fidelity.md (DVC experiments on the paper's protocol).
 fidelity: $(STAMP)
-	benchmarks/fidelity.sh
+	studies/fidelity/fidelity.sh
 
 # The FQE study of docs/results/fqe.md (fitted Q evaluation against the truth; about 45 minutes
 # here, not part of `make paper`): outputs in data/fqe-study, tables in docs/results/fqe.
 fqe: $(STAMP)
-	env -u OMP_NUM_THREADS PATH="$(CURDIR)/$(VENV)/bin:$$PATH" benchmarks/fqe_study.sh
+	env -u OMP_NUM_THREADS PATH="$(CURDIR)/$(VENV)/bin:$$PATH" studies/fqe/fqe_study.sh
 
 test: $(STAMP)
-	$(VENV)/bin/ruff check mlddpg tests benchmarks
+	$(VENV)/bin/ruff check mlddpg tests benchmarks studies tools
 	$(VENV)/bin/lint-imports
 	$(VENV)/bin/mkdocs build --strict --quiet --site-dir $(CURDIR)/.site-check && rm -rf .site-check
 	$(PY) -m pytest -q
@@ -113,20 +113,20 @@ docs: $(STAMP)
 	$(VENV)/bin/mkdocs build --strict
 
 bench: $(STAMP) bench-sb3-env bench-d3rlpy-env
-	$(PY) benchmarks/bench.py
+	$(PY) -m benchmarks.speed
 
 clean-venv:
 	rm -rf $(VENV)
 
 # Stable-Baselines3 for the learning benchmark, in its own venv (not a project dependency).
-# d3rlpy (its FQE, for bench.py fqe) pins gymnasium 1.0.0: a venv of its own, torch pinned
-bench-d3rlpy-env: benchmarks/.venv-d3rlpy/bin/python
-benchmarks/.venv-d3rlpy/bin/python:
-	$(PYTHON) -m venv benchmarks/.venv-d3rlpy
-	benchmarks/.venv-d3rlpy/bin/pip install -q torch==2.13.0 d3rlpy==2.8.1
+# d3rlpy (its FQE, for `python -m benchmarks.speed fqe`) pins gymnasium 1.0.0: a venv of its own, torch pinned
+bench-d3rlpy-env: .venv-d3rlpy/bin/python
+.venv-d3rlpy/bin/python:
+	$(PYTHON) -m venv .venv-d3rlpy
+	.venv-d3rlpy/bin/pip install -q torch==2.13.0 d3rlpy==2.8.1
 
-bench-sb3-env: benchmarks/.venv-sb3/bin/python
-benchmarks/.venv-sb3/bin/python:
-	$(PYTHON) -m venv benchmarks/.venv-sb3
-	benchmarks/.venv-sb3/bin/pip install -q torch==2.13.0 stable-baselines3==2.9.2 gymnasium==1.4.0
-	benchmarks/.venv-sb3/bin/pip install -q -e .   # bench.py online: SB3 on mlddpg/TwoLinkArm-v0
+bench-sb3-env: .venv-sb3/bin/python
+.venv-sb3/bin/python:
+	$(PYTHON) -m venv .venv-sb3
+	.venv-sb3/bin/pip install -q torch==2.13.0 stable-baselines3==2.9.2 gymnasium==1.4.0
+	.venv-sb3/bin/pip install -q -e .   # benchmarks.speed online: SB3 on mlddpg/TwoLinkArm-v0

@@ -258,7 +258,7 @@ stages:
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/representation.png
       - data/recordings/${item.env}-${item.obs}-${item.size}-${item.algo}.png
 
-  # The octopus arm (docs/benchmarks.md#the-octopus-arm): its own grid (one ERD size), steps and seeds.
+  # The octopus arm (docs/plants.md#the-octopus-arm): its own grid (one ERD size), steps and seeds.
   octopus-collect:
     cmd: >-
       mlddpg collect --env octopus --size ${octopus_grid.collect_size}

@@ -26,7 +26,7 @@ nav:
   - Home: index.md
   - Getting started: getting-started.md
   - The method: method.md
-  - The benchmarks: benchmarks.md
+  - The benchmarks: plants.md
   - Results:
       - Summary: results/README.md
       - The report (make paper): results/report.md

@@ -1,4 +1,4 @@
-# mlddpg parameters. [paper] = stated in the paper, [ours] = our choice (docs/benchmarks.md),
+# mlddpg parameters. [paper] = stated in the paper, [ours] = our choice (docs/plants.md),
 # [quick] = the quick default of `dvc repro` / `make repro` (minutes on 2 cores); the paper's
 # protocol overrides exactly these (`make paper`; `make paper-set` prints its -S values).
 grid:                          # the 2-link arm's grid in dvc.yaml (seeds batched inside a stage)
@@ -64,7 +64,7 @@ gym:                           # every Gymnasium env (mlddpg/config/plant_consta
   eval_seed: 20160912          # episode e resets with eval_seed + e
   max_episode_steps: 0         # 0: the env's own time limit
 
-arm2:                          # 2-link arm, docs/benchmarks.md#the-2-link-arm; [found] = de Bruin's
+arm2:                          # 2-link arm, docs/plants.md#the-2-link-arm; [found] = de Bruin's
                                # tddebruin/dlforce-memexp-torch, deeprl-torch/lib/sb_test.lua
   link_length: [1.0, 1.0]      # [ours] m
   link_mass: [0.5, 0.5]        # [ours] kg
@@ -90,7 +90,7 @@ arm2:                          # 2-link arm, docs/benchmarks.md#the-2-link-arm; 
     theta: 0.6                 # [found] value (sb_test.lua's OU, there updated at 1 kHz)
     std_fraction: 0.2          # [inferred] our reading of Sec. III-D: the limit at 5 std (std 0.2; was 0.33)
 
-octopus:                       # octopus arm, docs/benchmarks.md#the-octopus-arm ([found] constants: envs/octopus.py,
+octopus:                       # octopus arm, docs/plants.md#the-octopus-arm ([found] constants: envs/octopus.py,
                                # from btanner/rl-competition 2008/private/environments/OctopusArm/src/Octopus/
                                # and mrugacz95/octopus-arm-rl tests_hard/test_0.000.xml)
   food: [10.0, -1.0]           # [ours] fixed per run, not in the state (the paper: randomly
@@ -161,7 +161,7 @@ train:                         # DDPG / ML-DDPG (the paper's method and Sec. IV;
   saturation_bound: 5.0        # [paper]
   eval_interval: 100           # [paper]
   checkpoint_interval: 5000
-  threads: 0                   # 0: the engine's rule, 1 thread (2 are opt-in: bench.py busy, engine.py)
+  threads: 0                   # 0: the engine's rule, 1 thread (2 are opt-in: benchmarks.speed busy, engine.py)
   engine: auto                 # auto: compiled from 10,000 learning steps on; eager | compiled
   eval_workers: 0              # 1: a second process on the other core shares the evaluations
                                # with the trainer (bit-identical curves; `make paper` uses it)

@@ -1,7 +1,7 @@
 """mlddpg benchmarks: prints each figure beside what it is compared against.
 
-    .venv/bin/python benchmarks/bench.py            # everything
-    .venv/bin/python benchmarks/bench.py collect    # one section
+    python -m benchmarks.speed            # everything
+    python -m benchmarks.speed collect    # one section
 
 Figures are medians of interleaved repeats measured in this one run, on one core.
 """
@@ -136,19 +136,19 @@ def _learn_child(k: int, compiled: bool, threads: int = 0, name: str = "ddpg") -
 
 
 def _sb3(*args: str) -> float | None:
-    """``sb3_ddpg.py ARGS`` in benchmarks/.venv-sb3 (None, with a hint, where it cannot run)."""
+    """``sb3_ddpg.py ARGS`` in .venv-sb3 (None, with a hint, where it cannot run)."""
     import subprocess
     from pathlib import Path
 
     here = Path(__file__).parent
     py = here / ".venv-sb3" / "bin" / "python"
     if not py.exists():
-        print("(SB3 not installed: `make bench-sb3-env` creates benchmarks/.venv-sb3)")
+        print("(SB3 not installed: `make bench-sb3-env` creates .venv-sb3)")
         return None
     out = subprocess.run([str(py), str(here / "sb3_ddpg.py"), *args], capture_output=True, text=True)
     if out.returncode != 0:  # e.g. a venv made before it installed the project
         print(f"(SB3 failed: {(out.stderr.strip().splitlines() or ['?'])[-1]}; "
-              "`benchmarks/.venv-sb3/bin/pip install -e .` installs mlddpg there)")
+              "`.venv-sb3/bin/pip install -e .` installs mlddpg there)")
         return None
     return float(out.stdout.strip().splitlines()[-1])
 
@@ -486,7 +486,7 @@ def _fqe_child(policies: int, seeds: int, compiled: bool, threads: int = 1) -> N
 
 def bench_fqe(rounds: int = 3) -> None:
     """FQE at 20 policies x 5 seeds as one batch (compiled) beside d3rlpy 2.8.1's FQE, which
-    fits one policy at a time (benchmarks/d3rlpy_fqe.py in its own venv), on 1 and on 2 threads
+    fits one policy at a time (benchmarks/speed/d3rlpy_fqe.py in its own venv), on 1 and on 2 threads
     each (the same count on both sides), interleaved rounds, medians."""
     from pathlib import Path
 

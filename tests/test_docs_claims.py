@@ -16,7 +16,7 @@ README = (ROOT / "README.md").read_text()
 START = (ROOT / "docs" / "getting-started.md").read_text()
 RELIABILITY = (ROOT / "docs" / "reliability.md").read_text()
 P = load_params(ROOT / "params.yaml")
-MADE = {"benchmarks/.venv-sb3"}  # made by a Makefile target the doc names beside it
+MADE = {".venv-sb3"}  # made by a Makefile target the doc names beside it
 
 
 def _one(pattern: str, text: str, where: str) -> re.Match:
@@ -94,7 +94,7 @@ def test_every_repository_path_a_doc_names_exists(doc):
     file (found from the root, the doc's folder or the package: `learn/engine.py`). Outputs
     under data/ and placeholders do not count. No dead `params/paper.yaml`."""
     text, here = (ROOT / doc).read_text(), (ROOT / doc).parent
-    roots = ("mlddpg/", "benchmarks/", "tests/", "docs/", "params/", ".ci/")
+    roots = ("mlddpg/", "benchmarks/", "studies/", "tools/", "tests/", "docs/", "params/", ".ci/")
     links = set(re.findall(r"\]\(([\w./-]+)(?:#[\w-]*)?\)", text))
     ticked = set(re.findall(r"`([\w./-]+)`", text))
     named = {t for t in ticked if t.startswith(roots) or re.search(r"\.(py|md|yaml|sh)$", t)}

@@ -43,7 +43,7 @@ def test_reward_consistent_with_states(arm_erd):
 
 
 def test_exploration_covers_about_one_radian(arm_erd):
-    # docs/benchmarks.md: the default OU settings explore about +-1 rad per joint
+    # docs/plants.md: the default OU settings explore about +-1 rad per joint
     theta = np.abs(arm_erd.arrays["state"][:, :2])
     assert np.all(theta.max(axis=0) > 0.7) and np.all(theta.max(axis=0) < np.pi / 2)
     assert np.all(np.percentile(theta, 95, axis=0) > 0.5)

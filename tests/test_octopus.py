@@ -1,4 +1,4 @@
-"""The octopus arm against the expected behaviour of docs/benchmarks.md#the-octopus-arm."""
+"""The octopus arm against the expected behaviour of docs/plants.md#the-octopus-arm."""
 
 
 import gymnasium as gym

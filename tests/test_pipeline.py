@@ -127,13 +127,13 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
 @pytest.mark.slow
 @pytest.mark.skipif(shutil.which("dvc", path=str(BIN)) is None, reason="dvc is in the dev extra")
 def test_the_lock_check_names_each_hash_that_differs(tiny_repro):
-    """benchmarks/check_lock.py's comparison on the tiny pipeline's own lock: nothing against
+    """tools/check_lock.py's comparison on the tiny pipeline's own lock: nothing against
     itself; a changed output hash, a dependency only one side has and changed params each named."""
     import copy
     import importlib.util
 
     spec = importlib.util.spec_from_file_location(
-        "check_lock", Path(__file__).parents[1] / "benchmarks" / "check_lock.py")
+        "check_lock", Path(__file__).parents[1] / "tools" / "check_lock.py")
     check = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(check)
     lock = yaml.safe_load((tiny_repro.path / "dvc.lock").read_text())

@@ -1,4 +1,4 @@
-"""Ornstein-Uhlenbeck exploration noise with an explicit generator (docs/benchmarks.md).
+"""Ornstein-Uhlenbeck exploration noise with an explicit generator (docs/plants.md).
 
 Discrete form, one update per control step: x <- x + theta (mu - x) + sigma N(0, 1).
 Its stationary variance is sigma^2 / (2 theta - theta^2), which tends to the continuous-time

@@ -1,6 +1,6 @@
 """params.yaml -> validated, frozen dataclasses, one per stage.
 
-Every [ours] value of docs/benchmarks.md and every setting of the paper's Sec. IV lives in
+Every [ours] value of docs/plants.md and every setting of the paper's Sec. IV lives in
 params.yaml. The stage configs hold hyperparameters only; the default selections and paths
 of a stage (``train.algo``, ``train.data``, ...) are parsed into ``TrainDefaults`` and
 ``PretrainDefaults``, from which ``mlddpg.build`` builds a run's one identity

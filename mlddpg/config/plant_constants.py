@@ -1,4 +1,4 @@
-"""The plants' constants (params.yaml sections ``arm2`` and ``octopus``): docs/benchmarks.md
+"""The plants' constants (params.yaml sections ``arm2`` and ``octopus``): docs/plants.md
 gives every value with its provenance."""
 
 from __future__ import annotations
@@ -55,7 +55,7 @@ def upgrade_recorded(cls: type, raw: dict) -> dict:
 
 @dataclass(frozen=True)
 class Arm2Config:
-    """2-link arm, docs/benchmarks.md#the-2-link-arm (every [ours] value of that table)."""
+    """2-link arm, docs/plants.md#the-2-link-arm (every [ours] value of that table)."""
 
     ACTION_RANGE: ClassVar[tuple[float, float]] = (-1.0, 1.0)  # u, scaled motor voltage
 
@@ -108,7 +108,7 @@ class Arm2Config:
 
 @dataclass(frozen=True)
 class OctopusConfig:
-    """Octopus arm, docs/benchmarks.md#the-octopus-arm: the [ours] values (the simulator's found constants
+    """Octopus arm, docs/plants.md#the-octopus-arm: the [ours] values (the simulator's found constants
     live in mlddpg/envs/octopus.py, in one block)."""
 
     ACTION_RANGE: ClassVar[tuple[float, float]] = (0.0, 1.0)  # muscle activations

@@ -1,4 +1,4 @@
-"""The 2-link arm of docs/benchmarks.md (the paper's ref. [17]) in MuJoCo, as a task and a Gymnasium env.
+"""The 2-link arm of docs/plants.md (the paper's ref. [17]) in MuJoCo, as a task and a Gymnasium env.
 
 Coordinates: the arm moves in MuJoCo's x-z plane. We call the planar coordinates (x, y) with
 y = MuJoCo's z (up). theta_1 is measured from hanging straight down, theta_2 relative to link 1,
@@ -138,7 +138,7 @@ def tip_distance(tip: np.ndarray, p_ref: np.ndarray) -> np.ndarray:
 def reward_terms(tip: np.ndarray, p_ref: np.ndarray, thetadot: np.ndarray,
                  w: float) -> tuple[np.ndarray, np.ndarray]:
     """(D, r) with r_{t+1} = -(D + w ||thetadot_{t+1}||_2) over (..., 2)
-    (docs/benchmarks.md#the-2-link-arm)."""
+    (docs/plants.md#the-2-link-arm)."""
     d = tip_distance(tip, p_ref)
     return d, -(d + w * np.hypot(thetadot[..., 0], thetadot[..., 1]))
 
@@ -152,7 +152,7 @@ def reference_sequence(cfg: Arm2Config, rng: np.random.Generator, n: int) -> np.
 class TwoLinkArmTask(ConfiguredExploration):
     """Plant + reference schedule + reward (no observation model).
 
-    Reward (docs/benchmarks.md#the-2-link-arm): r_{t+1} = -(D + w ||thetadot_{t+1}||_2), D the distance of
+    Reward (docs/plants.md#the-2-link-arm): r_{t+1} = -(D + w ||thetadot_{t+1}||_2), D the distance of
     the tip after the action to the reference the action was taken for (p_ref_t), so the
     reward is a function of (s_t, a_t, s_{t+1}).
     """

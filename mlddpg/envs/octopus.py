@@ -1,4 +1,4 @@
-"""The octopus arm of docs/benchmarks.md (the paper's ref. [23]) in MuJoCo, as a task and a Gymnasium env.
+"""The octopus arm of docs/plants.md (the paper's ref. [23]) in MuJoCo, as a task and a Gymnasium env.
 
 13 node pairs (pair 0 the fixed base) form 12 compartments; each compartment has a dorsal
 (upper edge), a transversal (its distal upper-lower pair) and a ventral (lower edge) muscle.
@@ -31,8 +31,8 @@ from mlddpg.envs.task import ConfiguredExploration
 
 ASSET = "octopus.xml"
 
-# --- the simulator's constants (docs/benchmarks.md#the-octopus-arm, tagged "found"), in one place -------
-# Sources (each row of docs/benchmarks.md names its file): btanner/rl-competition,
+# --- the simulator's constants (docs/plants.md#the-octopus-arm, tagged "found"), in one place -------
+# Sources (each row of docs/plants.md names its file): btanner/rl-competition,
 # 2008/private/environments/OctopusArm/src/Octopus/ and private/environments/OctopusArm/src/Octopus/;
 # the values of the muscle, drag and surface constants: mrugacz95/octopus-arm-rl, tests_hard/test_0.000.xml.
 N_PAIRS = 13                       # node pairs; pair 0 is the fixed base
@@ -130,7 +130,7 @@ def _areas(p):
 
 @numba.njit(cache=True)
 def _passive(qpos, qvel, qfrc, jx, jy, dx, dy, mass, area0):
-    """Add pressure, drag and gravity/buoyancy to qfrc (docs/benchmarks.md#the-octopus-arm)."""
+    """Add pressure, drag and gravity/buoyancy to qfrc (docs/plants.md#the-octopus-arm)."""
     p = _positions(qpos, jx, jy)
     f = np.zeros((N_PAIRS, 2, 2))
     area = _areas(p)

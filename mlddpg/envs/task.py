@@ -62,7 +62,7 @@ class ConfiguredExploration:
 
     def exploration(self, rng: np.random.Generator) -> OUNoise:
         """The collection's OU exploration from the action range (params ``ou``,
-        docs/benchmarks.md#exploration)."""
+        docs/plants.md#exploration)."""
         ou = self.cfg.ou
         return for_range(self.action_low, self.action_high, ou.theta, ou.std_fraction, rng,
                          self.action_dim, start=ou.start)

@@ -7,10 +7,10 @@ the soft updates) to ``torch.compile`` as one graph. Nothing here restates a los
 The rule (``train.engine: auto``, ``train.threads: 0``) reads only the run's configuration,
 never the machine's load, so one command gives the same numbers every time; a run records the
 choice in run.json and its checkpoint, and a resume reuses it. Measured with
-``benchmarks/bench.py learn`` (README, "Benchmarks"): compiling costs about 15-25 s once and
+``python -m benchmarks.speed learn`` (README, "Benchmarks"): compiling costs about 15-25 s once and
 pays from about 9,000 steps on at K = 10 (2.3 ms saved per step). The rule takes one thread:
 a second one gains 1.2x at K = 10 on a quiet 2-core machine but loses 2.6x when another
-process takes one of the cores (``benchmarks/bench.py busy``: two OpenMP threads on one free
+process takes one of the cores (``python -m benchmarks.speed busy``: two OpenMP threads on one free
 core wait on each other at every small kernel of the step); ``train.threads: 2`` (or
 ``--threads 2``) opts in.
 """
@@ -61,6 +61,6 @@ def wrap(engine: Engine, module, name: str) -> Callable:
 
     torch._dynamo.config.trace_autograd_ops = True  # autograd.grad inside the graph
     inductor.compile_threads = 1  # its worker processes would compete with training
-    inductor.cpp_wrapper = True   # C++ calls the kernels: ~10% faster steps (bench.py learn)
+    inductor.cpp_wrapper = True   # C++ calls the kernels: ~10% faster steps (benchmarks.speed learn)
     torch._dynamo.reset()         # a fresh trace of the current definitions
     return torch.compile(getattr(module, name), fullgraph=True)

@@ -1,4 +1,4 @@
-<!-- Two-link arm in a vertical plane (docs/benchmarks.md#the-2-link-arm).
+<!-- Two-link arm in a vertical plane (docs/plants.md#the-2-link-arm).
      The arm moves in the x-z plane; theta_1 is measured from hanging straight down, theta_2
      relative to link 1; a positive angle swings the tip towards +x. Numbers here are the
      defaults of params.yaml (arm2); TwoLinkArmPlant overrides them through MjSpec. -->

@@ -1,4 +1,4 @@
-<!-- Octopus arm in a vertical plane (docs/benchmarks.md#the-octopus-arm), the base of the generated model.
+<!-- Octopus arm in a vertical plane (docs/plants.md#the-octopus-arm), the base of the generated model.
      mlddpg/envs/octopus.py adds, by name, the 24 free point-mass nodes (bodies upper_<i> and
      lower_<i>, i = 1..12, each with slide joints <node>_x and <node>_y), the 36 muscles as
      spatial tendons (dorsal_<i>, transversal_<i>, ventral_<i>) with one actuator each, and the

@@ -1,6 +1,6 @@
 """The online runs beside the offline ones, from one report's metrics.json (docs/results/online.md).
 
-    .venv/bin/python benchmarks/online_table.py data/report/metrics.json [ENV]
+    .venv/bin/python studies/online/online_table.py data/report/metrics.json [ENV]
 
 Per observation type: the offline runs of every ERD size (the paper's protocol), the online runs
 and offline learning on the online data (`--replay`), each algorithm's raw final return (mean

@@ -1,6 +1,6 @@
 """docs/results/README.md's tables from two reports' metrics.json: this run beside the previous.
 
-    python benchmarks/results_tables.py docs/results/metrics.json docs/results/previous/metrics.json
+    python studies/results/results_tables.py docs/results/metrics.json docs/results/previous/metrics.json
 
 Prints markdown: Table II (now (previous) / paper, the paper's metrics on the seed-averaged
 curve), the same metrics per seed (mean and 95% t-interval), the paired ML-DDPG minus DDPG

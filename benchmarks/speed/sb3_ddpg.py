@@ -1,4 +1,4 @@
-"""Stable-Baselines3 DDPG rates (run in benchmarks/.venv-sb3, which has mlddpg installed).
+"""Stable-Baselines3 DDPG rates (run in .venv-sb3, which has mlddpg installed).
 
     sb3_ddpg.py UPDATES REPEATS           # train(): gradient updates per second
     sb3_ddpg.py td3 UPDATES REPEATS       # the same for SB3's TD3 (policy delay 2, target noise 0.2)

@@ -1,4 +1,4 @@
-"""d3rlpy 2.8.1's fitted Q evaluation rate (run in benchmarks/.venv-d3rlpy: `make bench-d3rlpy-env`).
+"""d3rlpy 2.8.1's fitted Q evaluation rate (run in .venv-d3rlpy: `make bench-d3rlpy-env`).
 
     d3rlpy_fqe.py ERD UPDATES REPEATS [THREADS]
 

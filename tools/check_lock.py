@@ -1,6 +1,6 @@
 """Does a fresh clone reproduce the committed dvc.lock?
 
-    python3 benchmarks/check_lock.py [--dir DIR] [--keep]
+    python3 tools/check_lock.py [--dir DIR] [--keep]
 
 Clones this repository's HEAD into DIR (a temporary folder by default), runs `make repro` there
 (a new .venv, no data/, no DVC cache: every stage runs), then compares the clone's dvc.lock

@@ -3,7 +3,7 @@
 # benchmarks"): 30K ERD, 5 seeds, 20K learning steps, M = 5,000 pre-training steps as in the
 # paper's protocol, both observation types; tau = 1e-2 (at the paper's 1e-3 neither algorithm
 # moves Pendulum-v1 off its zero-action return within 20K steps: DDPG's final return was about
-# -1,290 against -1,306). Usage: benchmarks/gym_study.sh OUT [ENV ...]
+# -1,290 against -1,306). Usage: studies/gym/gym_study.sh OUT [ENV ...]
 set -euo pipefail
 out=${1:?usage: gym_study.sh OUT [ENV ...]}; shift
 envs=("${@:-Pendulum-v1 Reacher-v5}"); envs=(${envs[@]})

@@ -1,6 +1,6 @@
 """A learner control on the same data: Stable-Baselines3's DDPG on an mlddpg ERD prefix.
 
-    benchmarks/.venv-sb3/bin/python benchmarks/sb3_control.py ERD --out DIR
+    .venv-sb3/bin/python studies/controls/sb3_control.py ERD --out DIR
         [--obs unrelated] [--size 30000] [--seeds 0-4] [--steps 40000] [--every 1000]
         [--ours [LABEL=]RUN_DIR ...]
 

@@ -2,7 +2,7 @@
 # Wall time of the quick default (params.yaml as committed) through `dvc repro` and through
 # `mlddpg sweep` (a local Ray on this machine's cores), each in a fresh clone of HEAD with an
 # empty DVC cache, one after the other; then checks that both wrote the same curves.
-# Usage: benchmarks/sweep_vs_repro.sh [WORKDIR]   (README "Beyond one machine")
+# Usage: tools/sweep_vs_repro.sh [WORKDIR]   (README "Beyond one machine")
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 WORK=${1:-$(mktemp -d)}

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Copy a finished `make paper` run's outputs into docs/results (the committed results), keeping
 # the previous ones under docs/results/previous/ (what changed is read side by side there).
-# Usage: benchmarks/publish_results.sh   (from the project root, after `make paper`)
+# Usage: tools/publish_results.sh   (from the project root, after `make paper`)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 R=docs/results
@@ -37,5 +37,5 @@ for obj in reconstruction reward inverse; do
     $R/representation/layer1/arm2-unrelated-30000-mlddpg-$obj.png
 done
 cp data/.paper-params.yaml $R/params.yaml && cp data/.paper-dvc.lock $R/dvc.lock
-.venv/bin/python benchmarks/stage_times.py --table data/paper-run.log > $R/stage_times.md
+.venv/bin/python tools/stage_times.py --table data/paper-run.log > $R/stage_times.md
 echo "published into $R (previous results in $P)"

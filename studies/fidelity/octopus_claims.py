@@ -1,6 +1,6 @@
 """The paper's octopus claims (its Sec. IV-B) measured on finished runs and their `mlddpg eval`.
 
-    python benchmarks/octopus_claims.py [--runs data/runs] [--evals data/eval]
+    python studies/fidelity/octopus_claims.py [--runs data/runs] [--evals data/eval]
 
 The paper says both algorithms learn within about 2,000 learning steps, reach the food in about
 1.5 s, and still reach it after 2 s of random excitation. Per octopus run and seed this prints:

@@ -1,6 +1,6 @@
-"""Summarise the fidelity experiments of benchmarks/fidelity.sh (docs/results/fidelity.md).
+"""Summarise the fidelity experiments of studies/fidelity/fidelity.sh (docs/results/fidelity.md).
 
-    python benchmarks/fidelity_table.py [--fidelity data/fidelity] [--baseline data/runs]
+    python studies/fidelity/fidelity_table.py [--fidelity data/fidelity] [--baseline data/runs]
 
 Each experiment folder gets `mlddpg report`'s numbers (``report.build_report`` on its runs; an
 octopus experiment's ML-DDPG runs are paired with the defaults' DDPG runs from ``--baseline``,

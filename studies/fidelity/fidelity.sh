@@ -4,9 +4,9 @@
 # 5 seeds, 40K learning steps, tau 1e-3, both algorithms. Octopus: ML-DDPG on both observation
 # types (its DDPG and the defaults' ML-DDPG come from `make paper`).
 # After each experiment its run and evaluation folders are copied to data/fidelity/NAME/, which
-# `benchmarks/fidelity_table.py` summarises. Usage: benchmarks/fidelity.sh [NAME ...]
+# `studies/fidelity/fidelity_table.py` summarises. Usage: studies/fidelity/fidelity.sh [NAME ...]
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 export DVC_NO_ANALYTICS=1
 PAPER_SET=$(make -s paper-set)
 OUT=data/fidelity

@@ -5,7 +5,7 @@
 # ML-DDPG on o_unrelated, each followed by offline learning on its own data (--replay); then
 # one report over them. The arm's online runs are dvc.yaml's online stages (make paper).
 #
-#   benchmarks/online_plants.sh [OUT] [PLANT...]   # default data/online-plants, both plants
+#   studies/online/online_plants.sh [OUT] [PLANT...]   # default data/online-plants, both plants
 #
 # An interrupted run continues where it stopped (--resume); every run is seeded.
 set -euo pipefail

@@ -1,5 +1,5 @@
 """The tables and figure of docs/results/fqe.md from the FQE study's fqe.json files
-(benchmarks/fqe_study.sh): summary.md (the report's FQE table, then estimate and truth per
+(studies/fqe/fqe_study.sh): summary.md (the report's FQE table, then estimate and truth per
 snapshot, means over seeds), summary.json (the comparisons), fqe-vs-truth.png, and each
 fqe.json copied as <run>.fqe.json. Usage: fqe_table.py FQE_DIR OUT_DIR"""
 
@@ -35,8 +35,8 @@ def main(fqe_dir: str, out: str) -> None:
     docs = fqe_section.load(fqe_dir, [])
     out_dir = Path(out)
     out_dir.mkdir(parents=True, exist_ok=True)
-    lines = ["# FQE study: the tables", "", "Written by benchmarks/fqe_table.py from "
-             f"{len(docs)} `mlddpg fqe` results (benchmarks/fqe_study.sh)."]
+    lines = ["# FQE study: the tables", "", "Written by studies/fqe/fqe_table.py from "
+             f"{len(docs)} `mlddpg fqe` results (studies/fqe/fqe_study.sh)."]
     lines += fqe_section.section(docs, unevaluated(docs)) + ["", "## Per snapshot"]
     for d in docs:
         lines += per_snapshot(d)

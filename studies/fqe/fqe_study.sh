@@ -7,12 +7,12 @@
 #                   (the paper's), a snapshot every 4,000 steps (10 policies per seed)
 #   Reacher-v5:     30K OU ERD, the same two algorithms, 20K steps, a snapshot every 2,000
 #   Minari, no env: Reacher's ERD written as a Minari dataset that names no env
-#                   (benchmarks/minari_without_env.py), imported, learned from: estimates only
+#                   (tools/minari_without_env.py), imported, learned from: estimates only
 # Every step is skipped when its output exists, and training resumes its checkpoint, so a cut
-# run goes on where it stopped. Then benchmarks/fqe_table.py writes the tables.
-# Usage: benchmarks/fqe_study.sh [OUT]   (default data/fqe-study)
+# run goes on where it stopped. Then studies/fqe/fqe_table.py writes the tables.
+# Usage: studies/fqe/fqe_study.sh [OUT]   (default data/fqe-study)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 OUT=${1:-data/fqe-study}
 P=(--params params.yaml)
 SEEDS=0-4
@@ -48,9 +48,9 @@ study arm2 arm2 "$OUT/arm2.npz" 40000 4000 unrelated
 study reacher Reacher-v5 "$OUT/reacher.npz" 20000 2000 unrelated
 if [[ ! -f $OUT/reacher-noenv.npz ]]; then
   [[ -d $MINARI_DATASETS_PATH/mlddpg/reacher-noenv-v0 ]] || \
-    python benchmarks/minari_without_env.py "$OUT/reacher.npz" mlddpg/reacher-noenv-v0
+    python tools/minari_without_env.py "$OUT/reacher.npz" mlddpg/reacher-noenv-v0
   mlddpg collect --minari mlddpg/reacher-noenv-v0 --out "$OUT/reacher-noenv.npz" "${P[@]}"
 fi
 study reacher-noenv - "$OUT/reacher-noenv.npz" 20000 2000 unrelated
 study arm2 arm2 "$OUT/arm2.npz" 40000 4000 redundant
-python benchmarks/fqe_table.py "$OUT/fqe" docs/results/fqe
+python studies/fqe/fqe_table.py "$OUT/fqe" docs/results/fqe

@@ -1,7 +1,7 @@
 """Wall time of every DVC stage of a pipeline run.
 
-    dvc repro 2>&1 | python benchmarks/stage_times.py --stamp run.log   # echo + timestamped log
-    python benchmarks/stage_times.py --table run.log                     # markdown table
+    dvc repro 2>&1 | python tools/stage_times.py --stamp run.log   # echo + timestamped log
+    python tools/stage_times.py --table run.log                     # markdown table
 
 A stage's time runs from its "Running stage" line to the next one (or the end of the log).
 """

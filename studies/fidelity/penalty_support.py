@@ -1,7 +1,7 @@
 """Where the saturation penalty holds the actor: on the ERD's states, or also on the states the
 greedy policy visits (docs/results/fidelity.md, 3.4).
 
-    python benchmarks/penalty_support.py ERD RUN_DIR ...
+    python studies/fidelity/penalty_support.py ERD RUN_DIR ...
 
 For each finished run: the share of the final policy's action components beyond +-bound (the
 penalty's, in scaled units) on every 30th observation of the run's ERD prefix. The same share
