@@ -13,8 +13,8 @@ from pathlib import Path
 from mlddpg.build.inputs import pretrain_hint
 from mlddpg.common.errors import DataError, UserError
 from mlddpg.common.schema import to_dict
-from mlddpg.common.threads import EVALUATION_THREADS
 from mlddpg.common.seeding import parse_seeds
+from mlddpg.common.threads import EVALUATION_THREADS
 from mlddpg.config.algorithms import algorithm, mode_suffix, objective_suffix
 from mlddpg.config.learners import learner, learner_suffix
 from mlddpg.config.params import Params, TrainConfig, TrainDefaults

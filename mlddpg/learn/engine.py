@@ -5,11 +5,12 @@ There is one learning step per learner (``learn.ddpg.learning_step``, ``learn.td
 the soft updates) to ``torch.compile`` as one graph. Nothing here restates a loss or a gradient.
 
 The rule (``train.engine: auto``; ``train.threads: 0`` is ``common.threads``' one thread rule)
-reads only the run's configuration, never the machine's load or environment, so one command gives the same numbers every time; a run records the
-choice in run.json and its checkpoint, and a resume reuses it. Measured with
-``benchmarks/bench.py learn`` (README, "Benchmarks"): compiling costs about 15-25 s once and
+reads only the run's configuration, never the machine's load or environment, so one command
+gives the same numbers every time; a run records the choice in run.json and its checkpoint, and
+a resume reuses it. Measured with
+``python -m benchmarks.speed learn`` (README, "Benchmarks"): compiling costs about 15-25 s once and
 pays from about 9,000 steps on at K = 10 (2.3 ms saved per step). The thread rule takes one
-thread (``common.threads``; ``benchmarks/bench.py busy``: two OpenMP threads on one free core
+thread (``common.threads``; ``python -m benchmarks.speed busy``: two OpenMP threads on one free core
 wait on each other at every small kernel of the step); ``train.threads: 2`` (or
 ``--threads 2``) opts in.
 """
@@ -60,6 +61,6 @@ def wrap(engine: Engine, module, name: str) -> Callable:
 
     torch._dynamo.config.trace_autograd_ops = True  # autograd.grad inside the graph
     inductor.compile_threads = 1  # its worker processes would compete with training
-    inductor.cpp_wrapper = True   # C++ calls the kernels: ~10% faster steps (bench.py learn)
+    inductor.cpp_wrapper = True   # C++ calls the kernels: ~10% faster steps (benchmarks.speed learn)
     torch._dynamo.reset()         # a fresh trace of the current definitions
     return torch.compile(getattr(module, name), fullgraph=True)
