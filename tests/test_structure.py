@@ -69,6 +69,10 @@ def test_subpackages_only_and_docstring_only_package_files():
         body = ast.parse(init.read_text()).body
         if init.parent.name == "cli":  # the console entry point mlddpg.cli:app
             continue
+        if init.parent.name == "envs":  # registers the plants' Gymnasium ids, and nothing else
+            assert [ast.unparse(n) for n in body[1:]] == [
+                "from mlddpg.envs.registration import register_plants", "register_plants()"], init
+            continue
         assert len(body) == 1 and isinstance(body[0], ast.Expr), f"{init}: docstring only"
 
 

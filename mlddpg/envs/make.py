@@ -1,8 +1,8 @@
 """Building a plant's task, observation builders and evaluation batch by registry name.
 
 ``make_task``, ``make_builders`` and ``make_batch`` give the same interface for every plant,
-so the ERD collector and the evaluator never branch on the benchmark. Importing this module
-registers the plants and their Gymnasium envs (``mlddpg/TwoLinkArm-v0``, ...).
+so the ERD collector and the evaluator never branch on the benchmark (importing it, like any
+module of ``mlddpg.envs``, registers the plants' Gymnasium ids: ``registration.py``).
 """
 
 from __future__ import annotations
@@ -12,12 +12,9 @@ import dataclasses
 import gymnasium as gym
 
 from mlddpg.config.params import Params
-from mlddpg.config.plants import PLANTS, plant
+from mlddpg.config.plants import plant
 from mlddpg.envs.task import Task
 
-for _p in PLANTS.values():
-    if _p.gym_id not in gym.registry:
-        gym.register(id=_p.gym_id, entry_point=f"{_p.module}:{_p.gym_entry}")
 
 def plant_config(params: Params, name: str):
     """The constants of plant ``name`` in ``params`` (a section shared by many envs, such as
