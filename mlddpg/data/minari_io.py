@@ -195,7 +195,7 @@ def _env_specs(meta: dict, obs_type: str):
 
     import gymnasium as gym
 
-    import mlddpg.envs.make  # noqa: F401 (registers the plants' Gymnasium ids)
+    import mlddpg.envs  # noqa: F401 (registers the plants' Gymnasium ids)
     from mlddpg.config.plants import PLANTS, plant
 
     name = meta["env"]
