@@ -3,8 +3,11 @@
 # dimension inside each stage.
 # Code deps: each stage lists every module its command can run, derived from the import graph
 # by mlddpg/pipeline/deps.py (a subpackage it needs whole as its folder; mlddpg/envs always whole);
-# tests/test_dvc_deps.py fails when a stage misses one. Regenerate them with
-# `python -m mlddpg.pipeline.deps --write`. Nothing is exempt.
+# tests/test_dvc_deps.py fails when a stage misses one. Params the same way: each stage lists
+# every params.yaml key its `mlddpg` calls read and their command lines do not set
+# (mlddpg/build/command_params.py); the entries of other sections (the plant, the grids' values)
+# are written by hand. Regenerate both with `python -m mlddpg.pipeline.deps --write`. Nothing is
+# exempt. The paper's grid pins `--learner ddpg --layer1-mode frozen`, so its folder names stay true.
 # The eval stages write their Rerun recording to data/recordings/NAME.rrd, beside its PNG; the
 # .rrd is not a DVC output: Rerun stamps its chunks with time-based ids, so its bytes differ on
 # every write and no lock could promise them (docs/reliability.md). No stage reads that folder.
@@ -29,7 +32,14 @@ stages:
       - mlddpg/common/noise.py
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -37,8 +47,8 @@ stages:
       - mlddpg/envs
     params:
       - ${item.env}
-      - collect.size
       - collect.seed
+      - collect.size
     outs:
       - data/erd/${item.env}-s${collect.seed}.npz
 
@@ -69,7 +79,14 @@ stages:
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
       - mlddpg/common/threads.py
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -81,14 +98,15 @@ stages:
     params:
       - grid.seeds
       - network
-      - pretrain.steps
       - pretrain.batch_size
-      - pretrain.lr
-      - pretrain.reward_weight
-      - pretrain.target_gradient
       - pretrain.ema
       - pretrain.horizon
       - pretrain.log_interval
+      - pretrain.lr
+      - pretrain.objective
+      - pretrain.reward_weight
+      - pretrain.steps
+      - pretrain.target_gradient
       - pretrain.threads
     outs:
       - data/models/${item.env}-${item.obs}-${item.size}.pt
@@ -104,19 +122,31 @@ stages:
       size: ${grid.size}
     cmd: >-
       mlddpg train --algo ddpg --data data/erd/${item.env}-s${collect.seed}.npz --obs ${item.obs}
+      --learner ddpg --layer1-mode frozen
       --size ${item.size} --seeds ${grid.seeds}
       --out data/runs/${item.env}-${item.obs}-${item.size}-ddpg
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -131,23 +161,26 @@ stages:
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
-    params: &train_params
+    params:
       - ${item.env}
       - grid.seeds
       - network
-      - train.steps
-      - train.batch_size
       - train.actor_lr
-      - train.critic_lr
-      - train.gamma
-      - train.tau
-      - train.critic_l2
-      - train.saturation_weight
-      - train.saturation_bound
-      - train.eval_interval
+      - train.aux_weight
+      - train.batch_size
       - train.checkpoint_interval
-      - train.threads
+      - train.critic_l2
+      - train.critic_lr
       - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.steps
+      - train.tau
+      - train.threads
     outs:
       - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/policy.pt
       - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/checkpoint.pt
@@ -164,6 +197,7 @@ stages:
       size: ${grid.size}
     cmd: >-
       mlddpg train --algo mlddpg --data data/erd/${item.env}-s${collect.seed}.npz --obs ${item.obs}
+      --learner ddpg --layer1-mode frozen
       --size ${item.size} --seeds ${grid.seeds}
       --model data/models/${item.env}-${item.obs}-${item.size}.pt
       --out data/runs/${item.env}-${item.obs}-${item.size}-mlddpg
@@ -171,14 +205,25 @@ stages:
       - data/erd/${item.env}-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -193,7 +238,26 @@ stages:
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
-    params: *train_params
+    params:
+      - ${item.env}
+      - grid.seeds
+      - network
+      - train.actor_lr
+      - train.aux_weight
+      - train.batch_size
+      - train.checkpoint_interval
+      - train.critic_l2
+      - train.critic_lr
+      - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.steps
+      - train.tau
+      - train.threads
     outs:
       - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/policy.pt
       - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/checkpoint.pt
@@ -222,7 +286,14 @@ stages:
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -279,7 +350,14 @@ stages:
       - mlddpg/common/noise.py
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -319,7 +397,14 @@ stages:
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
       - mlddpg/common/threads.py
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -331,14 +416,15 @@ stages:
     params:
       - octopus_grid.seeds
       - network
-      - pretrain.steps
       - pretrain.batch_size
-      - pretrain.lr
-      - pretrain.reward_weight
-      - pretrain.target_gradient
       - pretrain.ema
       - pretrain.horizon
       - pretrain.log_interval
+      - pretrain.lr
+      - pretrain.objective
+      - pretrain.reward_weight
+      - pretrain.steps
+      - pretrain.target_gradient
       - pretrain.threads
     outs:
       - data/models/${item.env}-${item.obs}-${item.size}.pt
@@ -354,19 +440,31 @@ stages:
       size: ${octopus_grid.size}
     cmd: >-
       mlddpg train --algo ddpg --data data/erd/octopus-s${collect.seed}.npz --obs ${item.obs}
+      --learner ddpg --layer1-mode frozen
       --size ${item.size} --seeds ${octopus_grid.seeds} --steps ${octopus_grid.steps}
       --out data/runs/${item.env}-${item.obs}-${item.size}-ddpg
     deps:
       - data/erd/octopus-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -381,23 +479,26 @@ stages:
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
-    params: &octopus_train_params
+    params:
       - ${item.env}
       - octopus_grid.seeds
-      - network
       - octopus_grid.steps
-      - train.batch_size
+      - network
       - train.actor_lr
-      - train.critic_lr
-      - train.gamma
-      - train.tau
-      - train.critic_l2
-      - train.saturation_weight
-      - train.saturation_bound
-      - train.eval_interval
+      - train.aux_weight
+      - train.batch_size
       - train.checkpoint_interval
-      - train.threads
+      - train.critic_l2
+      - train.critic_lr
       - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.tau
+      - train.threads
     outs:
       - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/policy.pt
       - data/runs/${item.env}-${item.obs}-${item.size}-ddpg/checkpoint.pt
@@ -414,6 +515,7 @@ stages:
       size: ${octopus_grid.size}
     cmd: >-
       mlddpg train --algo mlddpg --data data/erd/octopus-s${collect.seed}.npz --obs ${item.obs}
+      --learner ddpg --layer1-mode frozen
       --size ${item.size} --seeds ${octopus_grid.seeds}
       --model data/models/${item.env}-${item.obs}-${item.size}.pt --steps ${octopus_grid.steps}
       --out data/runs/${item.env}-${item.obs}-${item.size}-mlddpg
@@ -421,14 +523,25 @@ stages:
       - data/erd/octopus-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -443,7 +556,26 @@ stages:
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
-    params: *octopus_train_params
+    params:
+      - ${item.env}
+      - octopus_grid.seeds
+      - octopus_grid.steps
+      - network
+      - train.actor_lr
+      - train.aux_weight
+      - train.batch_size
+      - train.checkpoint_interval
+      - train.critic_l2
+      - train.critic_lr
+      - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.tau
+      - train.threads
     outs:
       - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/policy.pt
       - data/runs/${item.env}-${item.obs}-${item.size}-mlddpg/checkpoint.pt
@@ -472,7 +604,14 @@ stages:
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -533,7 +672,14 @@ stages:
         - mlddpg/common/noise.py
         - mlddpg/common/schema.py
         - mlddpg/common/seeding.py
-        - mlddpg/config
+        - mlddpg/config/__init__.py
+        - mlddpg/config/algorithms.py
+        - mlddpg/config/grids.py
+        - mlddpg/config/learners.py
+        - mlddpg/config/observation_types.py
+        - mlddpg/config/params.py
+        - mlddpg/config/plant_constants.py
+        - mlddpg/config/plants.py
         - mlddpg/data/__init__.py
         - mlddpg/data/collect.py
         - mlddpg/data/erd.py
@@ -572,7 +718,14 @@ stages:
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
       - mlddpg/common/threads.py
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -584,14 +737,15 @@ stages:
     params:
       - benchmarks
       - network
-      - pretrain.steps
       - pretrain.batch_size
-      - pretrain.lr
-      - pretrain.reward_weight
-      - pretrain.target_gradient
       - pretrain.ema
       - pretrain.horizon
       - pretrain.log_interval
+      - pretrain.lr
+      - pretrain.objective
+      - pretrain.reward_weight
+      - pretrain.steps
+      - pretrain.target_gradient
       - pretrain.threads
     outs:
       - data/models/${item.bench.name}-${item.obs}-${item.bench.size}.pt
@@ -606,20 +760,32 @@ stages:
       obs: [unrelated, redundant]
     cmd: >-
       mlddpg train --algo ddpg --data data/erd/${item.bench.name}-s${collect.seed}.npz
+      --learner ddpg --layer1-mode frozen
       --obs ${item.obs} --size ${item.bench.size} --seeds ${item.bench.seeds}
       --steps ${item.bench.steps}
       --out data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-ddpg
     deps:
       - data/erd/${item.bench.name}-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -638,18 +804,21 @@ stages:
       - gym
       - benchmarks
       - network
-      - train.batch_size
       - train.actor_lr
-      - train.critic_lr
-      - train.gamma
-      - train.tau
-      - train.critic_l2
-      - train.saturation_weight
-      - train.saturation_bound
-      - train.eval_interval
+      - train.aux_weight
+      - train.batch_size
       - train.checkpoint_interval
-      - train.threads
+      - train.critic_l2
+      - train.critic_lr
       - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.tau
+      - train.threads
     outs:
       - data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-ddpg/policy.pt
       - data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-ddpg/checkpoint.pt
@@ -665,6 +834,7 @@ stages:
       obs: [unrelated, redundant]
     cmd: >-
       mlddpg train --algo mlddpg --data data/erd/${item.bench.name}-s${collect.seed}.npz
+      --learner ddpg --layer1-mode frozen
       --obs ${item.obs} --size ${item.bench.size} --seeds ${item.bench.seeds}
       --model data/models/${item.bench.name}-${item.obs}-${item.bench.size}.pt
       --steps ${item.bench.steps}
@@ -673,14 +843,25 @@ stages:
       - data/erd/${item.bench.name}-s${collect.seed}.npz
       - data/models/${item.bench.name}-${item.obs}-${item.bench.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -699,18 +880,21 @@ stages:
       - gym
       - benchmarks
       - network
-      - train.batch_size
       - train.actor_lr
-      - train.critic_lr
-      - train.gamma
-      - train.tau
-      - train.critic_l2
-      - train.saturation_weight
-      - train.saturation_bound
-      - train.eval_interval
+      - train.aux_weight
+      - train.batch_size
       - train.checkpoint_interval
-      - train.threads
+      - train.critic_l2
+      - train.critic_lr
       - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.tau
+      - train.threads
     outs:
       - data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-mlddpg/policy.pt
       - data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-mlddpg/checkpoint.pt
@@ -738,7 +922,14 @@ stages:
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -803,7 +994,14 @@ stages:
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
       - mlddpg/common/threads.py
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -816,14 +1014,14 @@ stages:
       - representation.size
       - grid.seeds
       - network
-      - pretrain.steps
       - pretrain.batch_size
-      - pretrain.lr
-      - pretrain.reward_weight
-      - pretrain.target_gradient
       - pretrain.ema
       - pretrain.horizon
       - pretrain.log_interval
+      - pretrain.lr
+      - pretrain.reward_weight
+      - pretrain.steps
+      - pretrain.target_gradient
       - pretrain.threads
     outs:
       - data/models/arm2-${item.obs}-${representation.size}-${item.objective}.pt
@@ -838,6 +1036,7 @@ stages:
       objective: ${representation.objectives}
     cmd: >-
       mlddpg train --algo mlddpg --data data/erd/arm2-s${collect.seed}.npz --obs ${item.obs}
+      --learner ddpg --layer1-mode frozen
       --size ${representation.size} --seeds ${grid.seeds} --objective ${item.objective}
       --model data/models/arm2-${item.obs}-${representation.size}-${item.objective}.pt
       --out data/representation/runs/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}
@@ -845,14 +1044,25 @@ stages:
       - data/erd/arm2-s${collect.seed}.npz
       - data/models/arm2-${item.obs}-${representation.size}-${item.objective}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -867,24 +1077,27 @@ stages:
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
-    params: &repr_train_params
+    params:
       - arm2
       - representation.size
       - grid.seeds
       - network
-      - train.steps
-      - train.batch_size
       - train.actor_lr
-      - train.critic_lr
-      - train.gamma
-      - train.tau
-      - train.critic_l2
-      - train.saturation_weight
-      - train.saturation_bound
-      - train.eval_interval
+      - train.aux_weight
+      - train.batch_size
       - train.checkpoint_interval
-      - train.threads
+      - train.critic_l2
+      - train.critic_lr
       - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.steps
+      - train.tau
+      - train.threads
     outs:
       - data/representation/runs/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}/policy.pt
       - data/representation/runs/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}/checkpoint.pt
@@ -899,19 +1112,31 @@ stages:
       obs: ${representation.obs}
     cmd: >-
       mlddpg train --algo mlddpg-random --data data/erd/arm2-s${collect.seed}.npz --obs ${item.obs}
+      --learner ddpg --layer1-mode frozen
       --size ${representation.size} --seeds ${grid.seeds}
       --out data/representation/runs/arm2-${item.obs}-${representation.size}-mlddpg-random
     deps:
       - data/erd/arm2-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -926,7 +1151,27 @@ stages:
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
-    params: *repr_train_params
+    params:
+      - arm2
+      - representation.size
+      - grid.seeds
+      - network
+      - train.actor_lr
+      - train.aux_weight
+      - train.batch_size
+      - train.checkpoint_interval
+      - train.critic_l2
+      - train.critic_lr
+      - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.steps
+      - train.tau
+      - train.threads
     outs:
       - data/representation/runs/arm2-${item.obs}-${representation.size}-mlddpg-random/policy.pt
       - data/representation/runs/arm2-${item.obs}-${representation.size}-mlddpg-random/checkpoint.pt
@@ -953,7 +1198,14 @@ stages:
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -997,19 +1249,31 @@ stages:
       objective: ${representation.auxiliary}
     cmd: >-
       mlddpg train --algo ddpg --layer1-mode auxiliary --data data/erd/arm2-s${collect.seed}.npz
+      --learner ddpg
       --obs ${item.obs} --size ${representation.size} --seeds ${grid.seeds} --objective ${item.objective}
       --out data/representation/runs/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux
     deps:
       - data/erd/arm2-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -1029,24 +1293,26 @@ stages:
       - representation.size
       - grid.seeds
       - network
-      - train.steps
-      - train.batch_size
-      - train.actor_lr
-      - train.critic_lr
-      - train.gamma
-      - train.tau
-      - train.critic_l2
-      - train.saturation_weight
-      - train.saturation_bound
-      - train.eval_interval
-      - train.checkpoint_interval
-      - train.threads
-      - train.engine
-      - train.aux_weight
+      - pretrain.ema
       - pretrain.lr
       - pretrain.reward_weight
       - pretrain.target_gradient
-      - pretrain.ema
+      - train.actor_lr
+      - train.aux_weight
+      - train.batch_size
+      - train.checkpoint_interval
+      - train.critic_l2
+      - train.critic_lr
+      - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.steps
+      - train.tau
+      - train.threads
     outs:
       - data/representation/runs/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux/policy.pt
       - data/representation/runs/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux/checkpoint.pt
@@ -1073,7 +1339,14 @@ stages:
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -1133,7 +1406,14 @@ stages:
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
       - mlddpg/common/threads.py
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -1154,7 +1434,14 @@ stages:
       - arm2
       - octopus
       - gym
-      - report
+      - report.bootstrap_samples
+      - report.final_steps
+      - report.fqe
+      - report.probe
+      - report.probe_samples
+      - report.seed
+      - report.settle_eps
+      - train.saturation_bound
     outs:
       - data/representation/report/report.md
     metrics:
@@ -1182,14 +1469,25 @@ stages:
       - data/erd/arm2-s${collect.seed}.npz
       - data/models/arm2-${item.obs}-${study.size}${item.cell.model}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -1204,33 +1502,35 @@ stages:
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
-    params: &study_train_params
+    params:
       - arm2
       - gym
       - grid.seeds
       - study.size
       - benchmarks
       - network
-      - train.steps
-      - train.batch_size
-      - train.actor_lr
-      - train.critic_lr
-      - train.gamma
-      - train.tau
-      - train.critic_l2
-      - train.saturation_weight
-      - train.saturation_bound
-      - train.eval_interval
-      - train.checkpoint_interval
-      - train.threads
-      - train.engine
-      - train.aux_weight
+      - td3
+      - td3bc
+      - pretrain.ema
       - pretrain.lr
       - pretrain.reward_weight
       - pretrain.target_gradient
-      - pretrain.ema
-      - td3
-      - td3bc
+      - train.actor_lr
+      - train.aux_weight
+      - train.batch_size
+      - train.checkpoint_interval
+      - train.critic_l2
+      - train.critic_lr
+      - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.steps
+      - train.tau
+      - train.threads
     outs:
       - data/study/runs/arm2-${item.obs}-${study.size}-${item.cell.name}-${item.learner}/policy.pt
       - data/study/runs/arm2-${item.obs}-${study.size}-${item.cell.name}-${item.learner}/checkpoint.pt
@@ -1257,14 +1557,25 @@ stages:
       - data/erd/${item.bench.name}-s${collect.seed}.npz
       - data/models/${item.bench.name}-${item.obs}-${item.bench.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -1279,7 +1590,34 @@ stages:
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
-    params: *study_train_params
+    params:
+      - arm2
+      - gym
+      - grid.seeds
+      - study.size
+      - benchmarks
+      - network
+      - td3
+      - td3bc
+      - pretrain.ema
+      - pretrain.lr
+      - pretrain.reward_weight
+      - pretrain.target_gradient
+      - train.actor_lr
+      - train.aux_weight
+      - train.batch_size
+      - train.checkpoint_interval
+      - train.critic_l2
+      - train.critic_lr
+      - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.tau
+      - train.threads
     outs:
       - data/study/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.cell.name}-${item.learner}/policy.pt
       - data/study/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.cell.name}-${item.learner}/checkpoint.pt
@@ -1310,7 +1648,14 @@ stages:
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
       - mlddpg/common/threads.py
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -1331,7 +1676,13 @@ stages:
       - arm2
       - octopus
       - gym
-      - report
+      - report.bootstrap_samples
+      - report.final_steps
+      - report.probe
+      - report.probe_samples
+      - report.seed
+      - report.settle_eps
+      - train.saturation_bound
     outs:
       - data/study/report/report.md
     metrics:
@@ -1349,11 +1700,65 @@ stages:
       size: ${controls.size}
     cmd: >-
       mlddpg train --algo mlddpg-random --data data/erd/${item.env}-s${collect.seed}.npz
+      --learner ddpg --layer1-mode frozen
       --obs ${item.obs} --size ${item.size} --seeds ${grid.seeds}
       --out data/controls/runs/${item.env}-${item.obs}-${item.size}-mlddpg-random
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
-    params: *train_params
+      - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/import_graph.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
+    params:
+      - ${item.env}
+      - grid.seeds
+      - network
+      - train.actor_lr
+      - train.aux_weight
+      - train.batch_size
+      - train.checkpoint_interval
+      - train.critic_l2
+      - train.critic_lr
+      - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.steps
+      - train.tau
+      - train.threads
     outs:
       - data/controls/runs/${item.env}-${item.obs}-${item.size}-mlddpg-random/policy.pt
       - data/controls/runs/${item.env}-${item.obs}-${item.size}-mlddpg-random/checkpoint.pt
@@ -1369,11 +1774,65 @@ stages:
       size: ${controls.size}
     cmd: >-
       mlddpg train --algo ddpg --obs state --data data/erd/${item.env}-s${collect.seed}.npz
+      --learner ddpg --layer1-mode frozen
       --size ${item.size} --seeds ${grid.seeds}
       --out data/controls/runs/${item.env}-state-${item.size}-ddpg
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
-    params: *train_params
+      - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/import_graph.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
+    params:
+      - ${item.env}
+      - grid.seeds
+      - network
+      - train.actor_lr
+      - train.aux_weight
+      - train.batch_size
+      - train.checkpoint_interval
+      - train.critic_l2
+      - train.critic_lr
+      - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.steps
+      - train.tau
+      - train.threads
     outs:
       - data/controls/runs/${item.env}-state-${item.size}-ddpg/policy.pt
       - data/controls/runs/${item.env}-state-${item.size}-ddpg/checkpoint.pt
@@ -1393,36 +1852,76 @@ stages:
       mlddpg pretrain --data data/erd/${item.env}-s${collect.seed}.npz --obs state
       --size ${item.size} --seeds ${grid.seeds} --out data/controls/models/${item.env}-state-${item.size}.pt &&
       mlddpg train --algo mlddpg --obs state --data data/erd/${item.env}-s${collect.seed}.npz
+      --learner ddpg --layer1-mode frozen
       --size ${item.size} --seeds ${grid.seeds} --model data/controls/models/${item.env}-state-${item.size}.pt
       --out data/controls/runs/${item.env}-state-${item.size}-mlddpg
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
+      - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/pretrain.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/import_graph.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - ${item.env}
       - grid.seeds
       - network
-      - pretrain.steps
       - pretrain.batch_size
-      - pretrain.lr
-      - pretrain.reward_weight
-      - pretrain.target_gradient
       - pretrain.ema
       - pretrain.horizon
       - pretrain.log_interval
+      - pretrain.lr
+      - pretrain.objective
+      - pretrain.reward_weight
+      - pretrain.steps
+      - pretrain.target_gradient
       - pretrain.threads
-      - train.steps
-      - train.batch_size
       - train.actor_lr
-      - train.critic_lr
-      - train.gamma
-      - train.tau
-      - train.critic_l2
-      - train.saturation_weight
-      - train.saturation_bound
-      - train.eval_interval
+      - train.aux_weight
+      - train.batch_size
       - train.checkpoint_interval
-      - train.threads
+      - train.critic_l2
+      - train.critic_lr
       - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.steps
+      - train.tau
+      - train.threads
     outs:
       - data/controls/models/${item.env}-state-${item.size}.pt
       - data/controls/runs/${item.env}-state-${item.size}-mlddpg/policy.pt
@@ -1444,13 +1943,66 @@ stages:
       algo: ${grid.algo}
     cmd: >-
       mlddpg train --algo ${item.algo} --data data/erd/${item.env}-s${collect.seed}.npz
+      --learner ddpg --layer1-mode frozen
       --obs ${item.obs} --size ${item.size} --seeds ${grid.seeds} --tau ${controls.tau}
       --model data/models/${item.env}-${item.obs}-${item.size}.pt
       --out data/controls/tau/${item.env}-${item.obs}-${item.size}-${item.algo}
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
-    params: *train_params
+      - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/progress.py
+      - mlddpg/cli/train.py
+      - mlddpg/common
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/pipeline/__init__.py
+      - mlddpg/pipeline/import_graph.py
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
+    params:
+      - ${item.env}
+      - grid.seeds
+      - network
+      - train.actor_lr
+      - train.aux_weight
+      - train.batch_size
+      - train.checkpoint_interval
+      - train.critic_l2
+      - train.critic_lr
+      - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.snapshot_interval
+      - train.steps
+      - train.threads
     outs:
       - data/controls/tau/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
       - data/controls/tau/${item.env}-${item.obs}-${item.size}-${item.algo}/checkpoint.pt
@@ -1473,10 +2025,55 @@ stages:
       - data/controls/tau
       - data/erd
       - data/models
+      - mlddpg/__init__.py
+      - mlddpg/cli/__init__.py
+      - mlddpg/cli/app.py
+      - mlddpg/cli/help.py
+      - mlddpg/cli/report.py
+      - mlddpg/common/__init__.py
+      - mlddpg/common/atomic.py
+      - mlddpg/common/errors.py
+      - mlddpg/common/interrupts.py
+      - mlddpg/common/noise.py
+      - mlddpg/common/schema.py
+      - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
+      - mlddpg/data/__init__.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/replay.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
+      - mlddpg/report
+      - mlddpg/runs
     params:
       - arm2
       - octopus
-      - report
+      - report.bootstrap_samples
+      - report.evals
+      - report.final_steps
+      - report.fqe
+      - report.probe
+      - report.probe_samples
+      - report.seed
+      - report.settle_eps
+      - train.saturation_bound
     outs:
       - data/controls/report-${item.size}/report.md
       - data/controls/report-${item.size}/figures
@@ -1494,20 +2091,32 @@ stages:
       obs: ${fqe_study.obs}
     cmd: >-
       mlddpg train --algo ddpg --data data/erd/arm2-s${collect.seed}.npz --obs ${item.obs}
+      --learner ddpg --layer1-mode frozen
       --size ${fqe_study.size} --seeds ${grid.seeds} --steps ${fqe_study.steps}
       --snapshot-interval ${fqe_study.snapshot_interval}
       --out data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-ddpg
     deps:
       - data/erd/arm2-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -1522,23 +2131,25 @@ stages:
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
-    params: &fqe_train_params
+    params:
       - arm2
       - fqe_study
       - grid.seeds
       - network
-      - train.batch_size
       - train.actor_lr
-      - train.critic_lr
-      - train.gamma
-      - train.tau
-      - train.critic_l2
-      - train.saturation_weight
-      - train.saturation_bound
-      - train.eval_interval
+      - train.aux_weight
+      - train.batch_size
       - train.checkpoint_interval
-      - train.threads
+      - train.critic_l2
+      - train.critic_lr
       - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.tau
+      - train.threads
     outs:
       - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-ddpg/policy.pt
       - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-ddpg/checkpoint.pt
@@ -1554,6 +2165,7 @@ stages:
       obs: ${fqe_study.obs}
     cmd: >-
       mlddpg train --algo mlddpg --data data/erd/arm2-s${collect.seed}.npz --obs ${item.obs}
+      --learner ddpg --layer1-mode frozen
       --size ${fqe_study.size} --seeds ${grid.seeds} --steps ${fqe_study.steps}
       --snapshot-interval ${fqe_study.snapshot_interval}
       --model data/models/arm2-${item.obs}-${fqe_study.size}.pt
@@ -1562,14 +2174,25 @@ stages:
       - data/erd/arm2-s${collect.seed}.npz
       - data/models/arm2-${item.obs}-${fqe_study.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -1584,7 +2207,25 @@ stages:
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
-    params: *fqe_train_params
+    params:
+      - arm2
+      - fqe_study
+      - grid.seeds
+      - network
+      - train.actor_lr
+      - train.aux_weight
+      - train.batch_size
+      - train.checkpoint_interval
+      - train.critic_l2
+      - train.critic_lr
+      - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.tau
+      - train.threads
     outs:
       - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-mlddpg/policy.pt
       - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-mlddpg/checkpoint.pt
@@ -1614,7 +2255,14 @@ stages:
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -1666,7 +2314,14 @@ stages:
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -1707,18 +2362,30 @@ stages:
       algo: ${online_grid.algo}
     cmd: >-
       mlddpg train --online --env ${item.run.env} --obs ${item.obs} --algo ${item.algo}
+      --learner ddpg --layer1-mode frozen
       --seeds ${item.run.seeds} --steps ${item.run.steps}
       --out data/online/runs/${item.run.name}-${item.obs}-${item.algo}
     deps:
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -1737,28 +2404,39 @@ stages:
       - arm2
       - octopus
       - gym
-      - online
       - network
-      - pretrain.steps
+      - online
+      - collect.out
+      - collect.seed
+      - collect.size
       - pretrain.batch_size
-      - pretrain.lr
-      - pretrain.reward_weight
-      - pretrain.target_gradient
       - pretrain.ema
       - pretrain.horizon
+      - pretrain.log_interval
+      - pretrain.lr
       - pretrain.objective
-      - train.batch_size
+      - pretrain.reward_weight
+      - pretrain.steps
+      - pretrain.target_gradient
+      - pretrain.threads
       - train.actor_lr
-      - train.critic_lr
-      - train.gamma
-      - train.tau
-      - train.critic_l2
-      - train.saturation_weight
-      - train.saturation_bound
-      - train.eval_interval
+      - train.aux_weight
+      - train.batch_size
       - train.checkpoint_interval
-      - train.threads
+      - train.critic_l2
+      - train.critic_lr
+      - train.data
       - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.model
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.size
+      - train.snapshot_interval
+      - train.tau
+      - train.threads
     outs:
       - data/online/runs/${item.run.name}-${item.obs}-${item.algo}
 
@@ -1769,19 +2447,31 @@ stages:
       algo: ${online_grid.algo}
     cmd: >-
       mlddpg train --replay data/online/runs/${item.run.name}-${item.obs}-${item.algo}
+      --learner ddpg --layer1-mode frozen
       --algo ${item.algo} --seeds ${item.run.seeds} --steps ${item.run.steps}
       --out data/online/replay/${item.run.name}-${item.obs}-${item.algo}
     deps:
       - data/online/runs/${item.run.name}-${item.obs}-${item.algo}
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
       - mlddpg/cli/progress.py
       - mlddpg/cli/train.py
       - mlddpg/common
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -1801,26 +2491,36 @@ stages:
       - octopus
       - gym
       - network
-      - pretrain.steps
+      - online
       - pretrain.batch_size
-      - pretrain.lr
-      - pretrain.reward_weight
-      - pretrain.target_gradient
       - pretrain.ema
       - pretrain.horizon
+      - pretrain.log_interval
+      - pretrain.lr
       - pretrain.objective
-      - train.batch_size
+      - pretrain.reward_weight
+      - pretrain.steps
+      - pretrain.target_gradient
+      - pretrain.threads
       - train.actor_lr
-      - train.critic_lr
-      - train.gamma
-      - train.tau
-      - train.critic_l2
-      - train.saturation_weight
-      - train.saturation_bound
-      - train.eval_interval
+      - train.aux_weight
+      - train.batch_size
       - train.checkpoint_interval
-      - train.threads
+      - train.critic_l2
+      - train.critic_lr
+      - train.data
       - train.engine
+      - train.eval_interval
+      - train.eval_workers
+      - train.gamma
+      - train.model
+      - train.obs
+      - train.saturation_bound
+      - train.saturation_weight
+      - train.size
+      - train.snapshot_interval
+      - train.tau
+      - train.threads
     outs:
       - data/online/replay/${item.run.name}-${item.obs}-${item.algo}/policy.pt
       - data/online/replay/${item.run.name}-${item.obs}-${item.algo}/checkpoint.pt
@@ -1853,7 +2553,14 @@ stages:
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
       - mlddpg/common/threads.py
-      - mlddpg/config
+      - mlddpg/config/__init__.py
+      - mlddpg/config/algorithms.py
+      - mlddpg/config/grids.py
+      - mlddpg/config/learners.py
+      - mlddpg/config/observation_types.py
+      - mlddpg/config/params.py
+      - mlddpg/config/plant_constants.py
+      - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -1874,7 +2581,15 @@ stages:
       - arm2
       - octopus
       - gym
-      - report
+      - report.bootstrap_samples
+      - report.evals
+      - report.final_steps
+      - report.fqe
+      - report.probe
+      - report.probe_samples
+      - report.seed
+      - report.settle_eps
+      - train.saturation_bound
     outs:
       - data/report/report.md
     metrics:

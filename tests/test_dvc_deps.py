@@ -80,3 +80,96 @@ def test_every_parameter_a_stage_names_is_in_params_yaml():
                     break
                 node = node[part]
     assert not missing, sorted(missing)
+
+
+def _tmp_pipeline(tmp_path, edit=None):
+    for name in ("dvc.yaml", "params.yaml"):
+        shutil.copy(ROOT / name, tmp_path / name)
+    (tmp_path / ".dvc").mkdir()
+    (tmp_path / ".dvc" / "config").write_text("[core]\n    no_scm = true\n")
+    text = (tmp_path / "dvc.yaml").read_text()
+    if edit is not None:
+        (tmp_path / "dvc.yaml").write_text(edit(text))
+    return text
+
+
+def test_a_stage_missing_a_param_its_command_reads_fails_and_write_restores_it(tmp_path):
+    """Drop train.tau from the grid's DDPG stage: --check names exactly that stage's variants
+    and that key; --write lists it again and changes nothing else."""
+    def cut(text):
+        head, sep, rest = text.partition("\n  ddpg:\n")
+        block, nxt, tail = rest.partition("\n  mlddpg:\n")
+        assert block.count("      - train.tau\n") == 1, "the ddpg stage lists train.tau"
+        return head + sep + block.replace("      - train.tau\n", "", 1) + nxt + tail
+
+    text = _tmp_pipeline(tmp_path, cut)
+    stale = deps.missing_params(tmp_path)
+    assert stale and all(n.startswith("ddpg@") for n, _ in stale)
+    assert all(keys == ["train.tau"] for _, keys in stale)
+    assert deps.main(["--root", str(tmp_path), "--check"]) == 1
+    assert deps.main(["--root", str(tmp_path), "--write"]) == 0
+    assert (tmp_path / "dvc.yaml").read_text() == text
+    assert deps.missing_params(tmp_path) == []
+
+
+def test_what_a_command_reads_and_what_its_flags_set():
+    """The cache may not lie about the learner, the layer-1 mode or the objective: a call
+    reads each unless its command line sets it."""
+    from mlddpg.build.command_params import reads
+
+    grid = "mlddpg train --algo ddpg --learner ddpg --layer1-mode frozen --obs unrelated --size 15000"
+    r = reads(grid.split())
+    assert not r & {"train.learner", "train.layer1_mode", "train.obs", "train.size", "pretrain.objective",
+                    "td3.policy_delay", "td3bc.alpha", "train.model"}
+    assert {"train.tau", "train.steps", "network.hidden", "train.data", "train.out"} <= r
+    bare = reads("mlddpg train --algo ddpg".split())
+    assert {"train.learner", "train.layer1_mode", "pretrain.objective", "td3.policy_delay",
+            "td3bc.alpha", "train.aux_weight", "pretrain.lr"} <= bare
+    td3 = reads("mlddpg train --algo mlddpg --learner td3 --layer1-mode frozen".split())
+    assert {"td3.policy_delay", "pretrain.objective", "train.model"} <= td3 and "td3bc.alpha" not in td3
+    model = reads("mlddpg train --algo mlddpg --model m.pt --layer1-mode frozen".split())
+    assert not model & {"pretrain.objective", "train.model"}
+    assert "pretrain.objective" in reads("mlddpg pretrain --obs unrelated".split())
+    assert "pretrain.objective" not in reads("mlddpg pretrain --objective reward".split())
+    online = reads("mlddpg train --online --env arm2 --algo mlddpg".split())
+    assert {"online.warmup", "online.model_sync", "pretrain.steps"} <= online
+    assert "collect.env" not in online and "collect.env" in reads("mlddpg train --online".split())
+    assert reads("mlddpg report --runs a --out b".split()) >= {"train.saturation_bound", "report.seed"}
+
+
+def test_the_grid_stages_pin_the_papers_learner_and_mode_and_list_the_objective():
+    import yaml
+
+    stages = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"]
+    for name in ("ddpg", "mlddpg", "octopus-ddpg", "octopus-mlddpg"):
+        assert "--learner ddpg --layer1-mode frozen" in stages[name]["cmd"], name
+    assert "pretrain.objective" in stages["pretrain"]["params"]
+    # the grid's ML-DDPG names its --model: the objective is the model's, a data dependency
+    assert "--model" in stages["mlddpg"]["cmd"] and "pretrain.objective" not in stages["mlddpg"]["params"]
+
+
+def test_every_flag_that_sets_a_param_is_known():
+    """``command_params.FLAGS`` against the CLI: every option whose help names a params default
+    is in the table, and the value the help shows is the table key's value."""
+    import click
+    import typer
+
+    from mlddpg.build.command_params import FLAGS
+    from mlddpg.cli import app
+    from mlddpg.config.params import Params
+
+    group = typer.main.get_command(app)
+    ctx = click.Context(group)
+    p = Params()
+    for command, table in FLAGS.items():
+        cmd = group.get_command(ctx, command)
+        named = {o for prm in cmd.params if isinstance(prm, click.Option) and "(default" in (prm.help or "")
+                 for o in prm.opts + prm.secondary_opts if o != "--params"}
+        assert named <= set(table), (command, named - set(table))
+        for prm in cmd.params:
+            if isinstance(prm, click.Option) and prm.opts[0] in table and "(default " in (prm.help or ""):
+                section, _, key = table[prm.opts[0]].partition(".")
+                obj = getattr(p, section)
+                if not hasattr(obj, key):
+                    obj = getattr(p, f"{section}_defaults")
+                assert f"(default {getattr(obj, key)}," in prm.help, (command, prm.opts, prm.help)

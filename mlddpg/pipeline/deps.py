@@ -1,4 +1,5 @@
-"""Each DVC stage's code dependencies, derived from the package's import graph.
+"""Each DVC stage's code dependencies and params, derived: the code from the package's import
+graph, the params from what each `mlddpg` call reads (``build.command_params``).
 
 A stage's command is one or more `mlddpg COMMAND ...` calls (``&&``-chained, as the sweep reads
 them: ``pipeline.sweep.calls_of``); the code a call can run is ``import_graph.closure`` of the
@@ -11,8 +12,13 @@ stage needs is listed as its folder (``mlddpg/envs`` always whole: ``import_grap
 The stages are read through DVC's own API (as ``mlddpg sweep`` does), so templating, matrices
 and ``foreach`` are DVC's. Nothing is exempt: every module a stage runs is a dependency.
 
+Params the same way: a stage lists every params.yaml key its calls read and their command
+lines do not set (``build.command_params.reads``; a section read whole as its name). The
+entries of other sections (the plant's ``${item.env}``, the grids' values its command is
+templated with, the studies' sections) are the stage's own and stay as written.
+
     python -m mlddpg.pipeline.deps --check      # every stage missing a dependency; exit 1
-    python -m mlddpg.pipeline.deps --write      # set every stage's code deps in dvc.yaml
+    python -m mlddpg.pipeline.deps --write      # set every stage's code deps and params in dvc.yaml
 """
 
 from __future__ import annotations
@@ -22,10 +28,12 @@ import re
 import sys
 from pathlib import Path
 
+from mlddpg.build.command_params import SECTIONS, reads, section_keys
 from mlddpg.pipeline.import_graph import PACKAGE, WHOLE, _graph, closure, command_modules, module_file
 
 STAGE = re.compile(r"^  ([\w-]+):\s*$")
 DEPS = re.compile(r"^(\s+)deps:\s*$")
+PARAMS = re.compile(r"^(\s+)params:\s*(?:([&*])([\w-]+))?\s*$")
 
 
 def required(cmd: str | list[str]) -> set[str]:
@@ -67,15 +75,47 @@ def _covers(entry: str, file: str) -> bool:
     return file == entry or file.startswith(entry.rstrip("/") + "/")
 
 
-def stages(root: Path) -> dict[str, tuple[list[str], set[str]]]:
-    """Every stage variant of ``root``'s dvc.yaml -> (its code deps, the files it needs)."""
+def _with_protocol(root: Path, into: Path) -> Path:
+    """A copy of ``root``'s dvc.yaml under params.yaml with the paper's protocol set
+    (``config.protocol.PAPER``): the stages whose matrix is empty at the quick default (the
+    controls, ...) get variants there, so their deps are derived too."""
+    import yaml
+
+    from mlddpg.config.protocol import PAPER
+
+    raw = yaml.safe_load((root / "params.yaml").read_text()) or {}
+    for key, value in PAPER.items():
+        section, _, name = key.partition(".")
+        raw.setdefault(section, {})[name] = value
+    into.mkdir(parents=True, exist_ok=True)
+    (into / "dvc.yaml").write_text((root / "dvc.yaml").read_text())
+    (into / "params.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
+    (into / ".dvc").mkdir(exist_ok=True)
+    (into / ".dvc" / "config").write_text("[core]\n    no_scm = true\n")
+    return into
+
+
+def _variants(root: Path) -> dict[str, tuple[str, list[str], set[str]]]:
+    """Every stage variant of ``root``'s dvc.yaml, under its params.yaml and under the paper's
+    protocol -> (its command, its code deps, the params it lists)."""
+    import tempfile
+
     from mlddpg.pipeline.sweep import open_repo
 
-    with open_repo(root) as repo:
-        found = [(st.name, st.cmd, [d.def_path for d in st.deps]) for st in repo.index.stages
-                 if st.cmd]
-    return {name: ([d for d in deps if _covers(PACKAGE, d)], required(cmd))
-            for name, cmd, deps in found}
+    found = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for where in (root, _with_protocol(root, Path(tmp))):
+            with open_repo(where) as repo:
+                for st in repo.index.stages:
+                    if st.cmd and st.name not in found:
+                        code = [d.def_path for d in st.deps if _covers(PACKAGE, d.def_path)]
+                        found[st.name] = (st.cmd, code, _listed_params(st))
+    return found
+
+
+def stages(root: Path) -> dict[str, tuple[list[str], set[str]]]:
+    """Every stage variant (``_variants``) -> (its code deps, the files it needs)."""
+    return {name: (deps, required(cmd)) for name, (cmd, deps, _) in _variants(root).items()}
 
 
 def missing(root: Path) -> list[tuple[str, list[str]]]:
@@ -88,12 +128,87 @@ def missing(root: Path) -> list[tuple[str, list[str]]]:
     return out
 
 
+def needed_params(cmd: str | list[str]) -> set[str]:
+    """The params.yaml keys a stage command's calls read and do not set."""
+    from mlddpg.pipeline.sweep import calls_of
+
+    return set().union(*(reads(call) for call in calls_of(cmd)))
+
+
+def _listed_params(stage) -> set[str]:
+    """The params.yaml keys a DVC stage lists."""
+    from dvc.dependency.param import ParamsDependency
+
+    keys: set[str] = set()
+    for d in stage.deps:
+        if isinstance(d, ParamsDependency) and Path(d.def_path).name == "params.yaml":
+            keys |= set(d.params or [])
+    return keys
+
+
+def _lists(listed: set[str], key: str) -> bool:
+    return any(key == e or key.startswith(e + ".") for e in listed)
+
+
+def param_stages(root: Path) -> dict[str, tuple[set[str], set[str]]]:
+    """Every stage variant (``_variants``) -> (the params it lists, the params it reads)."""
+    return {name: (listed, needed_params(cmd)) for name, (cmd, _, listed) in _variants(root).items()}
+
+
+def missing_params(root: Path) -> list[tuple[str, list[str]]]:
+    """(stage variant, params it reads that it does not list), for each stale one."""
+    out = []
+    for name, (listed, need) in param_stages(root).items():
+        miss = sorted(k for k in need if not _lists(listed, k))
+        if miss:
+            out.append((name, miss))
+    return out
+
+
+def param_listing(keys: set[str]) -> list[str]:
+    """``keys`` as dvc.yaml entries: a section read whole as its name, the rest key by key."""
+    whole = sorted(s for s in SECTIONS if section_keys(s) <= keys)
+    return whole + sorted(k for k in keys if k.split(".")[0] not in whole)
+
+
+def _own(entry: str) -> bool:
+    """Whether a params entry is derived (a key of a config section) rather than the stage's own."""
+    return "${" not in entry and entry.split(".")[0] in SECTIONS
+
+
+def _with_params(lines: list[str], need: dict[str, set[str]]) -> list[str]:
+    """dvc.yaml's lines with each stage's derived params entries set to ``need[stage]``; its own
+    entries kept, in their order; YAML anchors and aliases of params lists written out."""
+    out, stage, indent, kept, anchor, anchored = [], None, None, [], None, {}
+    for line in lines + [""]:
+        if indent is not None and line.startswith(indent + "- "):
+            entry = line.strip()[2:].split("#")[0].strip()
+            if not _own(entry):
+                kept.append(entry)
+            continue
+        if indent is not None:
+            anchored[anchor] = kept
+            out += [f"{indent}- {e}" for e in kept + param_listing(need.get(stage, set()))]
+            indent = None
+        if m := STAGE.match(line):
+            stage = m.group(1)
+        elif m := PARAMS.match(line):
+            indent, anchor = m.group(1) + "  ", m.group(3)
+            kept = list(anchored[anchor]) if m.group(2) == "*" else []
+            line = f"{m.group(1)}params:"
+        out.append(line)
+    return out[:-1]
+
+
 def write(root: Path) -> None:
     """Set each stage's code deps in dvc.yaml to what its variants need; data deps, comments
     and everything else stay as they are."""
     need: dict[str, set[str]] = {}
     for name, (_, files) in stages(root).items():
         need.setdefault(name.split("@")[0], set()).update(files)
+    need_params: dict[str, set[str]] = {}
+    for name, (_, keys) in param_stages(root).items():
+        need_params.setdefault(name.split("@")[0], set()).update(keys)
     path, out, stage, indent = root / "dvc.yaml", [], None, None
     for line in path.read_text().splitlines() + [""]:
         if indent is not None and not line.startswith(indent + "- "):
@@ -106,7 +221,7 @@ def write(root: Path) -> None:
         elif indent is not None and _covers(PACKAGE, line.strip()[2:].split("#")[0].strip()):
             continue
         out.append(line)
-    text = "\n".join(out[:-1]) + "\n"
+    text = "\n".join(_with_params(out[:-1], need_params)) + "\n"
     tmp = path.with_name(f".{path.name}.tmp")
     tmp.write_text(text)
     tmp.replace(path)
@@ -116,8 +231,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m mlddpg.pipeline.deps", description=__doc__.split("\n")[0])
     ap.add_argument("--root", type=Path, default=Path("."), help="the project root (holds dvc.yaml)")
     what = ap.add_mutually_exclusive_group(required=True)
-    what.add_argument("--check", action="store_true", help="list stages missing a dependency")
-    what.add_argument("--write", action="store_true", help="set every stage's code deps")
+    what.add_argument("--check", action="store_true", help="list stages missing a dependency or a param")
+    what.add_argument("--write", action="store_true", help="set every stage's code deps and params")
     args = ap.parse_args(argv)
     if args.write:
         write(args.root)
@@ -125,7 +240,10 @@ def main(argv: list[str] | None = None) -> int:
     stale = missing(args.root)
     for name, files in stale:
         print(f"{name}: missing {' '.join(files)}")
-    return 1 if stale else 0
+    unlisted = missing_params(args.root)
+    for name, keys in unlisted:
+        print(f"{name}: missing params {' '.join(keys)}")
+    return 1 if stale or unlisted else 0
 
 
 if __name__ == "__main__":
