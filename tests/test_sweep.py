@@ -152,13 +152,14 @@ def test_the_view_counts_stages_and_lists_the_running_and_failed():
     pytest.importorskip("ray")
     from rich.console import Console
 
-    from mlddpg.pipeline.ray_tasks import SweepResult, _view
+    from mlddpg.cli.sweep import view
+    from mlddpg.pipeline.ray_tasks import SweepResult
 
     result = SweepResult({"collect@arm2": "done", "pretrain@a": "done", "ddpg@a": "running",
                           "mlddpg@a": "failed", "eval@a-mlddpg": "blocked", "report": "waiting",
                           "bench-collect@0": "skipped"}, seconds={"mlddpg@a": 12.0})
     console = Console(width=120, record=True, force_terminal=False)
-    console.print(_view(result, {"ddpg@a": time.time() - 3}))
+    console.print(view(result, {"ddpg@a": time.time() - 3}))
     text = console.export_text()
     assert "done 2" in text and "running 1" in text and "failed 1" in text and "skipped 1" in text
     lines = {ln.split()[1]: ln.split()[0] for ln in text.splitlines()[1:] if ln.strip()}

@@ -2,12 +2,40 @@
 
 from __future__ import annotations
 
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import typer
+from rich.console import Group
+from rich.live import Live
+from rich.table import Table
+from rich.text import Text
 
 from mlddpg.cli.app import app, err, user_errors
 from mlddpg.common.errors import UserError
+
+STYLE = {"done": "green", "skipped": "dim", "running": "yellow", "failed": "bold red",
+         "blocked": "red", "waiting": "dim"}
+
+
+def view(result, started: dict[str, float]) -> Group:
+    """The sweep's state: a count per state, then each running, failed or blocked stage."""
+    counts = "  ".join(f"[{STYLE[s]}]{s} {result.count(s)}[/]" for s in STYLE if result.count(s))
+    table = Table(box=None, show_header=False, pad_edge=False)
+    for name, state in result.state.items():
+        if state in ("running", "failed", "blocked"):
+            t = time.time() - started[name] if state == "running" else result.seconds.get(name, 0)
+            table.add_row(Text(state, style=STYLE[state]), name, f"{t:.0f} s")
+    return Group(Text.from_markup(f"sweep: {counts}"), table)
+
+
+@contextmanager
+def live_view() -> Iterator:
+    """What ``pipeline.ray_tasks.run_sweep`` is handed: a live table on stderr."""
+    with Live(Text(""), console=err, refresh_per_second=2) as live:
+        yield lambda result, started: live.update(view(result, started))
 
 
 def _print_result(result) -> None:
@@ -43,7 +71,7 @@ def sweep(
     if not Path("dvc.yaml").is_file():
         raise UserError("no dvc.yaml here: run mlddpg sweep in the project's root")
     try:
-        result = run_sweep(Path("."), err, address, only, retries)
+        result = run_sweep(Path("."), live_view, address, only, retries)
     except KeyboardInterrupt:
         err.print("[bold red]interrupted[/]: every finished stage is written and in dvc.lock; "
                   "a new sweep runs the rest", highlight=False)

@@ -8,23 +8,23 @@ import logging
 import os
 import shutil
 import time
+from collections.abc import Callable
+from contextlib import AbstractContextManager
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import ray
 from dvc.exceptions import DvcException
-from rich.console import Console, Group
-from rich.live import Live
-from rich.table import Table
-from rich.text import Text
 
 import mlddpg
 from mlddpg.common.errors import UserError
 from mlddpg.config.params import load_params
 from mlddpg.pipeline import sweep as sw
 
-STYLE = {"done": "green", "skipped": "dim", "running": "yellow", "failed": "bold red",
-         "blocked": "red", "waiting": "dim"}
+# what the sweep's view is handed: watch() opens it, show(result, started) redraws it; the
+# view itself (rich's live table) is the CLI's (cli/sweep.py)
+Show = Callable[["SweepResult", dict[str, float]], None]
+Watch = Callable[[], AbstractContextManager[Show]]
 
 
 @ray.remote
@@ -95,16 +95,6 @@ class _Inputs:
                 self.refs[k] = ray.put(blob)
             out[rel] = self.refs[k]
         return out
-
-
-def _view(result: SweepResult, started: dict[str, float]) -> Group:
-    counts = "  ".join(f"[{STYLE[s]}]{s} {result.count(s)}[/]" for s in STYLE if result.count(s))
-    table = Table(box=None, show_header=False, pad_edge=False)
-    for name, state in result.state.items():
-        if state in ("running", "failed", "blocked"):
-            t = time.time() - started[name] if state == "running" else result.seconds.get(name, 0)
-            table.add_row(Text(state, style=STYLE[state]), name, f"{t:.0f} s")
-    return Group(Text.from_markup(f"sweep: {counts}"), table)
 
 
 class _Sweep:
@@ -181,8 +171,9 @@ class _Sweep:
         self.result.state[name] = "failed"
         self.result.errors[name] = why
 
-    def run(self, console: Console) -> SweepResult:
-        with Live(_view(self.result, self.started), console=console, refresh_per_second=2) as live:
+    def run(self, watch: Watch) -> SweepResult:
+        with watch() as show:
+            show(self.result, self.started)
             self._schedule()
             while self.running:
                 try:
@@ -193,8 +184,8 @@ class _Sweep:
                 for ref in done:
                     self._finish(ref)
                     self._schedule()
-                live.update(_view(self.result, self.started))
-            live.update(_view(self.result, self.started))
+                show(self.result, self.started)
+            show(self.result, self.started)
         return self.result
 
     def _stop_running(self, grace: float = 120.0) -> None:
@@ -205,15 +196,16 @@ class _Sweep:
         ray.wait(list(self.running), num_returns=len(self.running), timeout=grace)
 
 
-def run_sweep(root: Path, console: Console, address: str | None = None, only: str | None = None,
+def run_sweep(root: Path, watch: Watch, address: str | None = None, only: str | None = None,
               retries: int = 2) -> SweepResult:
-    """Every out-of-date stage of ``root``'s dvc.yaml (or those ``only`` selects) as Ray tasks."""
+    """Every out-of-date stage of ``root``'s dvc.yaml (or those ``only`` selects) as Ray tasks,
+    shown through ``watch`` (``Watch``) while they run."""
     stages = sw.load_stages(root, only)
     if not any(s.changed for s in stages.values()):  # everything is up to date: no Ray needed
         return SweepResult({n: "skipped" for n in stages})
     _start_ray(address)
     try:
         with sw.open_repo(root) as repo:
-            return _Sweep(root, stages, retries, repo).run(console)
+            return _Sweep(root, stages, retries, repo).run(watch)
     finally:
         ray.shutdown()
