@@ -1,12 +1,10 @@
-"""What README.md and the user docs quote of the code's defaults: each number, default and path
-they state is checked here against params.yaml, the engine's rule or the repository, so a
-change of either side fails until the text follows (docs/results are dated records, not
-claims about today's defaults, and are left out)."""
+"""What README.md and the user docs quote of the code's defaults: each number and default they
+state is checked here against params.yaml or the engine's rule, so a change of either side
+fails until the text follows (docs/results are dated records, not claims about today's
+defaults, and are left out). The paths they quote: test_docs_paths.py."""
 
 import re
 from pathlib import Path
-
-import pytest
 
 from mlddpg.common import threads
 from mlddpg.config.params import load_params
@@ -16,7 +14,6 @@ README = (ROOT / "README.md").read_text()
 START = (ROOT / "docs" / "getting-started.md").read_text()
 RELIABILITY = (ROOT / "docs" / "reliability.md").read_text()
 P = load_params(ROOT / "params.yaml")
-MADE = {".venv-sb3"}  # made by a Makefile target the doc names beside it
 
 
 def _one(pattern: str, text: str, where: str) -> re.Match:
@@ -84,25 +81,3 @@ def test_the_thread_rule_quoted_is_the_engines():
              "params.yaml")
     assert int(m.group(1)) == threads.RULE_THREADS
     assert P.train.threads == 0  # the rule is the default
-
-
-@pytest.mark.parametrize("doc", ["README.md", *sorted(str(p.relative_to(ROOT)) for p in
-                                                     (ROOT / "docs").glob("*.md"))])
-def test_every_repository_path_a_doc_names_exists(doc):
-    """What a doc names of the repository exists: a link target (relative to the doc), a path
-    in backticks under one of the repository's folders, and a backticked .py, .md, .yaml or .sh
-    file (found from the root, the doc's folder or the package: `learn/engine.py`). Outputs
-    under data/ and placeholders do not count. No dead `params/paper.yaml`."""
-    text, here = (ROOT / doc).read_text(), (ROOT / doc).parent
-    roots = ("mlddpg/", "benchmarks/", "studies/", "tools/", "tests/", "docs/", "params/", ".ci/")
-    links = set(re.findall(r"\]\(([\w./-]+)(?:#[\w-]*)?\)", text))
-    ticked = set(re.findall(r"`([\w./-]+)`", text))
-    named = {t for t in ticked if t.startswith(roots) or re.search(r"\.(py|md|yaml|sh)$", t)}
-    missing = [link for link in links if not (here / link).exists()]
-    for path in named:
-        if path.startswith("data/") or "{" in path or "*" in path or path in MADE \
-                or re.search(r"-v\d+$", path):
-            continue  # an output, a placeholder, or a Gymnasium id such as mlddpg/TwoLinkArm-v0
-        if not any((base / path).exists() for base in (ROOT, here, ROOT / "mlddpg")):
-            missing.append(path)
-    assert not missing, f"{doc} names {sorted(missing)}"

@@ -1,0 +1,1 @@
+"""The project's benchmarks: the speed figures of docs/speed.md (``python -m benchmarks.speed``)."""
