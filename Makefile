@@ -102,7 +102,10 @@ test: $(STAMP)
 	$(PY) -m pytest -q
 
 # The documentation site (mkdocs.yml, the pages in docs/) into site/; broken links fail.
+# docs/cli.md, the command line reference, is generated from the typer app first
+# (mlddpg/cli/reference.py; tests/test_cli_reference.py fails when it is out of date).
 docs: $(STAMP)
+	$(PY) -m mlddpg.cli.reference --write docs/cli.md
 	$(VENV)/bin/mkdocs build --strict
 
 bench: $(STAMP) bench-sb3-env bench-d3rlpy-env

@@ -22,46 +22,60 @@ validation:
   absolute_links: warn
   unrecognized_links: warn
   anchors: warn
+# The pages in the order a newcomer reads them: tutorials, guides, reference, then the results.
+# The earlier runs' pages are reached from results/archive.md, not from the navigation.
+not_in_nav: |
+  /results/previous/
+  /results/previous-631bf5d/
+  /results/representation/previous/
 nav:
   - Home: index.md
-  - Getting started: getting-started.md
-  - The method: method.md
-  - The benchmarks: plants.md
+  - Tutorials:
+      - Getting started: getting-started.md
+      - Your own task: your-task.md
+  - Guides:
+      - Objectives: objectives.md
+      - Online: online.md
+      - Fitted Q evaluation: fqe.md
+      - Pipeline and cluster: pipeline.md
+  - Reference:
+      - The method: method.md
+      - The plants: plants.md
+      - Command line: cli.md
+      - Architecture: architecture.md
+      - Reliability: reliability.md
+      - Speed: speed.md
   - Results:
       - Summary: results/README.md
       - The report (make paper): results/report.md
-      - Fidelity experiments: results/fidelity.md
-      - Representation objectives: results/representation.md
-      - Other benchmarks (Gymnasium): results/gym.md
-      - Online: results/online.md
-      - Fitted Q evaluation: results/fqe.md
-      - Learners under each layer 1: results/modern.md
-      - The redesign: results/redesign.md
       - Stage times: results/stage_times.md
-      - Generated reports:
-          - Controls: results/controls/report-30000/report.md
-          - Controls at tau 1e-2: results/controls/tau-report-30000/report.md
-          - Representation study: results/representation/report.md
-          - Learners study: results/modern/report.md
-          - Gymnasium study: results/gym/report.md
-          - Online study: results/online/report.md
-          - Online, other plants: results/online/plants/report.md
-      - The previous run (96a8cec):
-          - Summary: results/previous/README.md
-          - Report: results/previous/report.md
-          - Stage times: results/previous/stage_times.md
-      - The run before it (631bf5d):
-          - Summary: results/previous-631bf5d/README.md
-          - Report: results/previous-631bf5d/report.md
-          - Stage times: results/previous-631bf5d/stage_times.md
-          - Controls: results/previous-631bf5d/controls/report-30000/report.md
-          - Controls at tau 1e-2: results/previous-631bf5d/controls/tau-report-30000/report.md
-          - Representation study: results/previous-631bf5d/representation/report.md
-  - Your own task: your-task.md
-  - Objectives: objectives.md
-  - Online: online.md
-  - Fitted Q evaluation: fqe.md
-  - Pipeline and cluster: pipeline.md
-  - Speed: speed.md
-  - Reliability: reliability.md
-  - Architecture: architecture.md
+      - Controls: results/controls/report-30000/report.md
+      - Controls at tau 1e-2: results/controls/tau-report-30000/report.md
+      - Fidelity experiments:
+          - Overview: results/fidelity.md
+          - The SB3 control: results/fidelity/sb3-control/summary.md
+          - Ablations: results/fidelity/ablations/summary.md
+          - Batch-norm placement: results/fidelity/ablations-bn/summary.md
+          - Independent ERDs: results/fidelity/erds/summary.md
+          - The octopus: results/fidelity/octopus/summary.md
+          - The octopus's touches: results/fidelity/octopus/claims.md
+          - The octopus's penalty support: results/fidelity/octopus/penalty-support.md
+      - Representation objectives:
+          - Overview: results/representation.md
+          - Report: results/representation/report.md
+      - Other benchmarks (Gymnasium):
+          - Overview: results/gym.md
+          - Report: results/gym/report.md
+      - Online:
+          - Overview: results/online.md
+          - Report: results/online/report.md
+          - Other plants: results/online/plants/report.md
+      - Fitted Q evaluation:
+          - Overview: results/fqe.md
+          - Tables: results/fqe/summary.md
+      - Learners under each layer 1:
+          - Overview: results/modern.md
+          - Report: results/modern/report.md
+          - Stage times: results/modern/stage_times.md
+      - The redesign: results/redesign.md
+      - Archive of earlier runs: results/archive.md
