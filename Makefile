@@ -98,7 +98,7 @@ fqe: $(STAMP)
 test: $(STAMP)
 	$(VENV)/bin/ruff check mlddpg tests benchmarks studies tools
 	$(VENV)/bin/lint-imports
-	$(VENV)/bin/mkdocs build --strict --quiet --site-dir $(CURDIR)/.site-check && rm -rf .site-check
+	$(VENV)/bin/mkdocs build --strict --site-dir $(CURDIR)/.site-check && rm -rf .site-check
 	$(PY) -m pytest -q
 
 # The documentation site (mkdocs.yml, the pages in docs/) into site/; broken links fail.
