@@ -19,7 +19,11 @@ stages:
     deps:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/collect.py
@@ -32,6 +36,7 @@ stages:
       - mlddpg/common/noise.py
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
       - mlddpg/config/__init__.py
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
@@ -40,11 +45,15 @@ stages:
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
-      - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
-      - mlddpg/data/erd.py
-      - mlddpg/data/minari_io.py
+      - mlddpg/data
       - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - ${item.env}
       - collect.seed
@@ -65,7 +74,11 @@ stages:
       - data/erd/${item.env}-s${collect.seed}.npz
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -88,13 +101,18 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - grid.seeds
       - network
@@ -128,11 +146,7 @@ stages:
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -150,6 +164,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -205,11 +220,7 @@ stages:
       - data/erd/${item.env}-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -227,6 +238,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -280,6 +292,12 @@ stages:
     deps:
       - data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
       - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
@@ -295,27 +313,13 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/figures.py
-      - mlddpg/evaluate/final.py
-      - mlddpg/evaluate/fqe.py
-      - mlddpg/evaluate/fqe_run.py
-      - mlddpg/evaluate/fqe_truth.py
-      - mlddpg/evaluate/probe.py
-      - mlddpg/evaluate/recording.py
-      - mlddpg/evaluate/rollout.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/auxiliary.py
-      - mlddpg/learn/ddpg.py
-      - mlddpg/learn/engine.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/policy_file.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/evaluate
+      - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -337,7 +341,11 @@ stages:
     deps:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/collect.py
@@ -350,6 +358,7 @@ stages:
       - mlddpg/common/noise.py
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
+      - mlddpg/common/threads.py
       - mlddpg/config/__init__.py
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
@@ -358,11 +367,15 @@ stages:
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
-      - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
-      - mlddpg/data/erd.py
-      - mlddpg/data/minari_io.py
+      - mlddpg/data
       - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - octopus
       - octopus_grid.collect_size
@@ -383,7 +396,11 @@ stages:
       - data/erd/octopus-s${collect.seed}.npz
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -406,13 +423,18 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - octopus_grid.seeds
       - network
@@ -446,11 +468,7 @@ stages:
     deps:
       - data/erd/octopus-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -468,6 +486,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -523,11 +542,7 @@ stages:
       - data/erd/octopus-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -545,6 +560,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -598,6 +614,12 @@ stages:
     deps:
       - data/runs/${item.env}-${item.obs}-${item.size}-${item.algo}/policy.pt
       - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
@@ -613,27 +635,13 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/figures.py
-      - mlddpg/evaluate/final.py
-      - mlddpg/evaluate/fqe.py
-      - mlddpg/evaluate/fqe_run.py
-      - mlddpg/evaluate/fqe_truth.py
-      - mlddpg/evaluate/probe.py
-      - mlddpg/evaluate/recording.py
-      - mlddpg/evaluate/rollout.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/auxiliary.py
-      - mlddpg/learn/ddpg.py
-      - mlddpg/learn/engine.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/policy_file.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/evaluate
+      - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -659,7 +667,11 @@ stages:
       deps:
         - mlddpg/__init__.py
         - mlddpg/build/__init__.py
+        - mlddpg/build/command_params.py
         - mlddpg/build/inputs.py
+        - mlddpg/build/offline_run.py
+        - mlddpg/build/online_run.py
+        - mlddpg/build/requests.py
         - mlddpg/cli/__init__.py
         - mlddpg/cli/app.py
         - mlddpg/cli/collect.py
@@ -672,6 +684,7 @@ stages:
         - mlddpg/common/noise.py
         - mlddpg/common/schema.py
         - mlddpg/common/seeding.py
+        - mlddpg/common/threads.py
         - mlddpg/config/__init__.py
         - mlddpg/config/algorithms.py
         - mlddpg/config/grids.py
@@ -680,11 +693,15 @@ stages:
         - mlddpg/config/params.py
         - mlddpg/config/plant_constants.py
         - mlddpg/config/plants.py
-        - mlddpg/data/__init__.py
-        - mlddpg/data/collect.py
-        - mlddpg/data/erd.py
-        - mlddpg/data/minari_io.py
+        - mlddpg/data
         - mlddpg/envs
+        - mlddpg/evaluate/__init__.py
+        - mlddpg/evaluate/during_training.py
+        - mlddpg/evaluate/rollout.py
+        - mlddpg/learn
+        - mlddpg/runs/__init__.py
+        - mlddpg/runs/curve.py
+        - mlddpg/runs/spec.py
       params:
         - gym
         - benchmarks
@@ -704,7 +721,11 @@ stages:
       - data/erd/${item.bench.name}-s${collect.seed}.npz
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -727,13 +748,18 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - benchmarks
       - network
@@ -767,11 +793,7 @@ stages:
     deps:
       - data/erd/${item.bench.name}-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -789,6 +811,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -843,11 +866,7 @@ stages:
       - data/erd/${item.bench.name}-s${collect.seed}.npz
       - data/models/${item.bench.name}-${item.obs}-${item.bench.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -865,6 +884,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -916,6 +936,12 @@ stages:
     deps:
       - data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/policy.pt
       - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
@@ -931,27 +957,13 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/figures.py
-      - mlddpg/evaluate/final.py
-      - mlddpg/evaluate/fqe.py
-      - mlddpg/evaluate/fqe_run.py
-      - mlddpg/evaluate/fqe_truth.py
-      - mlddpg/evaluate/probe.py
-      - mlddpg/evaluate/recording.py
-      - mlddpg/evaluate/rollout.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/auxiliary.py
-      - mlddpg/learn/ddpg.py
-      - mlddpg/learn/engine.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/policy_file.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/evaluate
+      - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -980,7 +992,11 @@ stages:
       - data/erd/arm2-s${collect.seed}.npz
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1003,13 +1019,18 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/envs
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn
+      - mlddpg/runs/__init__.py
+      - mlddpg/runs/curve.py
+      - mlddpg/runs/spec.py
     params:
       - representation.size
       - grid.seeds
@@ -1044,11 +1065,7 @@ stages:
       - data/erd/arm2-s${collect.seed}.npz
       - data/models/arm2-${item.obs}-${representation.size}-${item.objective}.pt
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1066,6 +1083,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -1118,11 +1136,7 @@ stages:
     deps:
       - data/erd/arm2-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1140,6 +1154,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -1192,6 +1207,12 @@ stages:
     deps:
       - data/representation/runs/arm2-${item.obs}-${representation.size}-mlddpg-${item.objective}/policy.pt
       - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
@@ -1207,27 +1228,13 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/figures.py
-      - mlddpg/evaluate/final.py
-      - mlddpg/evaluate/fqe.py
-      - mlddpg/evaluate/fqe_run.py
-      - mlddpg/evaluate/fqe_truth.py
-      - mlddpg/evaluate/probe.py
-      - mlddpg/evaluate/recording.py
-      - mlddpg/evaluate/rollout.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/auxiliary.py
-      - mlddpg/learn/ddpg.py
-      - mlddpg/learn/engine.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/policy_file.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/evaluate
+      - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -1255,11 +1262,7 @@ stages:
     deps:
       - data/erd/arm2-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1277,6 +1280,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -1333,6 +1337,12 @@ stages:
     deps:
       - data/representation/runs/arm2-${item.obs}-${representation.size}-ddpg-${item.objective}-aux/policy.pt
       - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
@@ -1348,27 +1358,13 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/figures.py
-      - mlddpg/evaluate/final.py
-      - mlddpg/evaluate/fqe.py
-      - mlddpg/evaluate/fqe_run.py
-      - mlddpg/evaluate/fqe_truth.py
-      - mlddpg/evaluate/probe.py
-      - mlddpg/evaluate/recording.py
-      - mlddpg/evaluate/rollout.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/auxiliary.py
-      - mlddpg/learn/ddpg.py
-      - mlddpg/learn/engine.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/policy_file.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/evaluate
+      - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -1394,6 +1390,12 @@ stages:
       - data/models
       - data/fqe
       - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1415,19 +1417,17 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/policy_file.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/learn
       - mlddpg/report
       - mlddpg/runs
     params:
@@ -1469,11 +1469,7 @@ stages:
       - data/erd/arm2-s${collect.seed}.npz
       - data/models/arm2-${item.obs}-${study.size}${item.cell.model}.pt
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1491,6 +1487,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -1557,11 +1554,7 @@ stages:
       - data/erd/${item.bench.name}-s${collect.seed}.npz
       - data/models/${item.bench.name}-${item.obs}-${item.bench.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1579,6 +1572,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -1636,6 +1630,12 @@ stages:
       - data/erd
       - data/models
       - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1657,19 +1657,17 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/policy_file.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/learn
       - mlddpg/report
       - mlddpg/runs
     params:
@@ -1706,11 +1704,7 @@ stages:
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1728,6 +1722,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -1780,11 +1775,7 @@ stages:
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1802,6 +1793,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -1858,11 +1850,7 @@ stages:
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1881,6 +1869,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -1951,11 +1940,7 @@ stages:
       - data/erd/${item.env}-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1973,6 +1958,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -2026,6 +2012,12 @@ stages:
       - data/erd
       - data/models
       - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -2047,19 +2039,17 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/policy_file.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/learn
       - mlddpg/report
       - mlddpg/runs
     params:
@@ -2098,11 +2088,7 @@ stages:
     deps:
       - data/erd/arm2-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -2120,6 +2106,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -2174,11 +2161,7 @@ stages:
       - data/erd/arm2-s${collect.seed}.npz
       - data/models/arm2-${item.obs}-${fqe_study.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -2196,6 +2179,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -2249,6 +2233,12 @@ stages:
       - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-${item.algo}/run.json
       - data/fqe/runs/arm2-${item.obs}-${fqe_study.size}-${item.algo}/policies
       - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
@@ -2264,27 +2254,13 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/figures.py
-      - mlddpg/evaluate/final.py
-      - mlddpg/evaluate/fqe.py
-      - mlddpg/evaluate/fqe_run.py
-      - mlddpg/evaluate/fqe_truth.py
-      - mlddpg/evaluate/probe.py
-      - mlddpg/evaluate/recording.py
-      - mlddpg/evaluate/rollout.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/auxiliary.py
-      - mlddpg/learn/ddpg.py
-      - mlddpg/learn/engine.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/policy_file.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/evaluate
+      - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -2308,6 +2284,12 @@ stages:
       - data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/policy.pt
       - data/runs/${item.bench.name}-${item.obs}-${item.bench.size}-${item.algo}/run.json
       - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/evaluate.py
@@ -2323,27 +2305,13 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/figures.py
-      - mlddpg/evaluate/final.py
-      - mlddpg/evaluate/fqe.py
-      - mlddpg/evaluate/fqe_run.py
-      - mlddpg/evaluate/fqe_truth.py
-      - mlddpg/evaluate/probe.py
-      - mlddpg/evaluate/recording.py
-      - mlddpg/evaluate/rollout.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/auxiliary.py
-      - mlddpg/learn/ddpg.py
-      - mlddpg/learn/engine.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/policy_file.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/evaluate
+      - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
@@ -2367,11 +2335,7 @@ stages:
       --out data/online/runs/${item.run.name}-${item.obs}-${item.algo}
     deps:
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -2389,6 +2353,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -2453,11 +2418,7 @@ stages:
     deps:
       - data/online/runs/${item.run.name}-${item.obs}-${item.algo}
       - mlddpg/__init__.py
-      - mlddpg/build/__init__.py
-      - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
-      - mlddpg/build/training.py
+      - mlddpg/build
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -2475,6 +2436,7 @@ stages:
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
@@ -2541,6 +2503,12 @@ stages:
       - data/models
       - data/fqe
       - mlddpg/__init__.py
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -2562,19 +2530,17 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
+      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
-      - mlddpg/learn/__init__.py
-      - mlddpg/learn/nets.py
-      - mlddpg/learn/objectives.py
-      - mlddpg/learn/optim.py
-      - mlddpg/learn/policy_file.py
-      - mlddpg/learn/pretrain.py
+      - mlddpg/learn
       - mlddpg/report
       - mlddpg/runs
     params:

@@ -146,7 +146,7 @@ def test_train_layer1_mode_auxiliary_names_and_records_the_run(tmp_path, arm_erd
     assert not torch.equal(ck["actor"]["state.linear.weight"], frozen["linear.weight"])  # it learned
     assert set(ck["aux"]) == {"model", "opt"} and "target.linear.weight" in ck["aux"]["model"]
     for args, msg in ((["--algo", "mlddpg-random", "--layer1-mode", "auxiliary"], "not mlddpg-random"),
-                      (["--layer1-mode", "loose"], "unknown --layer1-mode 'loose'"),
+                      (["--layer1-mode", "loose"], "--layer1-mode must be one of frozen, auxiliary"),
                       (["--algo", "ddpg", "--layer1-mode", "auxiliary", "--objective", "multistep"],
                        "one-step objective")):
         bad = CliRunner().invoke(app, ["train", *args, *base])

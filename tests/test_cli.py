@@ -100,7 +100,7 @@ def test_pretrain_and_train_cli(arm_erd_file, tmp_path, params_file):
                      (["--size", "999999"], "out of range"),
                      (["--obs", "unrelated"], "pre-trained on redundant"),
                      (["--size", "1500"], "pre-trained on 2000 transitions"),
-                     (["--algo", "ppo"], "unknown --algo"),
+                     (["--algo", "ppo"], "--algo must be one of"),
                      (["--model", str(tmp_path / "none.pt")], "model file not found"),
                      (["--data", str(model)], "not an mlddpg ERD"),
                      (["--model", str(arm_erd_file)], "unreadable model file")]:
@@ -160,7 +160,7 @@ def test_threads_flag_and_omp_num_threads(arm_erd_file, tmp_path, params_file, m
     assert r.exit_code == 0, r.output
     r = runner.invoke(app, ["eval", str(tmp_path / "rule"), "--threads", "0", "--no-record",
                             "--params", str(params_file)])
-    assert r.exit_code == 2 and "--threads must be >= 1" in r.stderr
+    assert r.exit_code == 2 and "--threads must be > 0, got 0" in r.stderr
     r = runner.invoke(app, ["pretrain", "--data", str(arm_erd_file), "--size", "2000", "--seeds", "0",
                             "--steps", "5", "--threads", "1", "--out", str(tmp_path / "m.pt"),
                             "--params", str(params_file)])

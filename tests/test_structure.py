@@ -100,3 +100,32 @@ def test_make_repro_installs_the_pipeline_and_make_test_the_dev_tools(tmp_path):
     stamp = next(line for line in repro.splitlines() if "touch" in line).split()[-1]
     (tmp_path / stamp).touch()           # as after a `make repro`
     assert '-e ".[dev]"' in dry("test") and "pip install" not in dry("repro")
+
+
+PARAMS_NAMES = {"p", "params", "d", "c", "cfg"}  # what the command modules call params and its sections
+
+
+def _rooted_attribute(node: ast.AST) -> bool:
+    """``p.section.field`` / ``d.field``: a value read off the params or a section of them."""
+    while isinstance(node, ast.Attribute):
+        node = node.value
+    return isinstance(node, ast.Name) and node.id in PARAMS_NAMES
+
+
+def test_the_cli_resolves_no_default():
+    """cli/ parses; build/ decides: no `x or p.section.field` fallback, no path template filled,
+    no ConfigError-style range check of an option in the command modules (help texts, which
+    only show a default, are cli/help.py's)."""
+    found = []
+    for path in sorted((PKG / "cli").glob("*.py")):
+        if path.name in ("help.py", "reference.py"):
+            continue
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.BoolOp) and isinstance(node.op, ast.Or) and any(
+                    isinstance(v, ast.Attribute) and _rooted_attribute(v) for v in node.values[1:]):
+                found.append(f"{path.name}:{node.lineno}: {ast.unparse(node)}")
+            if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) \
+                    and node.func.attr == "format" and _rooted_attribute(node.func.value) \
+                    and isinstance(node.func.value, ast.Attribute):
+                found.append(f"{path.name}:{node.lineno}: {ast.unparse(node)}")
+    assert not found, "defaults resolved in cli/ (move them to build/):\n" + "\n".join(found)

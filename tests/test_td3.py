@@ -126,7 +126,7 @@ def test_train_takes_learner_and_names_the_run_folder(tmp_path, arm_erd_file, pa
     assert info["learner"] == info["train"]["learner"] == "td3bc" and info["td3bc"] == {"alpha": 2.5}
     bad = CliRunner().invoke(app, ["train", "--learner", "sac", "--data", str(arm_erd_file),
                                    "--params", str(params_file)])
-    assert bad.exit_code == 2 and "unknown --learner 'sac'" in bad.output
+    assert bad.exit_code == 2 and "--learner must be one of ddpg, td3, td3bc, got 'sac'" in bad.output
     assert len(bad.output.strip().splitlines()) == 1
 
 

@@ -25,6 +25,7 @@ from mlddpg.config.observation_types import OBS_TYPES, check
 from mlddpg.config.params import Params, TrainConfig, TrainDefaults
 from mlddpg.data import collect as collecting
 from mlddpg.data import erd as erd_mod
+from mlddpg.data.online_data import Collector, SeedData
 from mlddpg.envs.make import make_builders, make_task, plant, plant_config
 from mlddpg.learn import online_learning as online
 from mlddpg.learn import pretrain
@@ -44,7 +45,7 @@ def _algorithm(name: str, how: str, obs: str, c: TrainConfig):
     return algo
 
 
-def source_over(p: Params, data: online.SeedData, collector, obs: str, mean, std, algo,
+def source_over(p: Params, data: SeedData, collector, obs: str, mean, std, algo,
                 objective: str) -> online.OnlineSource:
     """The trainer's source over per-seed data: ML-DDPG's model network built and pre-trained
     (``pretrain.steps``) on the data so far; it keeps learning only while collecting."""
@@ -69,7 +70,7 @@ def warmup_data(p: Params, env: str, seeds, warmup: int, capacity: int, task):
     on ``task``'s action range as the frozen action scaling (the same for every seed)."""
     erds = [collecting.collect(p, env, warmup, s) for s in seeds]
     centre, half = centre_half(task.action_low, task.action_high, task.action_dim)
-    return online.SeedData.from_erds(erds, seeds, capacity), centre, \
+    return SeedData.from_erds(erds, seeds, capacity), centre, \
         plant_config(p, env).ou.std_fraction * half
 
 
@@ -84,11 +85,11 @@ def online_run(p: Params, d: TrainDefaults, c: TrainConfig, env: str, start_erd,
     tasks = [make_task(env, run_params, "train") for _ in seeds]
     builders = [make_builders(env, run_params) for _ in seeds]
     if start_erd is not None:
-        start = online.SeedData.from_erds([start_erd], seeds, start_erd.size + c.steps)
+        start = SeedData.from_erds([start_erd], seeds, start_erd.size + c.steps)
         mean, std = np.asarray(start_erd.action_mean), np.asarray(start_erd.action_std)
     else:
         start, mean, std = warmup_data(p, env, seeds, warmup, warmup + c.steps, tasks[0])
-    collector = online.Collector(tasks, builders, seeds, start, cfg.ou.theta,
+    collector = Collector(tasks, builders, seeds, start, cfg.ou.theta,
                                  o.noise_fraction or cfg.ou.std_fraction)
     source = source_over(p, start, collector, d.obs, mean, std, algo, objective)
     pretrained = source.model is not None
@@ -122,7 +123,7 @@ def replay_run(p: Params, d: TrainDefaults, c: TrainConfig, run_dir: Path, erds:
     seed k collected (``erds``, from ``replay_erds``), with RUN's frozen action scaling."""
     algo = _algorithm(d.algo, "--replay", obs, c)
     pol = load_policy(run_dir)
-    data = online.SeedData.from_erds(erds, seeds, erds[0].size)
+    data = SeedData.from_erds(erds, seeds, erds[0].size)
     source = source_over(p, data, None, obs, pol.action_mean, pol.action_std, algo, objective)
     pretrained = source.model is not None
     env = erds[0].meta["env"]

@@ -7,7 +7,6 @@ typer and rich are used only in ``mlddpg.cli``. Every option defaults from param
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import os
 import signal
@@ -91,14 +90,12 @@ def load_params(path: Path):
     return load(path if (explicit or path.exists()) else None)
 
 
-def override(cfg, **cli):
-    """The stage config with every option given on the command line replacing its default;
-    the stage's own validation runs again on the result."""
-    return dataclasses.replace(cfg, **{k: v for k, v in cli.items() if v is not None})
+def override(cfg, command: str, **cli):
+    """The config section with every option given on ``command``'s line on top, validated by
+    config once (``build.requests.configured``: the error names the option)."""
+    from mlddpg.build.requests import configured
 
-
-def template(text: str, **fields) -> Path:
-    return Path(str(text).format(**fields))
+    return configured(cfg, command, **cli)
 
 
 def obs_opt(section: str):
@@ -114,14 +111,6 @@ def seeds_opt(section: str):
 def threads_opt(section: str, automatic: bool = False):
     what = "torch threads" + (" (0: the one-thread rule of common/threads.py)" if automatic else "")
     return typer.Option(None, help=default(what, f"{section}.threads"))
-
-
-def threads_for(flag: int | None, automatic: bool = False) -> int | None:
-    """``--threads`` checked, to override the params setting with (None: the params file's);
-    the count itself is ``common.threads.thread_count``'s, the shell's OMP_NUM_THREADS is not read."""
-    if flag is not None and flag < (0 if automatic else 1):
-        raise UserError(f"--threads must be >= {0 if automatic else 1}, got {flag}")
-    return flag
 
 
 def checked_obs(obs: str | None) -> str | None:

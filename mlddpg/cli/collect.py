@@ -7,10 +7,9 @@ from pathlib import Path
 
 import typer
 
-from mlddpg.cli.app import ParamsOpt, app, err, load_params, override, template, user_errors
+from mlddpg.cli.app import ParamsOpt, app, err, load_params, user_errors
 from mlddpg.cli.help import default
-from mlddpg.common.errors import UserError
-from mlddpg.config.plants import PLANTS, file_safe
+from mlddpg.config.plants import PLANTS
 
 
 def _collect_plant(p, c, out: Path) -> None:
@@ -54,23 +53,15 @@ def collect(
 ) -> None:
     """Collect an Experience Replay Database with the Ornstein-Uhlenbeck random policy (or
     import a Minari dataset as one)."""
+    from mlddpg.build.requests import collect_plan
     from mlddpg.common.atomic import ensure_parent
-    from mlddpg.config.plants import plant
 
     p = load_params(params)
-    if env is not None:
-        plant(env)
-    if size is not None and size <= 0:
-        raise UserError(f"--size must be > 0, got {size}")
-    c = override(p.collect, env=env, size=size, seed=seed, out=None if out is None else str(out))
-    if minari is None and c.env.startswith("minari:"):  # the pipeline's spelling of --minari
-        minari = c.env.removeprefix("minari:")
-    if minari is not None:
-        name = "minari-" + file_safe(minari)
-        out = ensure_parent(template(c.out, env=name, seed=c.seed))
-        return _collect_minari(p, minari, c.seed, eval_env, out)
-    out = ensure_parent(template(c.out, env=file_safe(c.env), seed=c.seed))
-    _collect_plant(p, c, out)
+    plan = collect_plan(p, env, size, seed, out, minari)
+    out = ensure_parent(plan.out)
+    if plan.minari is not None:
+        return _collect_minari(p, plan.minari, plan.config.seed, eval_env, out)
+    _collect_plant(p, plan.config, out)
 
 
 @app.command()

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import typer
 
-from mlddpg.cli.app import ParamsOpt, app, err, load_params, override, threads_for, threads_opt, user_errors
+from mlddpg.cli.app import ParamsOpt, app, err, load_params, override, threads_opt, user_errors
 from mlddpg.cli.help import default
 from mlddpg.common.errors import UserError
 
@@ -29,7 +29,7 @@ def eval_(
     from mlddpg.evaluate.final import evaluate_run
 
     p = load_params(params)
-    c = override(p.eval, record=record, threads=threads_for(threads))
+    c = override(p.eval, "eval", record=record, threads=threads)
     result = evaluate_run(run_dir, dataclasses.replace(p, eval=c), out=out, rrd=rrd, record=c.record)
     where = Path(out or run_dir)
     err.print(f"mean return {result['mean_return']:.1f} over seeds {[s['seed'] for s in result['seeds']]} "
@@ -58,8 +58,8 @@ def fqe(
     p = load_params(params)
     if steps is not None and steps <= 0 or truth_episodes is not None and truth_episodes < 0:
         raise UserError("--steps must be > 0 and --truth-episodes >= 0")
-    c = override(p.fqe, steps=steps, truth_episodes=truth_episodes,
-                 threads=threads_for(threads))
+    c = override(p.fqe, "fqe", steps=steps, truth_episodes=truth_episodes,
+                 threads=threads)
     doc = fqe_run(run_dir, p, c, data=data, out=out,
                   bar=lambda what, total: progress_bar(what, total, "steps"))
     cmp = doc["comparison"]

@@ -15,10 +15,7 @@ from mlddpg.cli.app import (
     err,
     load_params,
     obs_opt,
-    override,
     seeds_opt,
-    template,
-    threads_for,
     threads_opt,
     user_errors,
 )
@@ -43,27 +40,18 @@ def pretrain(
     params: Path = ParamsOpt,
 ) -> None:
     """Pre-train the model network with L_m (ML-DDPG step 1)."""
-    from mlddpg.build.inputs import load_prefix
+    from mlddpg.build.requests import PretrainRequest, pretrain_plan
     from mlddpg.cli.progress import progress_bar
     from mlddpg.common.atomic import ensure_parent
-    from mlddpg.common.seeding import parse_seeds
-    from mlddpg.config.algorithms import objective_suffix
-    from mlddpg.config.plants import file_safe
     from mlddpg.learn import pretrain as pre
 
     p = load_params(params)
-    d = override(p.pretrain_defaults, obs=checked_obs(obs), size=size, seeds=seeds)
-    c = override(p.pretrain, steps=steps, objective=checked_objective(objective),
-                 threads=threads_for(threads))
-    parse_seeds(d.seeds)  # bad seeds fail before the ERD loads
-    data = Path(data or d.data)
-    whole = load_prefix(data, None, p)
-    erd_ = whole.prefix(d.size)
-    out = ensure_parent(out or template(d.out, env=file_safe(erd_.meta["env"]), obs=d.obs,
-                                        size=d.size, objective=objective_suffix(c.objective)))
+    plan = pretrain_plan(p, PretrainRequest(data, checked_obs(obs), size, seeds, steps,
+                                            checked_objective(objective), out, threads))
+    d, c, out = plan.defaults, plan.config, ensure_parent(plan.out)
     with progress_bar(f"pretrain {c.objective} {d.obs} {d.size} seeds {d.seeds}", c.steps,
                       "steps") as advance:
-        result = pre.fit_and_save(whole, d, c, p.network, out, str(data), progress=advance)
+        result = pre.fit_and_save(plan.erd, d, c, p.network, out, str(plan.data), progress=advance)
     last = result.curve[result.curve[:, 0] == result.curve[:, 0].max(), 2]
     err.print(f"wrote {out} (final {c.objective} loss, mean over seeds, {last.mean():.4g}) and "
               f"{pre.loss_curve_path(out)}")

@@ -32,7 +32,7 @@ def report(
     from mlddpg.report.document import build_report
 
     p = load_params(params)
-    c = override(p.report, runs=runs, out=None if out is None else str(out),
+    c = override(p.report, "report", runs=runs, out=None if out is None else str(out),
                  evals=None if evals is None else str(evals),
                  fqe=None if fqe is None else str(fqe), probe=probe, final_steps=final_steps)
     build_report(c.runs, c.out, p, c, probe=c.probe)

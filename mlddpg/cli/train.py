@@ -15,15 +15,11 @@ from mlddpg.cli.app import (
     err,
     load_params,
     obs_opt,
-    override,
     seeds_opt,
-    template,
-    threads_for,
     threads_opt,
     user_errors,
 )
 from mlddpg.cli.help import default
-from mlddpg.common.errors import UserError
 from mlddpg.config.algorithms import ALGORITHMS
 from mlddpg.config.learners import LEARNERS
 from mlddpg.config.params import LAYER1_MODES
@@ -41,43 +37,6 @@ LAYER1_OPT = typer.Option(None, "--layer1-mode", help=default(
 SNAPSHOT_OPT = typer.Option(None, help=default("keep the policy every n learning steps in "
                                                "OUT/policies/step-<n>.pt (0: off; for `mlddpg fqe`)",
                                                "train.snapshot_interval"))
-
-
-def _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs, steps, objective,
-           plant_mismatch_ok):
-    from mlddpg.build import offline_run, online_run
-    from mlddpg.build.inputs import load_prefix
-
-    if replay is not None:
-        if online or any(v is not None for v in (data, model, size, env, warmup)):
-            raise UserError("--replay learns from an online run's data: no --online, --data, "
-                            "--model, --size, --env, --warmup")
-        return online_run.replay_from(p, d, c, replay, seeds, obs, steps,
-                                      objective or p.pretrain.objective)
-    if online:
-        return online_run.online_from(p, d, c, env, data, warmup, objective or p.pretrain.objective)
-    data = Path(data or d.data)
-    return offline_run.offline_run(p, d, c, load_prefix(data, d.size, p), data, model,
-                                   plant_mismatch_ok, objective)
-
-
-def _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interval, tau, threads,
-              learner=None, snapshot_interval=None, layer1_mode=None):
-    """The run's defaults and train settings: params with the flags given on top."""
-    for flag, value, names in (("algo", algo, ALGORITHMS), ("learner", learner, LEARNERS),
-                               ("layer1-mode", layer1_mode, LAYER1_MODES)):
-        if value is not None and value not in names:
-            raise UserError(f"unknown --{flag} {value!r}; choose one of {', '.join(names)}")
-    if min(v for v in (steps, eval_interval, checkpoint_interval, 1) if v is not None) <= 0:
-        raise UserError("--steps, --eval-interval and --checkpoint-interval must be > 0")
-    if snapshot_interval is not None and snapshot_interval < 0:
-        raise UserError(f"--snapshot-interval must be >= 0 (0: off), got {snapshot_interval}")
-    d = override(p.train_defaults, algo=algo, obs=obs, size=size, seeds=seeds)
-    c = override(p.train, steps=steps, eval_interval=eval_interval,
-                 checkpoint_interval=checkpoint_interval, tau=tau, learner=learner,
-                 snapshot_interval=snapshot_interval, layer1_mode=layer1_mode,
-                 threads=threads_for(threads, automatic=True))
-    return d, c
 
 
 @app.command()
@@ -120,21 +79,21 @@ def train(
 ) -> None:
     """Train DDPG or ML-DDPG (one loop; --learner td3 | td3bc) on a fixed ERD, or --online while
     collecting."""
+    from mlddpg.build.requests import TrainRequest, train_built, train_out, train_settings
     from mlddpg.build.training import train_in
     from mlddpg.cli.progress import training_bar
     from mlddpg.learn.trainer import Resume
     from mlddpg.pipeline.import_graph import code_identity
 
     p = load_params(params)
-    obs = checked_obs(obs)
-    d, c = _settings(p, algo, obs, size, seeds, steps, eval_interval, checkpoint_interval, tau, threads,
-                     learner, snapshot_interval, layer1_mode)
-    objective = checked_objective(objective)  # None: --model's, else pretrain.objective
-    b = _built(p, d, c, data, model, size, env, warmup, replay, online, seeds, obs,
-               steps, objective, plant_mismatch_ok)
+    r = TrainRequest(algo, learner, checked_obs(obs), data, size, model, seeds, steps, eval_interval,
+                     tau, checkpoint_interval, snapshot_interval, checked_objective(objective),
+                     layer1_mode, out, online, env, warmup, replay, threads, plant_mismatch_ok)
+    d, c = train_settings(p, r)
+    b = train_built(p, d, c, r)
     if not b.evaluation:
         err.print(f"{b.run.spec.data} names no env to evaluate on: training with evaluation off")
-    out = Path(out or template(d.out, **b.fields))
+    out = train_out(d, r, b.fields)
     how = Resume(resume, code_identity("train"), allow_code_change,
                  notify=lambda line: err.print(line, highlight=False, soft_wrap=True))
     with training_bar(b.run) as advance:

@@ -30,7 +30,7 @@ from mlddpg.config.grids import (  # noqa: F401
     StudyCell,
     StudyConfig,
 )
-from mlddpg.config.learners import TD3BCConfig, TD3Config, learner
+from mlddpg.config.learners import LEARNERS, TD3BCConfig, TD3Config
 from mlddpg.config.observation_types import check
 from mlddpg.config.plant_constants import Arm2Config, GymConfig, OctopusConfig, OUConfig  # noqa: F401 (re-exported)
 from mlddpg.config.plants import plant
@@ -162,7 +162,7 @@ class TrainConfig:
     saturation_bound: float = 5.0    # [paper] in standard deviations of the exploration data
     eval_interval: int = 100     # [paper] T
     checkpoint_interval: int = 5000
-    threads: int = 0             # 0: the rule in mlddpg/learn/engine.py (by the number of seeds)
+    threads: int = 0             # 0: the one thread rule (mlddpg/common/threads.py)
     engine: Literal["auto", "eager", "compiled"] = "auto"  # one update either way (learn/engine.py)
     eval_workers: int = 0        # 1: a second process on the other core shares the curve's
                                  # evaluations with the trainer (same numbers,
@@ -175,7 +175,8 @@ class TrainConfig:
     aux_weight: float = field(default=1.0, metadata=_OMIT)  # [ours] auxiliary: the objective's weight
 
     def __post_init__(self) -> None:
-        learner(self.learner)
+        if self.learner not in LEARNERS:
+            raise ConfigError(f"train.learner must be one of {', '.join(LEARNERS)}, got {self.learner!r}")
         if self.layer1_mode not in LAYER1_MODES:
             raise ConfigError(f"train.layer1_mode must be one of {', '.join(LAYER1_MODES)}, got "
                               f"{self.layer1_mode!r}")
