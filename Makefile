@@ -75,7 +75,7 @@ MODERN_SET := -S 'grid.size=[30000]' -S grid.seeds=0-4 -S collect.size=90000 \
 	-S 'representation.objectives=[reward]' -S 'representation.obs=[unrelated,redundant]' \
 	-S 'study.learners=[ddpg,td3,td3bc]' -S 'study.obs=[unrelated,redundant]' \
 	-S "study.cells=[$(MODERN_CELLS)]" \
-	-S 'benchmarks=[{name:reacher,env:Reacher-v5,size:30000,seeds:0-4,steps:20000}]'
+	-S 'tasks=[{name:reacher,env:Reacher-v5,size:30000,seeds:0-4,steps:20000}]'
 
 modern: $(STAMP)
 	@mkdir -p data

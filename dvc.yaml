@@ -655,11 +655,11 @@ stages:
       - data/eval/${item.env}-${item.obs}-${item.size}-${item.algo}/representation.png
       - data/recordings/${item.env}-${item.obs}-${item.size}-${item.algo}.png
 
-  # Extra benchmarks (params.yaml ``benchmarks``): any Gymnasium id with Box actions, or
+  # Extra tasks (params.yaml ``tasks``): any Gymnasium id with Box actions, or
   # minari:DATASET_ID, through the same stages as the arm (both observation types, both
   # algorithms); outputs are named by each entry's file-safe ``name``.
   bench-collect:
-    foreach: ${benchmarks}
+    foreach: ${tasks}
     do:
       cmd: >-
         mlddpg collect --env ${item.env} --size ${item.size}
@@ -704,14 +704,14 @@ stages:
         - mlddpg/runs/spec.py
       params:
         - gym
-        - benchmarks
+        - tasks
         - collect.seed
       outs:
         - data/erd/${item.name}-s${collect.seed}.npz
 
   bench-pretrain:
     matrix:
-      bench: ${benchmarks}
+      bench: ${tasks}
       obs: [unrelated, redundant]
     cmd: >-
       mlddpg pretrain --data data/erd/${item.bench.name}-s${collect.seed}.npz --obs ${item.obs}
@@ -761,7 +761,7 @@ stages:
       - mlddpg/runs/curve.py
       - mlddpg/runs/spec.py
     params:
-      - benchmarks
+      - tasks
       - network
       - pretrain.batch_size
       - pretrain.ema
@@ -782,7 +782,7 @@ stages:
 
   bench-ddpg:
     matrix:
-      bench: ${benchmarks}
+      bench: ${tasks}
       obs: [unrelated, redundant]
     cmd: >-
       mlddpg train --algo ddpg --data data/erd/${item.bench.name}-s${collect.seed}.npz
@@ -825,7 +825,7 @@ stages:
       - mlddpg/runs/spec.py
     params:
       - gym
-      - benchmarks
+      - tasks
       - network
       - train.actor_lr
       - train.aux_weight
@@ -853,7 +853,7 @@ stages:
 
   bench-mlddpg:
     matrix:
-      bench: ${benchmarks}
+      bench: ${tasks}
       obs: [unrelated, redundant]
     cmd: >-
       mlddpg train --algo mlddpg --data data/erd/${item.bench.name}-s${collect.seed}.npz
@@ -898,7 +898,7 @@ stages:
       - mlddpg/runs/spec.py
     params:
       - gym
-      - benchmarks
+      - tasks
       - network
       - train.actor_lr
       - train.aux_weight
@@ -926,7 +926,7 @@ stages:
 
   bench-eval:
     matrix:
-      bench: ${benchmarks}
+      bench: ${tasks}
       obs: [unrelated, redundant]
       algo: [ddpg, mlddpg]
     cmd: >-
@@ -1450,7 +1450,7 @@ stages:
       - data/representation/report/figures
 
   # The learners study (params study, docs/results/modern.md; `make modern`): every learner x
-  # cell x obs on one ERD prefix of the arm, and on each entry of `benchmarks`. A cell's layer 1:
+  # cell x obs on one ERD prefix of the arm, and on each entry of `tasks`. A cell's layer 1:
   # learned end to end (ddpg), a pre-trained one frozen (the grid's predictive model, or
   # repr-pretrain's for another objective: study.size in grid.size and representation.size), or
   # mode auxiliary. Every cell depends on its model file (the grid's for cells that use none).
@@ -1504,7 +1504,7 @@ stages:
       - gym
       - grid.seeds
       - study.size
-      - benchmarks
+      - tasks
       - network
       - td3
       - td3bc
@@ -1539,7 +1539,7 @@ stages:
 
   study-bench:
     matrix:
-      bench: ${benchmarks}
+      bench: ${tasks}
       obs: ${study.bench_obs}
       learner: ${study.learners}
       cell: ${study.bench_cells}
@@ -1589,7 +1589,7 @@ stages:
       - gym
       - grid.seeds
       - study.size
-      - benchmarks
+      - tasks
       - network
       - td3
       - td3bc
@@ -2270,10 +2270,10 @@ stages:
     metrics:
       - data/fqe/arm2-${item.obs}-${fqe_study.size}-${item.algo}/fqe.json
 
-  # FQE of the extra benchmarks' runs (a Minari dataset that names no env has no other judge)
+  # FQE of the extra tasks' runs (a Minari dataset that names no env has no other judge)
   fqe-bench:
     matrix:
-      bench: ${benchmarks}
+      bench: ${tasks}
       obs: [unrelated, redundant]
       algo: [ddpg, mlddpg]
     cmd: >-

@@ -32,7 +32,7 @@ study:                         # the learners study (dvc.yaml study-*, docs/resu
     - {name: reconstruction, algo: mlddpg, objective: reconstruction, mode: frozen, model: "-reconstruction"}
                                # [quick] make modern: reward (in representation.objectives)
     - {name: predictive-aux, algo: ddpg, objective: predictive, mode: auxiliary, model: ""}
-  bench_obs: [unrelated]       # the same on every entry of `benchmarks` (its predictive layer)
+  bench_obs: [unrelated]       # the same on every entry of `tasks` (its predictive layer)
   bench_cells:
     - {name: end-to-end, algo: ddpg, objective: predictive, mode: frozen, model: ""}
     - {name: predictive, algo: mlddpg, objective: predictive, mode: frozen, model: ""}
@@ -46,7 +46,7 @@ octopus_grid:                  # the octopus's grid (the paper's Sec. IV: one ER
   steps: 1000                  # [quick] paper: 30000 learning steps
   collect_size: 3000           # [quick] paper: 90000 (about 2 minutes here)
 
-benchmarks:                    # extra benchmarks through the same stages (README "Your own task")
+tasks:                         # extra tasks (any Gymnasium id) through the same stages (README "Your own task")
   - name: pendulum             # file-safe name of its outputs (data/runs/pendulum-...)
     env: Pendulum-v1           # a Gymnasium id with Box actions, or minari:DATASET_ID
     size: 3000                 # [quick] ERD size (collected; a Minari import keeps all)

@@ -53,10 +53,10 @@ def test_getting_started_states_the_train_defaults():
 
 
 def test_getting_started_states_the_quick_default():
-    g, o, b = P.grid, P.octopus_grid, P.benchmarks[0]
+    g, o, b = P.grid, P.octopus_grid, P.tasks[0]
     m = _one(r"ERD prefixes (\S+) and (\S+) of one (\S+) ERD, DDPG and ML-DDPG, seeds (\S+)\s+batched, "
              r"([\d,]+) learning steps with tau = ([\d.]+); the octopus on a (\S+) ERD, seeds (\S+), "
-             r"([\d,]+)\s+steps; (\S+) \(params `benchmarks`\) on a (\S+) ERD, seeds (\S+), ([\d,]+) steps",
+             r"([\d,]+)\s+steps; (\S+) \(params `tasks`\) on a (\S+) ERD, seeds (\S+), ([\d,]+) steps",
              START, "getting-started")
     assert m.groups() == (_k(g.size[0]), _k(g.size[1]), _k(P.collect.size), g.seeds,
                           _steps(P.train.steps), f"{P.train.tau:g}", _k(o.collect_size), o.seeds,

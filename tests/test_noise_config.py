@@ -171,3 +171,19 @@ def test_plants_recorded_before_the_range_rule_still_load():
         "{'theta': 0.05, 'std_fraction': 0.2, 'start': 'stationary'}"]
     with pytest.raises(DataError, match="not the centre"):
         upgrade_recorded(OctopusConfig, {"ou": {"theta": 0.05, "sigma": 0.15, "mu": 0.3}})
+
+
+def test_an_old_params_file_with_benchmarks_loads_as_tasks(tmp_path, capsys):
+    """The extra tasks' section was `benchmarks`: an old file still loads, with one line naming
+    the new key; a file that has both keeps `tasks`."""
+    from mlddpg.config.params import load_params
+
+    old = tmp_path / "old.yaml"
+    old.write_text("benchmarks:\n  - {name: pendulum, env: Pendulum-v1, size: 600, seeds: '0', steps: 100}\n")
+    p = load_params(old)
+    assert [(t.name, t.env, t.size) for t in p.tasks] == [("pendulum", "Pendulum-v1", 600)]
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and "`benchmarks` is now `tasks`" in lines[0]
+    new = tmp_path / "new.yaml"
+    new.write_text("tasks: []\n")
+    assert load_params(new).tasks == () and capsys.readouterr().err == ""

@@ -31,7 +31,7 @@ TINY = {
     "gym": {"eval_episodes": 2},
     "representation": {"objectives": ["reward"], "obs": ["unrelated"], "size": 1000,
                        "auxiliary": ["predictive"]},
-    "benchmarks": [{"name": "pendulum", "env": "Pendulum-v1", "size": 600, "seeds": "0", "steps": 100}],
+    "tasks": [{"name": "pendulum", "env": "Pendulum-v1", "size": 600, "seeds": "0", "steps": 100}],
     "study": {"learners": ["td3bc"], "obs": ["unrelated"], "size": 1000,
               # every key spelled: dvc.yaml interpolates each one
               "cells": [_cell("end-to-end", "ddpg"), _cell("reward", objective="reward", model="-reward")],

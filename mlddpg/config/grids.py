@@ -1,5 +1,5 @@
 """The pipeline's studies in params.yaml: which settings dvc.yaml's stage groups run over
-(``grid``, ``octopus_grid``, ``controls``, ``benchmarks``, ``representation``, ``online_grid``,
+(``grid``, ``octopus_grid``, ``controls``, ``tasks``, ``representation``, ``online_grid``,
 ``fqe_study``, ``study``).
 They hold selections only; each run's hyperparameters are the stage configs of
 ``config.params``."""
@@ -92,8 +92,8 @@ def file_safe_name(where: str, name: str) -> None:
 
 
 @dataclass(frozen=True)
-class BenchmarkConfig:
-    """One extra benchmark of dvc.yaml's ``bench-*`` stages: a Gymnasium id or minari:ID."""
+class TaskConfig:
+    """One extra task of dvc.yaml's ``bench-*`` stages (params ``tasks``): a Gymnasium id or minari:ID."""
 
     name: str                    # file-safe: its outputs are data/erd/<name>-s<seed>.npz, ...
     env: str
@@ -102,8 +102,8 @@ class BenchmarkConfig:
     steps: int = 20000
 
     def __post_init__(self) -> None:
-        file_safe_name("benchmarks", self.name)
-        positive(f"benchmarks.{self.name}", size=self.size, steps=self.steps)
+        file_safe_name("tasks", self.name)
+        positive(f"tasks.{self.name}", size=self.size, steps=self.steps)
 
 
 @dataclass(frozen=True)
@@ -228,4 +228,4 @@ class StudyConfig:
         other = [c.name for c in self.bench_cells if c.model]
         if other:
             raise ConfigError(f"study.bench_cells: {other[0]} needs a layer pre-trained with "
-                              "another objective, which the benchmarks' stages do not make")
+                              "another objective, which the extra tasks' stages do not make")

@@ -9,6 +9,7 @@ of a stage (``train.algo``, ``train.data``, ...) are parsed into ``TrainDefaults
 
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Literal
@@ -19,7 +20,6 @@ from mlddpg.common.errors import ConfigError
 from mlddpg.common.schema import OMIT_DEFAULT, build, positive, to_dict  # noqa: F401 (re-exported)
 from mlddpg.config.algorithms import ALGORITHMS, OBJECTIVE_NAMES
 from mlddpg.config.grids import (  # noqa: F401
-    BenchmarkConfig,
     ControlsConfig,
     FQEStudyConfig,
     GridConfig,
@@ -29,6 +29,7 @@ from mlddpg.config.grids import (  # noqa: F401
     RepresentationConfig,
     StudyCell,
     StudyConfig,
+    TaskConfig,
 )
 from mlddpg.config.learners import LEARNERS, TD3BCConfig, TD3Config
 from mlddpg.config.observation_types import check
@@ -291,7 +292,7 @@ class Params:
     grid: GridConfig = field(default_factory=GridConfig)
     octopus_grid: OctopusGridConfig = field(default_factory=OctopusGridConfig)
     controls: ControlsConfig = field(default_factory=ControlsConfig)
-    benchmarks: tuple[BenchmarkConfig, ...] = ()
+    tasks: tuple[TaskConfig, ...] = ()
     representation: RepresentationConfig = field(default_factory=RepresentationConfig)
     online_grid: OnlineGridConfig = field(default_factory=OnlineGridConfig)
     pretrain_defaults: PretrainDefaults = field(default_factory=PretrainDefaults)
@@ -330,6 +331,19 @@ def load_params(path: str | Path | None = None) -> Params:
         raise ConfigError(f"params file {p} is not valid YAML: {str(exc).splitlines()[0]}") from None
     if not isinstance(raw, dict):
         raise ConfigError(f"params file {p} must hold a mapping at the top level")
-    return build(Params, _split_sections(raw))
+    return build(Params, _split_sections(_renamed(raw, p)))
+
+
+RENAMED = {"benchmarks": "tasks"}   # an old params file's section -> its name now
+
+
+def _renamed(raw: dict, path: Path) -> dict:
+    """An old params file still loads: each renamed section is read under its new name, with
+    one line on stderr naming it."""
+    for old, new in RENAMED.items():
+        if old in raw and new not in raw:
+            print(f"{path}: section `{old}` is now `{new}` (read as `{new}`; rename it)", file=sys.stderr)
+            raw = {(new if k == old else k): v for k, v in raw.items()}
+    return raw
 
 
