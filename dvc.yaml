@@ -53,6 +53,7 @@ stages:
       - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - ${item.env}
@@ -112,6 +113,7 @@ stages:
       - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - grid.seeds
@@ -175,6 +177,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - ${item.env}
@@ -249,6 +252,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - ${item.env}
@@ -322,6 +326,7 @@ stages:
       - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - ${item.env}
@@ -375,6 +380,7 @@ stages:
       - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - octopus
@@ -434,6 +440,7 @@ stages:
       - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - octopus_grid.seeds
@@ -497,6 +504,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - ${item.env}
@@ -571,6 +579,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - ${item.env}
@@ -644,6 +653,7 @@ stages:
       - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - ${item.env}
@@ -701,6 +711,7 @@ stages:
         - mlddpg/learn
         - mlddpg/runs/__init__.py
         - mlddpg/runs/curve.py
+        - mlddpg/runs/layout.py
         - mlddpg/runs/spec.py
       params:
         - gym
@@ -759,6 +770,7 @@ stages:
       - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - tasks
@@ -822,6 +834,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - gym
@@ -895,6 +908,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - gym
@@ -966,6 +980,7 @@ stages:
       - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - gym
@@ -1030,6 +1045,7 @@ stages:
       - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - representation.size
@@ -1094,6 +1110,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - arm2
@@ -1165,6 +1182,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - arm2
@@ -1237,6 +1255,7 @@ stages:
       - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - arm2
@@ -1291,6 +1310,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - arm2
@@ -1367,6 +1387,7 @@ stages:
       - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - arm2
@@ -1498,6 +1519,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - arm2
@@ -1583,6 +1605,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - arm2
@@ -1733,6 +1756,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - ${item.env}
@@ -1804,6 +1828,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - ${item.env}
@@ -1880,6 +1905,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - ${item.env}
@@ -1969,6 +1995,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - ${item.env}
@@ -2117,6 +2144,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - arm2
@@ -2190,6 +2218,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - arm2
@@ -2263,6 +2292,7 @@ stages:
       - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - arm2
@@ -2314,6 +2344,7 @@ stages:
       - mlddpg/learn
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - gym
@@ -2364,6 +2395,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - arm2
@@ -2447,6 +2479,7 @@ stages:
       - mlddpg/pipeline/import_graph.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
+      - mlddpg/runs/layout.py
       - mlddpg/runs/spec.py
     params:
       - arm2

@@ -31,6 +31,7 @@ from mlddpg.learn import online_learning as online
 from mlddpg.learn import pretrain
 from mlddpg.learn.policy_file import load_policy
 from mlddpg.learn.trainer import Run
+from mlddpg.runs import layout
 from mlddpg.runs.spec import RunSpec, read_run_json
 
 
@@ -156,7 +157,7 @@ def online_from(p: Params, d: TrainDefaults, c: TrainConfig, env: str | None, da
 def replay_from(p: Params, d: TrainDefaults, c: TrainConfig, run_dir: Path, seeds: str | None,
                 obs: str | None, steps: int | None, objective: str) -> Built:
     """`mlddpg train --replay RUN`: RUN's seeds and obs unless given, its data's plant."""
-    info = read_run_json(run_dir / "run.json")
+    info = read_run_json(run_dir / layout.RUN)
     if "online" not in info or "replay_of" in info["online"]:
         raise UserError(f"{run_dir} is no `mlddpg train --online` run (--replay learns offline "
                         "on the data an online run collected)")

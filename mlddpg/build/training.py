@@ -13,10 +13,11 @@ from mlddpg.common.errors import UserError
 from mlddpg.common.folder_lock import hold
 from mlddpg.learn import checkpoint as checkpoints
 from mlddpg.learn import trainer
+from mlddpg.runs import layout
 from mlddpg.runs.spec import TIMING
 
-RUN_FILES = ("policy.pt", "run.json", TIMING, "curve.csv", checkpoints.NEWEST, checkpoints.PREVIOUS,
-             "eval.json", "eval.rrd", "eval.png", "fig4.png", "representation.png")  # `mlddpg eval RUN`'s too
+RUN_FILES = (layout.POLICY, layout.RUN, TIMING, layout.CURVE, checkpoints.NEWEST, checkpoints.PREVIOUS,
+             layout.EVAL, "eval.rrd", "eval.png", "fig4.png", "representation.png")  # `mlddpg eval RUN`'s too
 
 
 def prepare_run_folder(out: Path, resume: bool, force: bool) -> None:
@@ -36,7 +37,7 @@ def prepare_run_folder(out: Path, resume: bool, force: bool) -> None:
             (out / name).unlink(missing_ok=True)
         for stale in out.glob("data-s*.npz"):  # an online run's data
             stale.unlink()
-    ensure_parent(out / "curve.csv")
+    ensure_parent(out / layout.CURVE)
 
 
 def train_in(b: Built, out: Path, how: trainer.Resume,

@@ -33,6 +33,7 @@ ALGORITHMS: dict[str, Algorithm] = {a.name: a for a in (
     Algorithm("mlddpg-random", "ML-DDPG, random layer 1", "random"),
 )}
 PAIRED = ("ddpg", "mlddpg")  # the report's paired comparison: second minus first
+LAYER1_MODES = ("frozen", "auxiliary")  # train.layer1_mode: the paper's, and one that keeps learning
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 from mlddpg.common.errors import ConfigError
 from mlddpg.common.schema import positive
-from mlddpg.config.algorithms import ALGORITHMS, OBJECTIVE_NAMES, objective_suffix
+from mlddpg.config.algorithms import ALGORITHMS, LAYER1_MODES, OBJECTIVE_NAMES, PAIRED, objective_suffix
 from mlddpg.config.learners import LEARNERS
 from mlddpg.config.observation_types import OBS_TYPES, check_all
 
@@ -21,7 +21,7 @@ class GridConfig:
 
     obs: tuple[str, ...] = OBS_TYPES
     size: tuple[int, ...] = (15000, 30000, 90000)
-    algo: tuple[str, ...] = ("ddpg", "mlddpg")
+    algo: tuple[str, ...] = PAIRED
     seeds: str = "0-4"
 
     def __post_init__(self) -> None:
@@ -43,7 +43,7 @@ class OctopusGridConfig:
 
     obs: tuple[str, ...] = OBS_TYPES
     size: tuple[int, ...] = (90000,)
-    algo: tuple[str, ...] = ("ddpg", "mlddpg")
+    algo: tuple[str, ...] = PAIRED
     seeds: str = "0-2"
     steps: int = 30000
     collect_size: int = 90000
@@ -126,12 +126,12 @@ class OnlineGridConfig:
     """Learning while collecting in the pipeline (dvc.yaml ``online-*``): every run x obs x algo."""
 
     obs: tuple[str, ...] = OBS_TYPES
-    algo: tuple[str, ...] = ("ddpg", "mlddpg")
+    algo: tuple[str, ...] = PAIRED
     runs: tuple[OnlineRunConfig, ...] = (OnlineRunConfig("arm2", "arm2"),)
 
     def __post_init__(self) -> None:
         check_all(self.obs, "online_grid.obs", OBS_TYPES)
-        if any(a not in ("ddpg", "mlddpg") for a in self.algo):
+        if any(a not in PAIRED for a in self.algo):
             raise ConfigError("online_grid.algo must be among ddpg, mlddpg")
         if not self.runs:
             raise ConfigError("online_grid.runs must name at least one plant (the report reads "
@@ -156,7 +156,6 @@ class FQEStudyConfig:
         positive("fqe_study", size=self.size, steps=self.steps, snapshot_interval=self.snapshot_interval)
 
 
-LAYER1_MODES = ("frozen", "auxiliary")
 
 
 @dataclass(frozen=True)
@@ -176,7 +175,7 @@ class StudyCell:
 
     def __post_init__(self) -> None:
         file_safe_name("study.cells", self.name)
-        if self.algo not in ("ddpg", "mlddpg"):
+        if self.algo not in PAIRED:
             raise ConfigError(f"study cell {self.name}: algo must be ddpg or mlddpg, got {self.algo!r}")
         if self.objective not in OBJECTIVE_NAMES:
             raise ConfigError(f"study cell {self.name}: unknown objective {self.objective!r}; choose "

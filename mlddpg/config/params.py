@@ -18,7 +18,7 @@ import yaml
 
 from mlddpg.common.errors import ConfigError
 from mlddpg.common.schema import OMIT_DEFAULT, build, positive, to_dict  # noqa: F401 (re-exported)
-from mlddpg.config.algorithms import ALGORITHMS, OBJECTIVE_NAMES
+from mlddpg.config.algorithms import ALGORITHMS, LAYER1_MODES, OBJECTIVE_NAMES
 from mlddpg.config.grids import (  # noqa: F401
     ControlsConfig,
     FQEStudyConfig,
@@ -38,7 +38,6 @@ from mlddpg.config.plants import plant
 
 DEFAULT_PARAMS = Path("params.yaml")
 _OMIT = {OMIT_DEFAULT: True}  # a field added later: records written before it still load
-LAYER1_MODES = ("frozen", "auxiliary")  # train.layer1_mode: the paper's, and one that keeps learning
 _CHOICES = {"bn_init": ("unit", "data"), "bn_placement": ("input", "every-layer", "fixed"),
             "critic_action": ("layer2", "input"), "actor_output": ("linear", "tanh")}
 

@@ -25,6 +25,7 @@ from mlddpg.evaluate import figures, recording
 from mlddpg.evaluate.rollout import Evaluator, Rollout, zero_action_return
 from mlddpg.learn.policy_file import PolicyFile
 from mlddpg.learn.policy_file import load_policy as read_policy
+from mlddpg.runs import layout
 from mlddpg.runs.curve import CURVE_COLUMNS
 
 
@@ -100,7 +101,7 @@ def evaluate_run(run_dir: str | Path, params: Params, out: str | Path | None = N
     run_dir = Path(run_dir)
     out = Path(out) if out is not None else run_dir
     setup_threads(params.eval.threads)
-    if not (run_dir / "policy.pt").is_file():
+    if not (run_dir / layout.POLICY).is_file():
         load_policy(run_dir, params)  # says what is missing, before any folder is made
     with contextlib.ExitStack() as held:
         held.enter_context(hold(run_dir, "eval"))
@@ -139,5 +140,5 @@ def _evaluate(run_dir: Path, params: Params, out: Path, rrd, record: bool) -> di
                  out / "fig4.png")
     figures.representation(roll.first_episodes(), evaluator.tasks[0], policy.seeds[0],
                            f"layer 1 of {name}: units against the state", out / "representation.png")
-    write_text(out / "eval.json", json.dumps(result, indent=2) + "\n")
+    write_text(out / layout.EVAL, json.dumps(result, indent=2) + "\n")
     return result

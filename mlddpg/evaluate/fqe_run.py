@@ -30,6 +30,7 @@ from mlddpg.evaluate import fqe
 from mlddpg.evaluate.fqe_truth import horizon, true_values
 from mlddpg.learn.engine import COMPILE_FROM_STEPS, Engine
 from mlddpg.learn.policy_file import PolicyFile, load_policy
+from mlddpg.runs import layout
 from mlddpg.runs.spec import read_run_json
 
 FQE_FORMAT, FQE_VERSION = "mlddpg-fqe", 1
@@ -62,7 +63,7 @@ def candidates(run_dir: Path) -> list[Candidate]:
     every one of the same widths, seeds and observation type (one batch)."""
     snaps = sorted(run_dir.glob("policies/step-*.pt"), key=_step_of)
     out = [Candidate(p.stem, _step_of(p), load_policy(run_dir, p)) for p in snaps]
-    if (run_dir / "policy.pt").is_file():
+    if (run_dir / layout.POLICY).is_file():
         f = load_policy(run_dir)
         if not out or out[-1].step != int(f.train["steps"]):
             out.append(Candidate("final", int(f.train["steps"]), f))
@@ -103,7 +104,7 @@ def data_groups(run_dir: Path, f: PolicyFile, data: Path | None) -> list[DataGro
     seeds, spec = f.seeds, f.spec
     if data is not None:
         return [DataGroup(list(range(len(seeds))), str(data), _load(data))]
-    info = read_run_json(run_dir / "run.json") if (run_dir / "run.json").is_file() else {}
+    info = read_run_json(run_dir / layout.RUN) if (run_dir / layout.RUN).is_file() else {}
     online = "online" in info and "replay_of" not in info["online"]
     template = str(run_dir / "data-s{seed}.npz") if online else spec.data
     if "{seed}" in template:
@@ -235,5 +236,5 @@ def fqe_run(run_dir: str | Path, params: Params, cfg: FQEConfig, data: Path | No
                "the time limit", "min_steps": horizon(gamma)},
            "comparison": comparison}
     doc = _null(doc)
-    write_text(Path(out or run_dir) / "fqe.json", json.dumps(doc, indent=2) + "\n")
+    write_text(Path(out or run_dir) / layout.FQE, json.dumps(doc, indent=2) + "\n")
     return doc

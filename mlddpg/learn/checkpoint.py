@@ -16,9 +16,10 @@ from pathlib import Path
 
 from mlddpg.common.atomic import checksum, read_torch, save_torch
 from mlddpg.common.errors import DataError
+from mlddpg.runs import layout
 
 CHECKPOINT_FORMAT, CHECKPOINT_VERSION = "mlddpg-checkpoint", 2
-NEWEST, PREVIOUS = "checkpoint.pt", "checkpoint.prev.pt"
+NEWEST, PREVIOUS = layout.CHECKPOINT, layout.PREVIOUS_CHECKPOINT
 
 
 class Damaged(DataError):

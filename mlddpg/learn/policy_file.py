@@ -18,6 +18,7 @@ from mlddpg.common.errors import DataError
 from mlddpg.common.schema import build
 from mlddpg.config.params import NetworkConfig
 from mlddpg.learn.nets import Actor, Critic, actor_critic
+from mlddpg.runs import layout
 from mlddpg.runs.spec import RunSpec
 
 POLICY_FORMAT, POLICY_VERSION = "mlddpg-policy", 2
@@ -63,7 +64,7 @@ def _blob(path: Path) -> dict:
 def load_policy(run_dir: str | Path, file: str | Path | None = None) -> PolicyFile:
     """Read ``RUN_DIR/policy.pt`` (or the policy file ``file``, e.g. a snapshot); one DataError
     line for a missing, foreign or old file."""
-    blob = _blob(Path(file) if file is not None else Path(run_dir) / "policy.pt")
+    blob = _blob(Path(file) if file is not None else Path(run_dir) / layout.POLICY)
     spec = RunSpec.from_dict(blob["run"])
     net = build(NetworkConfig, blob["network"], "policy.network")
     k = len(spec.seeds)

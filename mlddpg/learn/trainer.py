@@ -35,6 +35,7 @@ from mlddpg.learn import engine as engines
 from mlddpg.learn import learners  # noqa: F401  (the kinds the registry names: train stages depend on them)
 from mlddpg.learn.ddpg import Learner
 from mlddpg.learn.policy_file import save_policy
+from mlddpg.runs import layout
 from mlddpg.runs.curve import write_curve
 from mlddpg.runs.spec import TIMING, RunSpec, write_run_json, write_timing
 
@@ -140,7 +141,7 @@ def _save(run: Run, st: _State, tr: Source, out: Path, code: dict | None) -> Non
     blob = {"identity": run.identity(), "engine": st.engine.as_dict(), "step": st.step,
             "learner": st.learner.state(), "curve": st.rows, "source": tr.state()}
     checkpoints.save(out, blob | ({} if code is None else {"code": code}))
-    write_curve(st.rows, out / "curve.csv")
+    write_curve(st.rows, out / layout.CURVE)
 
 
 def snapshot_path(out: Path, step: int) -> Path:
@@ -211,9 +212,9 @@ def train(run: Run, tr: Source, evaluator: CurveEvaluation, out: str | Path,
     record = run.record(st.engine)
     checkpoints.finish(out)
     tr.save(out)   # before run.json, which says the run folder is complete
-    save_policy(out / "policy.pt", run.spec, record, st.learner.actor, st.learner.critic,
+    save_policy(out / layout.POLICY, run.spec, record, st.learner.actor, st.learner.critic,
                 tr.action_mean, tr.action_std)
-    write_run_json(out / "run.json", run.spec.as_dict() | record | {
+    write_run_json(out / layout.RUN, run.spec.as_dict() | record | {
         "status": "complete", "steps": st.step, "learner": run.train.learner,
         "mlddpg_version": mlddpg.__version__})
     write_timing(out / TIMING, {"wall_seconds_last_session": time.perf_counter() - t0,

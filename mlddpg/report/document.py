@@ -18,7 +18,7 @@ import numpy as np
 from mlddpg.common.atomic import write_text
 from mlddpg.common.errors import DataError
 from mlddpg.common.threads import RULE_THREADS, setup_threads
-from mlddpg.config.algorithms import label
+from mlddpg.config.algorithms import PAIRED, label
 from mlddpg.config.params import Params, ReportConfig
 from mlddpg.config.plants import file_safe
 from mlddpg.data import erd as erd_mod
@@ -31,6 +31,7 @@ from mlddpg.report.figures import fig3, online_curves, size_label
 from mlddpg.report.policy_sections import order
 from mlddpg.report.stats import interval_cell, method_cell, paired, raw_cell, run_numbers
 from mlddpg.report.stats import number_cell as _fmt
+from mlddpg.runs import layout
 from mlddpg.runs.folders import RunData, load_evals, load_runs
 
 # The paper's Table II (2-link arm): (tau_rise [1000 steps], tau_s [1000 steps], R_f)
@@ -163,8 +164,8 @@ def headlines(table: dict) -> dict:
             continue
         ours = {(k[2], a): tuple(table[k]["algos"][a][m] for m in ("rise_time", "settling_time",
                                                                     "final_return"))
-                for k in keys for a in ("ddpg", "mlddpg")}
-        paper = {(k[2], a): PAPER_TABLE2[k][a] for k in keys for a in ("ddpg", "mlddpg")}
+                for k in keys for a in PAIRED}
+        paper = {(k[2], a): PAPER_TABLE2[k][a] for k in keys for a in PAIRED}
         out[obs] = {"ours": headline(ours), "paper_table": headline(paper),
                     "paper_stated": dict(zip(("final_performance", "rise", "settling"), stated))}
     return out
@@ -253,7 +254,7 @@ def _limits(runs: list[RunData], params: Params, bound: float) -> dict[str, list
     out = {}
     for r in sorted(runs, key=lambda r: (r.mode != "offline", order(r))):
         env = r.key[0]
-        if env in out or not (r.path / "policy.pt").is_file():
+        if env in out or not (r.path / layout.POLICY).is_file():
             continue
         pol, rec = load_policy(r.path), r.spec.get("plant")
         task = make_task(env, _run_params(params, env, rec), "eval")

@@ -13,6 +13,7 @@ from pathlib import Path
 
 from mlddpg.common.errors import DataError
 from mlddpg.report.stats import number_cell as _fmt
+from mlddpg.runs import layout
 from mlddpg.runs.folders import RunData
 
 FQE_FORMAT = "mlddpg-fqe"
@@ -21,7 +22,7 @@ FQE_FORMAT = "mlddpg-fqe"
 def load(folder: str | Path | None, runs: list[RunData]) -> list[dict]:
     """The fqe.json files of ``folder``/*/ and of each run folder, each once, by run path."""
     files = sorted(Path(folder).glob("*/fqe.json")) if folder and Path(folder).is_dir() else []
-    files += [r.path / "fqe.json" for r in runs if (r.path / "fqe.json").is_file()]
+    files += [r.path / layout.FQE for r in runs if (r.path / layout.FQE).is_file()]
     out: dict[str, dict] = {}
     for f in files:
         try:

@@ -9,6 +9,7 @@ import numpy as np
 
 from mlddpg.common.errors import DataError, UserError
 from mlddpg.config.algorithms import run_algo
+from mlddpg.runs import layout
 from mlddpg.runs.curve import CURVE_COLUMNS, is_empty, read_curve
 from mlddpg.runs.spec import read_run_json
 
@@ -67,15 +68,15 @@ def load_runs(runs_dir: str | Path) -> list[RunData]:
     folders = [p for root in roots for p in sorted(root.iterdir())
                if p.is_dir() and not p.name.startswith(".")]
     for d in folders:
-        info = d / "run.json"
+        info = d / layout.RUN
         if not info.is_file():
             raise DataError(f"{d}: run folder has no run.json (the run did not finish)")
         spec = read_run_json(info)
-        if is_empty(d / "curve.csv"):   # trained with evaluation off: nothing but its data to judge it
+        if is_empty(d / layout.CURVE):   # trained with evaluation off: nothing but its data to judge it
             k = len(spec["seeds"])
             runs.append(RunData(d, spec, np.zeros(0), {c: np.zeros((k, 0)) for c in CURVE_COLUMNS}))
             continue
-        steps, seeds, cols = read_curve(d / "curve.csv")
+        steps, seeds, cols = read_curve(d / layout.CURVE)
         if seeds != sorted(spec["seeds"]):
             raise DataError(f"{d}: curve.csv has seeds {seeds}, run.json {spec['seeds']}")
         order = [seeds.index(s) for s in spec["seeds"]]
@@ -95,7 +96,7 @@ def load_evals(evals_dir: str | Path, runs: list[Path]) -> dict[tuple, dict]:
     root, out = Path(evals_dir), {}
     mine = {Path(r).resolve() for r in runs}
     found = sorted(root.glob("*/eval.json")) if root.is_dir() else []
-    found += [Path(r) / "eval.json" for r in runs if (Path(r) / "eval.json").is_file()]
+    found += [Path(r) / layout.EVAL for r in runs if (Path(r) / layout.EVAL).is_file()]
     for path in found:
         e = read_run_json(path, ("run", "env", "obs_type", "size", "algo", "seeds"))
         if Path(e["run"]).resolve() not in mine and path.parent.resolve() not in mine:

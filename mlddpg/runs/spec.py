@@ -13,6 +13,7 @@ from pathlib import Path
 
 from mlddpg.common.atomic import write_text
 from mlddpg.common.errors import DataError
+from mlddpg.runs import layout
 
 RUN_FORMAT, RUN_VERSION = "mlddpg-run", 2
 
@@ -39,7 +40,7 @@ class RunSpec:
                    d.get("model"), d.get("objective"))
 
 
-TIMING = "timing.json"  # a run folder's measurements of its last session (.dvcignore'd)
+TIMING = layout.TIMING  # a run folder's measurements of its last session (.dvcignore'd)
 
 
 def write_timing(path: Path, record: dict) -> None:
