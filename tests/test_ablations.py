@@ -70,7 +70,7 @@ def test_tanh_actor_stays_within_the_penalty_bound(tr):
 
 
 def test_action_at_the_critic_input_learns_under_a_frozen_layer_1(tr, arm_erd):
-    layer = pretrain.random_state_layer(arm_erd, "unrelated", (0, 1), EVERY)
+    layer = pretrain.random_layer1_weights(arm_erd, "unrelated", (0, 1), EVERY)
     lr = ddpg.make_learner(18, 2, (0, 1), EVERY, CFG, layer)
     c = lr.critic
     assert c.hidden.weight.shape == (2, 100, 100)  # no action at layer 2
@@ -84,7 +84,7 @@ def test_action_at_the_critic_input_learns_under_a_frozen_layer_1(tr, arm_erd):
 
 
 def test_every_layer_batch_norm_moves_its_statistics(tr, arm_erd):
-    layer = pretrain.random_state_layer(arm_erd, "unrelated", (0,), EVERY)
+    layer = pretrain.random_layer1_weights(arm_erd, "unrelated", (0,), EVERY)
     lr = ddpg.make_learner(18, 2, (0,), EVERY, CFG, layer)
     norms = [m for m in (*lr.actor.norms, lr.critic.norm)]
     assert all(isinstance(m, BatchNorm) for m in norms) and len(norms) == 3

@@ -141,7 +141,7 @@ def test_train_layer1_mode_auxiliary_names_and_records_the_run(tmp_path, arm_erd
     run = tmp_path / "data" / "runs" / "arm2-unrelated-2000-mlddpg-self-predictive-aux"
     info = json.loads((run / "run.json").read_text())
     assert info["train"]["layer1_mode"] == "auxiliary" and info["objective"] == "self-predictive"
-    frozen = pretrain.state_layer(pretrain.load("m.pt"), (0,), NET)
+    frozen = pretrain.layer1_weights(pretrain.load("m.pt"), (0,), NET)
     ck = torch.load(run / "checkpoint.pt", weights_only=True)["learner"]
     assert not torch.equal(ck["actor"]["state.linear.weight"], frozen["linear.weight"])  # it learned
     assert set(ck["aux"]) == {"model", "opt"} and "target.linear.weight" in ck["aux"]["model"]

@@ -14,7 +14,7 @@ NET = Params().network
 
 
 def test_random_layer_is_frozen_untrained_and_normalised_by_the_data(arm_erd):
-    layer = pretrain.random_state_layer(arm_erd, "unrelated", [0, 3], NET)
+    layer = pretrain.random_layer1_weights(arm_erd, "unrelated", [0, 3], NET)
     obs = arm_erd.obs("unrelated")[0]
     np.testing.assert_allclose(layer["norm.running_mean"][1, 0].numpy(), obs.mean(0), atol=1e-5)
     np.testing.assert_allclose(layer["norm.running_var"][1, 0].numpy(), obs.var(0, ddof=1), rtol=1e-4)

@@ -145,7 +145,7 @@ def model_blob(arm_erd):
 
 
 def test_mlddpg_first_layer_copied_and_frozen(tr, model_blob):
-    layer = pretrain.state_layer(model_blob, [2, 0], NET)
+    layer = pretrain.layer1_weights(model_blob, [2, 0], NET)
     cfg = _cfg(steps=30)
     lr = ddpg.make_learner(24, 2, (2, 0), NET, cfg, layer)
     for net in (lr.actor, lr.critic):
@@ -290,9 +290,9 @@ def test_network_config_mismatch_is_refused(model_blob):
     from mlddpg.common.errors import DataError
 
     with pytest.raises(DataError, match="network"):
-        pretrain.state_layer(model_blob, [0], NetworkConfig(hidden=50))
+        pretrain.layer1_weights(model_blob, [0], NetworkConfig(hidden=50))
     with pytest.raises(DataError, match="no pre-trained model for seed 9"):
-        pretrain.state_layer(model_blob, [0, 9], NET)
+        pretrain.layer1_weights(model_blob, [0, 9], NET)
 
 
 @pytest.mark.slow
@@ -307,7 +307,7 @@ def test_short_run_learns(algo, tmp_path):
     layer = None
     if algo == "mlddpg":
         res = pretrain.fit(data, "unrelated", seeds, dataclasses.replace(P.pretrain, steps=1000), NET)
-        layer = pretrain.state_layer({"state_dict": res.model.state_dict(), "seeds": list(seeds),
+        layer = pretrain.layer1_weights({"state_dict": res.model.state_dict(), "seeds": list(seeds),
                                       "network": to_dict(NET)}, seeds, NET)
     cfg = _cfg(steps=2000, eval_interval=500, checkpoint_interval=2000, tau=0.01)
     untrained = ddpg.make_learner(18, 2, seeds, NET, cfg, layer)

@@ -41,7 +41,7 @@ def test_each_objective_falls_and_its_layer_drops_into_mlddpg(arm_erd, name):
     held = pretrain.held_out_loss(res.model, arm_erd, "unrelated", 2000, cfg)
     assert held["held_out"] and held["samples"] == 1000 and len(held["loss"]) == 2
     blob = {"state_dict": res.model.state_dict(), "seeds": [0, 1], "network": to_dict(P.network)}
-    layer = pretrain.state_layer(blob, (0, 1), P.network)
+    layer = pretrain.layer1_weights(blob, (0, 1), P.network)
     lr = ddpg.make_learner(18, 2, (0, 1), P.network, P.train, layer)
     tr = Transitions.from_erd(arm_erd, "unrelated")
     step = engine.step_function(engine.Engine(False, 1))
@@ -167,7 +167,8 @@ def test_a_sale_layer_keeps_avg_l1_norm_in_actor_critic_and_policy_file(arm_erd,
         got = pretrain.objective("sale").loss(model, b, cfg)[0]
     torch.testing.assert_close(got, want, rtol=1e-5, atol=1e-6)
     blob = {"state_dict": res.model.state_dict(), "seeds": [0, 1], "network": to_dict(P.network)}
-    lr = ddpg.make_learner(18, 2, (0, 1), P.network, P.train, pretrain.state_layer(blob, (0, 1), P.network))
+    weights = pretrain.layer1_weights(blob, (0, 1), P.network)
+    lr = ddpg.make_learner(18, 2, (0, 1), P.network, P.train, weights)
     for net in (lr.actor, lr.critic, lr.actor_target, lr.critic_target):
         assert net.state.avg_l1 and not net.state.training
         with torch.no_grad():

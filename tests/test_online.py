@@ -35,7 +35,7 @@ def _build(p: Params, algo: str = "mlddpg", seeds: str = "0-1", obs: str = "unre
            objective: str = "predictive"):
     d = dataclasses.replace(p.train_defaults, algo=algo, seeds=seeds, obs=obs)
     b = online_build.online_run(p, d, p.train, "arm2", None, p, None, None, objective)
-    return b.run, b.params, b.source, b.state_layer, b.fields
+    return b.run, b.params, b.source, b.layer1, b.fields
 
 
 def _train(p, out, algo="mlddpg", seeds="0-1", progress=None, resume=False):
@@ -144,10 +144,10 @@ def test_cli_online_writes_each_seed_s_data_as_an_erd(tmp_path, params_file):
 def test_batch_norm_starts_each_seed_from_its_own_data():
     """network.bn_init: data with per-seed data (K, N, n): seed k's running statistics are its
     own data's, so a seed does not depend on the seeds beside it."""
-    from mlddpg.learn.nets import StateLayer
+    from mlddpg.learn.nets import Layer1
 
     gens = [torch.Generator().manual_seed(s) for s in (0, 1)]
-    layer = StateLayer(2, 3, 4, gens, True, 0.01)
+    layer = Layer1(2, 3, 4, gens, True, 0.01)
     obs = torch.stack([torch.zeros(50, 3), torch.arange(150.0).reshape(50, 3)])
     layer.start_stats(obs)
     np.testing.assert_allclose(layer.norm.running_mean[0, 0], [0, 0, 0])

@@ -18,7 +18,7 @@ from mlddpg.config.params import Params
 from mlddpg.envs.make import make_builders
 from mlddpg.evaluate import probe
 from mlddpg.evaluate.rollout import zero_action_return
-from mlddpg.learn.nets import StateLayer
+from mlddpg.learn.nets import Layer1
 from mlddpg.report import stats
 from mlddpg.runs.curve import CURVE_COLUMNS, read_curve
 
@@ -218,8 +218,8 @@ def test_report_reads_a_run_folders_own_eval_and_names_runs_without_one(tmp_path
     assert "No final evaluation (`mlddpg eval RUN`, or report.evals) for: arm2-unrelated-30000-ddpg." in md
 
 
-def _layer_reading(index, obs_dim: int, bias: float) -> StateLayer:
-    layer = StateLayer(1, obs_dim, 100, [torch.Generator().manual_seed(3)], False, 0.01)
+def _layer_reading(index, obs_dim: int, bias: float) -> Layer1:
+    layer = Layer1(1, obs_dim, 100, [torch.Generator().manual_seed(3)], False, 0.01)
     with torch.no_grad():
         w = torch.zeros(obs_dim, 100)
         w[list(index)] = torch.randn(len(index), 100, generator=torch.Generator().manual_seed(4))

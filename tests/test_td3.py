@@ -54,7 +54,7 @@ def _reference(lr, opts, batch, noise, update_actor: bool, alpha):
 @pytest.mark.parametrize("name,compiled", [("td3", False), ("td3", True), ("td3bc", True)])
 def test_engine_equals_plain_autograd(tr, arm_erd, name, compiled):
     seeds = (0, 5, 9)
-    layer = pretrain.random_state_layer(arm_erd, "unrelated", seeds, NET) if name == "td3bc" else None
+    layer = pretrain.random_layer1_weights(arm_erd, "unrelated", seeds, NET) if name == "td3bc" else None
     ref = td3.make_twin_learner(18, 2, seeds, NET, CFG, layer)
     with torch.no_grad():  # start near the saturation bound so the penalty's gradient counts
         ref.actor.out.bias.add_(torch.tensor([5.0, -5.0]))

@@ -53,12 +53,12 @@ def algo(request):
 
 
 @pytest.fixture(scope="module")
-def state_layer(arm_erd):
-    return pretrain.random_state_layer(arm_erd, "unrelated", SEEDS, NET)
+def layer1(arm_erd):
+    return pretrain.random_layer1_weights(arm_erd, "unrelated", SEEDS, NET)
 
 
-def _learner(algo, state_layer):
-    lr = ddpg.make_learner(OBS, ACT, SEEDS, NET, CFG, state_layer if algo == "mlddpg" else None)
+def _learner(algo, layer1):
+    lr = ddpg.make_learner(OBS, ACT, SEEDS, NET, CFG, layer1 if algo == "mlddpg" else None)
     with torch.no_grad():
         lr.critic_target.out.bias.fill_(BIG_Q)
     return lr
@@ -82,8 +82,8 @@ def _hand_loss(lr, batch, gamma, l2):
     return (y - q).square().mean(-1) + 0.5 * l2 * penalty
 
 
-def test_critic_loss_cuts_the_bootstrap_where_terminal(algo, state_layer):
-    lr = _learner(algo, state_layer)
+def test_critic_loss_cuts_the_bootstrap_where_terminal(algo, layer1):
+    lr = _learner(algo, layer1)
     tr, idx = _synthetic()
     batch = tr.batch(idx)
     o, a, r, o2, terminal = batch
@@ -108,9 +108,9 @@ def test_critic_loss_cuts_the_bootstrap_where_terminal(algo, state_layer):
             torch.testing.assert_close(other, loss, rtol=1e-6, atol=0.0)
 
 
-def test_all_terminal_batch_ignores_the_targets(algo, state_layer):
+def test_all_terminal_batch_ignores_the_targets(algo, layer1):
     """With every row terminal the loss is mean (r - Q(o, a))^2: the targets play no part."""
-    lr = _learner(algo, state_layer)
+    lr = _learner(algo, layer1)
     tr, idx = _synthetic(seed=1)
     tr = dataclasses.replace(tr, terminal=torch.ones_like(tr.terminal))
     o, a, r = tr.batch(idx)[:3]
@@ -144,11 +144,11 @@ def _networks(lr):
                            actor_target=copy.deepcopy(lr.actor_target))
 
 
-def test_learning_step_critic_loss_with_terminals(algo, state_layer, arm_erd):
+def test_learning_step_critic_loss_with_terminals(algo, layer1, arm_erd):
     """The critic loss learning_step reports is the explicit formula on the mini-batch it
     learned from, terminals cut, for the networks as they were before the update."""
     tr = _with_terminals(arm_erd)
-    lr = _learner(algo, state_layer)
+    lr = _learner(algo, layer1)
     for _ in range(3):
         before = _networks(lr)
         (closs, aloss), batch = _learning_step(lr, tr)

@@ -53,7 +53,7 @@ def _reference_step(lr, opts, batch: Batch, cfg) -> tuple[torch.Tensor, torch.Te
 def test_engine_equals_plain_autograd(tr, arm_erd, algo, compiled, net):
     seeds = (0, 5, 9)
     cfg = dataclasses.replace(P.train, tau=0.05)
-    layer = pretrain.random_state_layer(arm_erd, "unrelated", seeds, net) if algo == "mlddpg" else None
+    layer = pretrain.random_layer1_weights(arm_erd, "unrelated", seeds, net) if algo == "mlddpg" else None
     ref = _learner(seeds, layer, cfg, net)
     fast = copy.deepcopy(ref)
     opts = [torch.optim.Adam([p for p in m.parameters() if p.requires_grad], lr=lr_)

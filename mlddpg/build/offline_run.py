@@ -23,8 +23,7 @@ from mlddpg.data.erd import ERD
 from mlddpg.data.replay import Transitions
 from mlddpg.envs.make import plant_config, plant_differences, with_plant
 from mlddpg.evaluate.during_training import CurveEvaluator, NoEvaluation
-from mlddpg.learn import auxiliary, pretrain
-from mlddpg.learn import state_layer as layer1
+from mlddpg.learn import auxiliary, layer1, pretrain
 from mlddpg.learn.trainer import Run
 from mlddpg.runs.spec import RunSpec
 
@@ -36,7 +35,7 @@ class Built:
     run: Run
     params: Params
     source: object             # data.replay.Transitions or learn.online_learning.OnlineSource
-    state_layer: dict | None
+    layer1: dict | None
     fields: dict               # the run folder template's fields (train.out)
     evaluation: bool = True    # False: the data name no env to evaluate on
     attach: Callable | None = None  # layer-1 mode auxiliary: learner -> learner (learn/auxiliary.py)
@@ -68,7 +67,7 @@ def plant_of(p: Params, erd_: ERD, data: Path, allow: bool) -> Params:
 def offline_run(p: Params, d: TrainDefaults, c: TrainConfig, erd_: ERD, data: Path,
                 model: Path | None, allow_plant: bool, objective: str | None) -> Built:
     """`mlddpg train` on ``erd_`` (the prefix of ``d.size`` transitions of file ``data``): the
-    plant the ERD recorded, the layer 1 that ``d.algo`` starts from (``learn.state_layer``).
+    plant the ERD recorded, the layer 1 that ``d.algo`` starts from (``learn.layer1``).
     ``objective`` None: the one an explicit ``model`` records, else ``pretrain.objective``."""
     if objective is None:
         explicit = model is not None and Path(model).is_file()
@@ -84,14 +83,14 @@ def offline_run(p: Params, d: TrainDefaults, c: TrainConfig, erd_: ERD, data: Pa
         raise DataError(f"{model_path}: model file not found; "
                         + pretrain_hint(model_path, data, d.obs, d.size, d.seeds))
     req = layer1.Layer1Request(erd_, d.obs, seed_list, p.network, model_path, objective)
-    state_layer = layer1.state_layer(algo.layer1, req)
+    weights = layer1.weights(algo.layer1, req)
     spec = RunSpec(env, d.algo, d.obs, seed_list, str(data), d.size,
                    None if model_path is None else str(model_path), named)
     run = Run(spec, c, p.network, to_dict(plant_config(run_params, plant(env).name)),
               learner_settings=learner_settings(p, c.learner))
     tr = Transitions.from_erd(erd_, d.obs)
     attach = auxiliary_attach(p, c, algo.layer1, objective, model_path, seed_list, tr) if aux else None
-    return Built(run, run_params, tr, None if aux else state_layer, fields,
+    return Built(run, run_params, tr, None if aux else weights, fields,
                  evaluation=erd_.meta.get("evaluation", True), attach=attach)
 
 

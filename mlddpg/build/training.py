@@ -46,5 +46,5 @@ def train_in(b: Built, out: Path, how: trainer.Resume,
     the folder's lock from before its first file is touched to the end."""
     with hold(out, "train"):
         prepare_run_folder(out, how.resume, force)
-        trainer.train(b.run, b.source, curve_evaluator(b), out, b.state_layer, resume=how,
+        trainer.train(b.run, b.source, curve_evaluator(b), out, b.layer1, resume=how,
                       progress=progress, attach=b.attach)

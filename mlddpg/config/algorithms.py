@@ -3,8 +3,8 @@
 ``learned``: layer 1 is trained with the rest (DDPG). ``pretrained``: layer 1 is the model
 network's, copied and frozen (ML-DDPG, the paper's ML-DDPG section; docs/method.md).
 ``random``: a freshly
-initialised layer 1, frozen (a control). ``mlddpg.learn.state_layer`` maps each kind to the code that
-provides it; the trainer only ever sees the resulting ``state_layer``. Adding an algorithm
+initialised layer 1, frozen (a control). ``mlddpg.learn.layer1`` maps each kind to the code that
+provides it; the trainer only ever sees the resulting ``layer1``. Adding an algorithm
 that is this loop with another layer 1 is one entry here (and a kind there if it is new).
 """
 
@@ -17,14 +17,14 @@ from typing import Literal
 from mlddpg.common.errors import ConfigError
 from mlddpg.config.learners import LEARNERS
 
-Layer1 = Literal["learned", "pretrained", "random"]
+Layer1Kind = Literal["learned", "pretrained", "random"]
 
 
 @dataclass(frozen=True)
 class Algorithm:
     name: str
     label: str        # as the report and figures name it
-    layer1: Layer1
+    layer1: Layer1Kind
 
 
 ALGORITHMS: dict[str, Algorithm] = {a.name: a for a in (

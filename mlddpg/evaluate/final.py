@@ -23,8 +23,7 @@ from mlddpg.config.params import Params
 from mlddpg.envs.make import plant_config, with_plant
 from mlddpg.evaluate import figures, recording
 from mlddpg.evaluate.rollout import Evaluator, Rollout, zero_action_return
-from mlddpg.learn.policy_file import PolicyFile
-from mlddpg.learn.policy_file import load_policy as read_policy
+from mlddpg.learn.policy_file import PolicyFile, load_policy
 from mlddpg.runs import layout
 from mlddpg.runs.curve import CURVE_COLUMNS
 
@@ -40,10 +39,10 @@ class Policy(PolicyFile):
                          self.action_mean, self.action_std, warmup=warmup)
 
 
-def load_policy(run_dir: str | Path, params: Params) -> Policy:
+def policy_on_plant(run_dir: str | Path, params: Params) -> Policy:
     """A run's final policy with ``params``' plant replaced by the one the run learned on (the
     evaluation's own keys stay those of ``params``: ``envs.make.with_plant``, the one merge)."""
-    f = read_policy(run_dir)
+    f = load_policy(run_dir)
     if str(f.plant.get("id", "")).startswith("minari:"):
         raise UserError(f"{run_dir}: trained on a Minari dataset that names no env; nothing to "
                         "evaluate on (import it with `mlddpg collect --minari ID --eval-env ENV`)")
@@ -102,7 +101,7 @@ def evaluate_run(run_dir: str | Path, params: Params, out: str | Path | None = N
     out = Path(out) if out is not None else run_dir
     setup_threads(params.eval.threads)
     if not (run_dir / layout.POLICY).is_file():
-        load_policy(run_dir, params)  # says what is missing, before any folder is made
+        policy_on_plant(run_dir, params)  # says what is missing, before any folder is made
     with contextlib.ExitStack() as held:
         held.enter_context(hold(run_dir, "eval"))
         held.enter_context(hold(out, "eval"))
@@ -110,7 +109,7 @@ def evaluate_run(run_dir: str | Path, params: Params, out: str | Path | None = N
 
 
 def _evaluate(run_dir: Path, params: Params, out: Path, rrd, record: bool) -> dict:
-    policy = load_policy(run_dir, params)
+    policy = policy_on_plant(run_dir, params)
     spec, gamma, bound = policy.spec, policy.train["gamma"], policy.train["saturation_bound"]
     evaluator = policy.evaluator()
     roll = evaluator.rollout(policy.actor, policy.critic, features=True)

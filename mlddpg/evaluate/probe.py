@@ -23,12 +23,12 @@ def r_squared(features: np.ndarray, target: np.ndarray, block: int = 50) -> np.n
     return 1 - (resid ** 2).sum(axis=0) / np.maximum(total, 1e-300)
 
 
-def input_weight_share(state_layer, index: Sequence[int]) -> np.ndarray:
+def input_weight_share(layer1, index: Sequence[int]) -> np.ndarray:
     """Per seed, the share of layer-1 weight magnitude on the inputs at ``index``, measured on
     the batch-normalised inputs (|gamma_i W_ij|), so input scale does not count."""
-    w = state_layer.linear.weight.detach().abs()
-    if state_layer.norm is not None:
-        w = w * state_layer.norm.weight.detach().abs().transpose(1, 2)
+    w = layer1.linear.weight.detach().abs()
+    if layer1.norm is not None:
+        w = w * layer1.norm.weight.detach().abs().transpose(1, 2)
     w = w.sum(dim=2).numpy()  # (K, n_in)
     return w[:, list(index)].sum(axis=1) / w.sum(axis=1)
 

@@ -65,17 +65,17 @@ def model_network(name: str, k: int, obs_dim: int, act_dim: int, net: NetworkCon
     return model
 
 
-def attach(lr, model: torch.nn.Module, objective: Objective, cfg: TrainConfig, pcfg: PretrainConfig,
+def attach(learner, model: torch.nn.Module, objective: Objective, cfg: TrainConfig, pcfg: PretrainConfig,
            pretrained: bool):
     """Share one layer 1 between the learner's online networks and ``model`` (the model's own
     where ``pretrained``, else the critic's fresh one), re-copy the targets' layer 1, rebuild
     the Adam states (the actor's without layer 1) and hang the ``Auxiliary`` on the learner."""
-    nets = {k: m for k, m in lr.modules().items() if not k.endswith("_target")}
-    targets = {k: m for k, m in lr.modules().items() if k.endswith("_target")}
+    nets = {k: m for k, m in learner.modules().items() if not k.endswith("_target")}
+    targets = {k: m for k, m in learner.modules().items() if k.endswith("_target")}
     if pretrained:
         layer = model.state
     else:
-        layer = lr.critic.state
+        layer = learner.critic.state
         if hasattr(model, "target"):
             model.target = copy.deepcopy(layer).requires_grad_(False)
         model.state = layer
@@ -83,13 +83,13 @@ def attach(lr, model: torch.nn.Module, objective: Objective, cfg: TrainConfig, p
         m.state = layer
     for t in targets.values():
         t.state = copy.deepcopy(layer).requires_grad_(False).eval()
-    lr.actor.detach_state = True
+    learner.actor.detach_state = True
     shared = {id(p) for p in layer.parameters()}
-    lr.actor_opt = Adam([p for p in lr.actor.parameters() if p.requires_grad and id(p) not in shared],
-                        cfg.actor_lr)
+    own = [p for p in learner.actor.parameters() if p.requires_grad and id(p) not in shared]
+    learner.actor_opt = Adam(own, cfg.actor_lr)
     critics = {id(p): p for k, m in nets.items() if k.startswith("critic")
                for p in m.parameters() if p.requires_grad}  # the shared layer once, in order
-    lr.critic_opt = Adam(list(critics.values()), cfg.critic_lr)
+    learner.critic_opt = Adam(list(critics.values()), cfg.critic_lr)
     head = [p for p in trainable(model) if id(p) not in shared]
-    lr.aux = Auxiliary(objective, model, Adam(head, pcfg.lr), pcfg, cfg.aux_weight)
-    return lr
+    learner.aux = Auxiliary(objective, model, Adam(head, pcfg.lr), pcfg, cfg.aux_weight)
+    return learner

@@ -100,17 +100,17 @@ def _trainable(module: torch.nn.Module) -> list[torch.Tensor]:
     return [p for p in module.parameters() if p.requires_grad]
 
 
-def with_target(module: torch.nn.Module, net: NetworkConfig, state_layer: dict | None,
+def with_target(module: torch.nn.Module, net: NetworkConfig, layer1: dict | None,
                 obs: torch.Tensor | None) -> tuple[torch.nn.Module, torch.nn.Module]:
-    """``module`` (an actor or a critic) with its layer 1 as the run asks: ``state_layer``
+    """``module`` (an actor or a critic) with its layer 1 as the run asks: ``layer1``
     copied in and frozen (ML-DDPG), or a learned one whose batch-norm statistics start at the
     observations' where ``net.data_stats``; then its target copy, which takes no gradients."""
-    if state_layer is None and net.data_stats:
+    if layer1 is None and net.data_stats:
         if obs is None:
             raise ValueError("network.bn_init: data and bn_placement: fixed need the observations")
         module.state.start_stats(obs)
-    if state_layer is not None:
-        module.state.load_state_dict(state_layer)
+    if layer1 is not None:
+        module.state.load_state_dict(layer1)
         module.state.freeze()
     target = copy.deepcopy(module).eval()
     for p in target.parameters():
@@ -119,9 +119,9 @@ def with_target(module: torch.nn.Module, net: NetworkConfig, state_layer: dict |
 
 
 def make_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkConfig,
-                 cfg: TrainConfig, state_layer: dict | None = None,
+                 cfg: TrainConfig, layer1: dict | None = None,
                  obs: torch.Tensor | None = None) -> Learner:
-    """Initialise per seed; with ``state_layer`` (ML-DDPG) copy it into both and freeze it.
+    """Initialise per seed; with ``layer1`` (ML-DDPG) copy it into both and freeze it.
 
     DDPG and ML-DDPG of the same seed share the initialisation of every other layer. With
     ``network.bn_init: data`` the observations ``obs`` (N, n) start the batch-norm statistics
@@ -130,40 +130,41 @@ def make_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkC
     """
     gens = [torch_generator(s, "agent-init") for s in seeds]
     actor, critic = actor_critic(len(seeds), obs_dim, act_dim, gens, net, cfg.saturation_bound)
-    actor, actor_target = with_target(actor, net, state_layer, obs)
-    critic, critic_target = with_target(critic, net, state_layer, obs)
+    actor, actor_target = with_target(actor, net, layer1, obs)
+    critic, critic_target = with_target(critic, net, layer1, obs)
     return Learner(tuple(seeds), actor, critic, actor_target, critic_target,
                    Adam(_trainable(actor), cfg.actor_lr), Adam(_trainable(critic), cfg.critic_lr),
                    [torch_generator(s, "train-batches") for s in seeds])
 
 
-def critic_update(lr: Learner, closs: torch.Tensor, batch: Batch) -> None:
-    """The critic's Adam step on sum_k L_critic; with ``lr.aux`` (layer-1 mode auxiliary) the
+def critic_update(learner: Learner, closs: torch.Tensor, batch: Batch) -> None:
+    """The critic's Adam step on sum_k L_critic; with ``learner.aux`` (layer-1 mode auxiliary) the
     objective's loss joins the same gradient: the critic and its shared layer 1 move by
     L_critic + aux_weight * L_objective, the objective's head by the same gradient (its own
     Adam), then the objective's ``after_step`` (an EMA copy's update)."""
-    aux = lr.aux
+    aux = learner.aux
     if aux is None:
-        lr.critic_opt.step(torch.autograd.grad(closs.sum(), lr.critic_opt.params))
+        learner.critic_opt.step(torch.autograd.grad(closs.sum(), learner.critic_opt.params))
         return
     total = (closs + aux.weight * auxiliary_loss(aux, batch)).sum()
-    grads = torch.autograd.grad(total, lr.critic_opt.params + aux.opt.params)
-    n = len(lr.critic_opt.params)
-    lr.critic_opt.step(grads[:n])
+    grads = torch.autograd.grad(total, learner.critic_opt.params + aux.opt.params)
+    n = len(learner.critic_opt.params)
+    learner.critic_opt.step(grads[:n])
     aux.opt.step(grads[n:])
     if aux.objective.after_step is not None:
         aux.objective.after_step(aux.model, aux.cfg)
 
 
-def learning_step(lr: Learner, batch: Batch, cfg: TrainConfig) -> tuple[torch.Tensor, torch.Tensor]:
+def learning_step(learner: Learner, batch: Batch, cfg: TrainConfig) -> tuple[torch.Tensor, torch.Tensor]:
     """One critic update, one actor update (with the updated critic), soft target updates.
 
     Returns the per-seed losses (K,) before the updates.
     """
-    closs = critic_loss(lr.critic, lr.critic_target, lr.actor_target, batch, cfg.gamma, cfg.critic_l2)
-    critic_update(lr, closs, batch)
-    aloss = actor_loss(lr.actor, lr.critic, batch.obs, cfg.saturation_weight, cfg.saturation_bound)
-    lr.actor_opt.step(torch.autograd.grad(aloss.sum(), lr.actor_opt.params))
-    soft_update(lr.actor_target, lr.actor, cfg.tau)
-    soft_update(lr.critic_target, lr.critic, cfg.tau)
+    closs = critic_loss(learner.critic, learner.critic_target, learner.actor_target, batch, cfg.gamma,
+                        cfg.critic_l2)
+    critic_update(learner, closs, batch)
+    aloss = actor_loss(learner.actor, learner.critic, batch.obs, cfg.saturation_weight, cfg.saturation_bound)
+    learner.actor_opt.step(torch.autograd.grad(aloss.sum(), learner.actor_opt.params))
+    soft_update(learner.actor_target, learner.actor, cfg.tau)
+    soft_update(learner.critic_target, learner.critic, cfg.tau)
     return closs.detach(), aloss.detach()

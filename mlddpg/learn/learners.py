@@ -21,13 +21,13 @@ from mlddpg.learn.engine import Engine, wrap
 
 @dataclass(frozen=True)
 class LearnerKind:
-    make: Callable       # (obs_dim, act_dim, seeds, net, cfg, state_layer, obs) -> ddpg.Learner
+    make: Callable       # (obs_dim, act_dim, seeds, net, cfg, layer1, obs) -> ddpg.Learner
     stepper: Callable    # (engine, settings: the run's learner sections) -> step
 
 
 def _ddpg_stepper(engine: Engine, settings: dict) -> Callable:
     fn = wrap(engine, ddpg, "learning_step")
-    return lambda lr, batch, cfg, n: fn(lr, batch, cfg)
+    return lambda learner, batch, cfg, n: fn(learner, batch, cfg)
 
 
 def _td3_stepper(engine: Engine, settings: dict, bc: bool = False) -> Callable:
@@ -37,9 +37,9 @@ def _td3_stepper(engine: Engine, settings: dict, bc: bool = False) -> Callable:
     alpha = build(TD3BCConfig, settings.get("td3bc", {}), "td3bc").alpha if bc else None
     fn = wrap(engine, td3, "learning_step")
 
-    def step(lr, batch, cfg, n: int):
-        noise = td3.target_noise(lr, tuple(batch.action.shape[1:]), cfg3.target_noise)
-        return fn(lr, batch, noise, cfg, cfg3, n % cfg3.policy_delay == 0, alpha)
+    def step(learner, batch, cfg, n: int):
+        noise = td3.target_noise(learner, tuple(batch.action.shape[1:]), cfg3.target_noise)
+        return fn(learner, batch, noise, cfg, cfg3, n % cfg3.policy_delay == 0, alpha)
 
     return step
 

@@ -53,7 +53,7 @@ class BatchNorm(nn.Module):
     Training mode normalises with the batch statistics and, when ``update_stats`` is on,
     moves the running statistics by ``momentum``; evaluation mode uses the running ones.
     ``fixed``: a fixed standardisation, always the running statistics (set once from the data,
-    ``StateLayer.start_stats``), scale 1 and shift 0 never learned.
+    ``Layer1.start_stats``), scale 1 and shift 0 never learned.
     """
 
     def __init__(self, k: int, dim: int, momentum: float, eps: float = 1e-5, fixed: bool = False):
@@ -99,7 +99,7 @@ def avg_l1_norm(x: torch.Tensor, eps: float = 1e-8) -> torch.Tensor:
     return x / x.abs().mean(-1, keepdim=True).clamp_min(eps)
 
 
-class StateLayer(nn.Module):
+class Layer1(nn.Module):
     """Layer 1, o -> s = relu(W BN(o) + b): the learned state (100 units).
 
     A layer pre-trained with ``sale`` is s = AvgL1Norm(W BN(o) + b) instead (``use_avg_l1``):
@@ -115,7 +115,7 @@ class StateLayer(nn.Module):
         self.frozen = False
         self.avg_l1 = False
 
-    def use_avg_l1(self) -> StateLayer:
+    def use_avg_l1(self) -> Layer1:
         """Switch the output to AvgL1Norm(W BN(o) + b), recorded in the state dict."""
         if not self.avg_l1:
             self.register_buffer("avg_l1_flag", torch.ones(self.linear.weight.shape[0]))
@@ -172,7 +172,7 @@ class Actor(nn.Module):
     def __init__(self, k, obs_dim, act_dim, hidden, gens, batch_norm, momentum, *,
                  placement: str = "input", output: str = "linear", bound: float = 5.0):
         super().__init__()
-        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum,
+        self.state = Layer1(k, obs_dim, hidden, gens, batch_norm, momentum,
                                 fixed=placement == "fixed")
         self.hidden = Linear(hidden, hidden, gens)
         self.out = Linear(hidden, act_dim, gens, bound=3e-3)
@@ -241,7 +241,7 @@ class Critic(nn.Module):
     def __init__(self, k, obs_dim, act_dim, hidden, gens, batch_norm, momentum, *,
                  placement: str = "input", action_at: str = "layer2"):
         super().__init__()
-        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum,
+        self.state = Layer1(k, obs_dim, hidden, gens, batch_norm, momentum,
                                 fixed=placement == "fixed")
         self.action_in = None
         if action_at == "input":
@@ -282,7 +282,7 @@ class ModelNetwork(nn.Module):
 
     def __init__(self, k, obs_dim, act_dim, hidden, gens, batch_norm, momentum, fixed=False):
         super().__init__()
-        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum, fixed=fixed)
+        self.state = Layer1(k, obs_dim, hidden, gens, batch_norm, momentum, fixed=fixed)
         self.hidden = Linear(hidden + act_dim, hidden, gens)
         self.next_state = Linear(hidden, hidden, gens)
         self.reward = Linear(hidden, 1, gens)

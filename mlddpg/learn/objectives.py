@@ -1,6 +1,6 @@
 """Representation objectives for pre-training layer 1, beside the paper's predictive prior.
 
-Each is one named loss on the same layer 1 (``learn.nets.StateLayer``: width, batch norm), so its
+Each is one named loss on the same layer 1 (``learn.nets.Layer1``: width, batch norm), so its
 frozen layer drops into the same ML-DDPG loop. The paper's own objective, L_m
 (``learn.pretrain.model_loss``: next learned state plus lambda_m times reward), is ``predictive``;
 the others are the contrasts the paper argues against or never tested:
@@ -15,7 +15,7 @@ the others are the contrasts the paper argues against or never tested:
   each next learned state, reward and termination (MR.Q-style) on windows inside one episode
   (``MultiStepModel``, ``Objective.window``);
 - ``sale``: TD7's state-action learned embedding, [z(o), a] -> 100 -> z-hat(o') with layer 1's
-  output AvgL1Norm(W BN(o) + b) (``nets.StateLayer.use_avg_l1``), frozen so as well.
+  output AvgL1Norm(W BN(o) + b) (``nets.Layer1.use_avg_l1``), frozen so as well.
 
 Every loss returns per-seed (K,) values (loss, first term, second term) as ``model_loss`` does.
 """
@@ -30,7 +30,7 @@ import torch
 from torch import nn
 
 from mlddpg.data.replay import Batch
-from mlddpg.learn.nets import Linear, ModelNetwork, StateLayer, frozen_stats
+from mlddpg.learn.nets import Layer1, Linear, ModelNetwork, frozen_stats
 
 
 class HeadModel(nn.Module):
@@ -39,7 +39,7 @@ class HeadModel(nn.Module):
     def __init__(self, k, obs_dim, head_in, head_out, hidden, gens, batch_norm, momentum,
                  fixed=False):
         super().__init__()
-        self.state = StateLayer(k, obs_dim, hidden, gens, batch_norm, momentum, fixed=fixed)
+        self.state = Layer1(k, obs_dim, hidden, gens, batch_norm, momentum, fixed=fixed)
         self.hidden = Linear(head_in, hidden, gens)
         self.out = Linear(hidden, head_out, gens)
 

@@ -24,7 +24,7 @@ from mlddpg.config.algorithms import OBJECTIVES
 from mlddpg.config.params import NetworkConfig, PretrainConfig, PretrainDefaults
 from mlddpg.data.erd import ERD
 from mlddpg.data.replay import Batch, Transitions, uniform_indices
-from mlddpg.learn.nets import ModelNetwork, StateLayer, frozen_stats
+from mlddpg.learn.nets import Layer1, ModelNetwork, frozen_stats
 from mlddpg.learn.objectives import EMAModelNetwork, Objective, build_head_model, ema_update, trainable
 from mlddpg.learn.optim import Adam
 
@@ -267,7 +267,7 @@ def model_objective(blob: dict) -> str:
     return blob.get("objective", "predictive")
 
 
-def state_layer(blob: dict, seeds: Sequence[int], net: NetworkConfig,
+def layer1_weights(blob: dict, seeds: Sequence[int], net: NetworkConfig,
                 source: str = "model") -> dict[str, torch.Tensor]:
     """Layer-1 state dict (weights, bias and batch norm) of the given seeds from a model file."""
     return {k[len("state."):]: v for k, v in seed_state(blob, seeds, net, source).items()
@@ -288,14 +288,14 @@ def seed_state(blob: dict, seeds: Sequence[int], net: NetworkConfig,
     return {k: v.index_select(0, idx) for k, v in blob["state_dict"].items()}
 
 
-def random_state_layer(data: ERD, obs_type: str, seeds: Sequence[int],
+def random_layer1_weights(data: ERD, obs_type: str, seeds: Sequence[int],
                        net: NetworkConfig) -> dict[str, torch.Tensor]:
     """The control "ML-DDPG with a random frozen layer 1": a freshly initialised layer (stream
     "random-state-layer", not the model's) whose batch-norm statistics are the ERD prefix's
     own input mean and variance, so it differs from ML-DDPG's layer only in not being trained."""
     obs = torch.as_tensor(np.asarray(data.obs(obs_type)[0], dtype=np.float32))
     gens = [torch_generator(s, "random-state-layer") for s in seeds]
-    layer = StateLayer(len(seeds), obs.shape[1], net.hidden, gens, net.batch_norm, net.bn_momentum,
+    layer = Layer1(len(seeds), obs.shape[1], net.hidden, gens, net.batch_norm, net.bn_momentum,
                        fixed=net.bn_placement == "fixed")
     layer.start_stats(obs)
     return layer.state_dict()

@@ -92,13 +92,13 @@ class TwinLearner(Learner):
 
 
 def make_twin_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkConfig,
-                      cfg: TrainConfig, state_layer: dict | None = None,
+                      cfg: TrainConfig, layer1: dict | None = None,
                       obs: torch.Tensor | None = None) -> TwinLearner:
     """DDPG's learner (the same draws for actor and first critic), plus a second critic."""
-    base = make_learner(obs_dim, act_dim, seeds, net, cfg, state_layer, obs)
+    base = make_learner(obs_dim, act_dim, seeds, net, cfg, layer1, obs)
     gens = [torch_generator(s, "agent-init-critic2") for s in seeds]
     _, critic2 = actor_critic(len(seeds), obs_dim, act_dim, gens, net, cfg.saturation_bound)
-    critic2, target2 = with_target(critic2, net, state_layer, obs)
+    critic2, target2 = with_target(critic2, net, layer1, obs)
     params = base.critic_opt.params + [p for p in critic2.parameters() if p.requires_grad]
     return TwinLearner(base.seeds, base.actor, base.critic, base.actor_target, base.critic_target,
                        base.actor_opt, Adam(params, cfg.critic_lr), base.gens, critic2=critic2,
@@ -106,12 +106,12 @@ def make_twin_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: Net
                        noise_gens=[torch_generator(s, "target-noise") for s in seeds])
 
 
-def target_noise(lr: TwinLearner, shape: tuple[int, int], sigma: float) -> torch.Tensor:
+def target_noise(learner: TwinLearner, shape: tuple[int, int], sigma: float) -> torch.Tensor:
     """eps ~ N(0, sigma^2), (K, B, p), seed k from its own "target-noise" stream."""
-    return torch.stack([torch.randn(shape, generator=g) for g in lr.noise_gens]) * sigma
+    return torch.stack([torch.randn(shape, generator=g) for g in learner.noise_gens]) * sigma
 
 
-def learning_step(lr: TwinLearner, batch: Batch, noise: torch.Tensor, cfg: TrainConfig,
+def learning_step(learner: TwinLearner, batch: Batch, noise: torch.Tensor, cfg: TrainConfig,
                   td3: TD3Config, update_actor: bool, bc_alpha: float | None
                   ) -> tuple[torch.Tensor, torch.Tensor]:
     """One TD3 (``bc_alpha`` None: DDPG's ``actor_loss`` on the first critic) or TD3+BC step:
@@ -119,19 +119,20 @@ def learning_step(lr: TwinLearner, batch: Batch, noise: torch.Tensor, cfg: Train
     first critic) and the soft updates of
     every target. Returns the per-seed losses (K,) before the updates (the actor's 0 when it
     was not updated)."""
-    critics, targets = (lr.critic, lr.critic2), (lr.critic_target, lr.critic2_target)
-    closs = twin_critic_loss(critics, targets, lr.actor_target, batch, noise, cfg.gamma,
+    critics, targets = (learner.critic, learner.critic2), (learner.critic_target, learner.critic2_target)
+    closs = twin_critic_loss(critics, targets, learner.actor_target, batch, noise, cfg.gamma,
                              cfg.critic_l2, td3.noise_clip, cfg.saturation_bound)
-    critic_update(lr, closs, batch)
+    critic_update(learner, closs, batch)
     if not update_actor:
         return closs.detach(), torch.zeros_like(closs).detach()
     if bc_alpha is None:
-        aloss = actor_loss(lr.actor, lr.critic, batch.obs, cfg.saturation_weight, cfg.saturation_bound)
+        aloss = actor_loss(learner.actor, learner.critic, batch.obs, cfg.saturation_weight,
+                           cfg.saturation_bound)
     else:
-        aloss = td3bc_actor_loss(lr.actor, lr.critic, batch, bc_alpha, cfg.saturation_weight,
+        aloss = td3bc_actor_loss(learner.actor, learner.critic, batch, bc_alpha, cfg.saturation_weight,
                                  cfg.saturation_bound)
-    lr.actor_opt.step(torch.autograd.grad(aloss.sum(), lr.actor_opt.params))
-    soft_update(lr.actor_target, lr.actor, cfg.tau)
+    learner.actor_opt.step(torch.autograd.grad(aloss.sum(), learner.actor_opt.params))
+    soft_update(learner.actor_target, learner.actor, cfg.tau)
     for t, c in zip(targets, critics):
         soft_update(t, c, cfg.tau)
     return closs.detach(), aloss.detach()

@@ -3,7 +3,7 @@ of ``config.learners.LEARNERS`` (DDPG, TD3, TD3+BC: ``learn.learners``).
 
 The caller (``build.training.train_in``) hands in everything the loop needs: the data source
 (a fixed ERD, ``data.replay.Transitions``, or data that grows while the run learns,
-``learn.online_learning.OnlineSource``), the layer 1 to freeze (the ``state_layer`` seam: None
+``learn.online_learning.OnlineSource``), the layer 1 to freeze (the ``layer1`` seam: None
 for DDPG, a pre-trained or random layer for ML-DDPG and its control) and the learning curve's
 evaluator (any object with ``submit``, ``results`` and ``close``;
 ``build.offline_run.curve_evaluator`` builds ``evaluate.during_training.CurveEvaluator`` on the
@@ -28,7 +28,7 @@ from mlddpg.common.errors import Interrupted, TrainingDiverged
 from mlddpg.common.interrupts import StopRequest, deferred_stop
 from mlddpg.common.schema import to_dict
 from mlddpg.common.threads import setup_threads
-from mlddpg.config.learners import learner
+from mlddpg.config.learners import learner as learner_entry
 from mlddpg.config.params import NetworkConfig, TrainConfig
 from mlddpg.learn import checkpoint as checkpoints
 from mlddpg.learn import engine as engines
@@ -122,19 +122,19 @@ class Resume:
     notify: Callable[[str], None] | None = None   # e.g. "resuming from the previous checkpoint"
 
 
-def _start(run: Run, tr: Source, out: Path, state_layer, how: Resume, attach) -> _State:
-    make = learner(run.train.learner).load().make
-    lr = make(tr.obs.shape[-1], tr.action_dim(), run.spec.seeds, run.network, run.train,
-              state_layer, tr.obs)
+def _start(run: Run, tr: Source, out: Path, layer1, how: Resume, attach) -> _State:
+    make = learner_entry(run.train.learner).load().make
+    learner = make(tr.obs.shape[-1], tr.action_dim(), run.spec.seeds, run.network, run.train,
+              layer1, tr.obs)
     if attach is not None:
-        lr = attach(lr)
+        learner = attach(learner)
     if how.resume and checkpoints.exists(out):
         ck = checkpoints.load(out, run.identity(), how.code, how.allow_code_change, how.notify)
-        lr.load_state(ck["learner"])
+        learner.load_state(ck["learner"])
         tr.load_state(ck.get("source", {}))
-        return _State(lr, engines.Engine.from_dict(ck["engine"]), int(ck["step"]),
+        return _State(learner, engines.Engine.from_dict(ck["engine"]), int(ck["step"]),
                       [list(r) for r in ck["curve"]])
-    return _State(lr, engines.choose(run.train, len(run.spec.seeds)), 0, [])
+    return _State(learner, engines.choose(run.train, len(run.spec.seeds)), 0, [])
 
 
 def _save(run: Run, st: _State, tr: Source, out: Path, code: dict | None) -> None:
@@ -162,7 +162,7 @@ def _loop(run: Run, st: _State, tr: Source, evaluator: CurveEvaluation, out: Pat
     """Learning steps until ``run.train.steps``; a stop signal ends it at the next step with a
     checkpoint of that step (``Interrupted``)."""
     cfg, seeds = run.train, run.spec.seeds
-    step_fn = learner(cfg.learner).load().stepper(st.engine, run.learner_settings)
+    step_fn = learner_entry(cfg.learner).load().stepper(st.engine, run.learner_settings)
     if hasattr(tr, "set_engine"):   # a source that learns too (online ML-DDPG's model)
         tr.set_engine(st.engine)
     while st.step < cfg.steps:
@@ -190,7 +190,7 @@ def _loop(run: Run, st: _State, tr: Source, evaluator: CurveEvaluation, out: Pat
 
 
 def train(run: Run, tr: Source, evaluator: CurveEvaluation, out: str | Path,
-          state_layer: dict | None = None, resume: bool | Resume = False,
+          layer1: dict | None = None, resume: bool | Resume = False,
           progress: Callable[[int, float | None], None] | None = None,
           attach: Callable[[Learner], Learner] | None = None) -> Path:
     """Train K seeds for ``run.train.steps`` learning steps into the run folder ``out``.
@@ -199,7 +199,7 @@ def train(run: Run, tr: Source, evaluator: CurveEvaluation, out: str | Path,
     after a checkpoint (``Interrupted``)."""
     out, t0 = Path(out), time.perf_counter()
     how = resume if isinstance(resume, Resume) else Resume(resume=resume)
-    st = _start(run, tr, out, state_layer, how, attach)
+    st = _start(run, tr, out, layer1, how, attach)
     if progress is not None and st.step:
         last = [r[2] for r in st.rows if r[0] == st.rows[-1][0]] if st.rows else None
         progress(st.step, sum(last) / len(last) if last else None)

@@ -15,7 +15,7 @@ from pathlib import Path
 import torch
 
 from mlddpg.common.errors import UserError
-from mlddpg.config.algorithms import Layer1
+from mlddpg.config.algorithms import Layer1Kind
 from mlddpg.config.params import NetworkConfig
 from mlddpg.data.erd import ERD
 from mlddpg.learn import pretrain
@@ -49,16 +49,16 @@ def _pretrained(req: Layer1Request) -> dict[str, torch.Tensor]:
     if (trained.get("size"), trained.get("seed")) != (size, seed):
         raise UserError(f"{req.model}: model was pre-trained on {trained.get('size')} transitions of "
                         f"the seed-{trained.get('seed')} ERD, not {size} of seed {seed}")
-    return pretrain.state_layer(blob, req.seeds, req.network, str(req.model))
+    return pretrain.layer1_weights(blob, req.seeds, req.network, str(req.model))
 
 
 def _random(req: Layer1Request) -> dict[str, torch.Tensor]:
-    return pretrain.random_state_layer(req.data, req.obs, req.seeds, req.network)
+    return pretrain.random_layer1_weights(req.data, req.obs, req.seeds, req.network)
 
 
-PROVIDERS: dict[Layer1, Callable[[Layer1Request], dict | None]] = {
+PROVIDERS: dict[Layer1Kind, Callable[[Layer1Request], dict | None]] = {
     "learned": _learned, "pretrained": _pretrained, "random": _random}
 
 
-def state_layer(kind: Layer1, req: Layer1Request) -> dict[str, torch.Tensor] | None:
+def weights(kind: Layer1Kind, req: Layer1Request) -> dict[str, torch.Tensor] | None:
     return PROVIDERS[kind](req)
