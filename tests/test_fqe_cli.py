@@ -142,3 +142,9 @@ def test_fqe_on_a_minari_dataset_without_an_env_gives_estimates_only(params_file
     assert "no plant to run" in row and row.endswith("| no (FQE only) |")
     final = json.loads((tmp_path / "r" / "metrics.json").read_text())["fqe"][str(run)]
     assert final["final_value"] == doc["policies"][-1]["value_mean"] and final["comparison"] is None
+
+
+def test_bad_counts_are_refused_by_the_config_naming_the_option(snap_run):
+    """`mlddpg fqe` checks nothing itself: the FQE config does, and its line names the option."""
+    _refused(["fqe", str(snap_run), "--steps", "0"], "--steps must be > 0, got 0")
+    _refused(["fqe", str(snap_run), "--truth-episodes", "-1"], "--truth-episodes must be >= 0, got -1")

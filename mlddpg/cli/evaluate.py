@@ -56,10 +56,7 @@ def fqe(
     from mlddpg.evaluate.fqe_run import fqe_run
 
     p = load_params(params)
-    if steps is not None and steps <= 0 or truth_episodes is not None and truth_episodes < 0:
-        raise UserError("--steps must be > 0 and --truth-episodes >= 0")
-    c = override(p.fqe, "fqe", steps=steps, truth_episodes=truth_episodes,
-                 threads=threads)
+    c = override(p.fqe, "fqe", steps=steps, truth_episodes=truth_episodes, threads=threads)
     doc = fqe_run(run_dir, p, c, data=data, out=out,
                   bar=lambda what, total: progress_bar(what, total, "steps"))
     cmp = doc["comparison"]
