@@ -21,8 +21,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -36,7 +34,6 @@ stages:
       - mlddpg/common/noise.py
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
-      - mlddpg/common/threads.py
       - mlddpg/config/__init__.py
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
@@ -45,16 +42,11 @@ stages:
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
-      - mlddpg/data
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/minari_io.py
       - mlddpg/envs
-      - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/during_training.py
-      - mlddpg/evaluate/rollout.py
-      - mlddpg/learn
-      - mlddpg/runs/__init__.py
-      - mlddpg/runs/curve.py
-      - mlddpg/runs/layout.py
-      - mlddpg/runs/spec.py
     params:
       - ${item.env}
       - collect.seed
@@ -77,8 +69,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -102,19 +92,13 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
-      - mlddpg/envs
-      - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/during_training.py
-      - mlddpg/evaluate/rollout.py
-      - mlddpg/learn
-      - mlddpg/runs/__init__.py
-      - mlddpg/runs/curve.py
-      - mlddpg/runs/layout.py
-      - mlddpg/runs/spec.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/pretrain.py
     params:
       - grid.seeds
       - network
@@ -299,8 +283,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -317,13 +299,27 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/evaluate
-      - mlddpg/learn
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_run.py
+      - mlddpg/evaluate/fqe_truth.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/recording.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/auxiliary.py
+      - mlddpg/learn/ddpg.py
+      - mlddpg/learn/engine.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/layout.py
@@ -348,8 +344,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -363,7 +357,6 @@ stages:
       - mlddpg/common/noise.py
       - mlddpg/common/schema.py
       - mlddpg/common/seeding.py
-      - mlddpg/common/threads.py
       - mlddpg/config/__init__.py
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
@@ -372,16 +365,11 @@ stages:
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
-      - mlddpg/data
+      - mlddpg/data/__init__.py
+      - mlddpg/data/collect.py
+      - mlddpg/data/erd.py
+      - mlddpg/data/minari_io.py
       - mlddpg/envs
-      - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/during_training.py
-      - mlddpg/evaluate/rollout.py
-      - mlddpg/learn
-      - mlddpg/runs/__init__.py
-      - mlddpg/runs/curve.py
-      - mlddpg/runs/layout.py
-      - mlddpg/runs/spec.py
     params:
       - octopus
       - octopus_grid.collect_size
@@ -404,8 +392,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -429,19 +415,13 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
-      - mlddpg/envs
-      - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/during_training.py
-      - mlddpg/evaluate/rollout.py
-      - mlddpg/learn
-      - mlddpg/runs/__init__.py
-      - mlddpg/runs/curve.py
-      - mlddpg/runs/layout.py
-      - mlddpg/runs/spec.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/pretrain.py
     params:
       - octopus_grid.seeds
       - network
@@ -626,8 +606,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -644,13 +622,27 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/evaluate
-      - mlddpg/learn
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_run.py
+      - mlddpg/evaluate/fqe_truth.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/recording.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/auxiliary.py
+      - mlddpg/learn/ddpg.py
+      - mlddpg/learn/engine.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/layout.py
@@ -679,8 +671,6 @@ stages:
         - mlddpg/build/__init__.py
         - mlddpg/build/command_params.py
         - mlddpg/build/inputs.py
-        - mlddpg/build/offline_run.py
-        - mlddpg/build/online_run.py
         - mlddpg/build/requests.py
         - mlddpg/cli/__init__.py
         - mlddpg/cli/app.py
@@ -694,7 +684,6 @@ stages:
         - mlddpg/common/noise.py
         - mlddpg/common/schema.py
         - mlddpg/common/seeding.py
-        - mlddpg/common/threads.py
         - mlddpg/config/__init__.py
         - mlddpg/config/algorithms.py
         - mlddpg/config/grids.py
@@ -703,16 +692,11 @@ stages:
         - mlddpg/config/params.py
         - mlddpg/config/plant_constants.py
         - mlddpg/config/plants.py
-        - mlddpg/data
+        - mlddpg/data/__init__.py
+        - mlddpg/data/collect.py
+        - mlddpg/data/erd.py
+        - mlddpg/data/minari_io.py
         - mlddpg/envs
-        - mlddpg/evaluate/__init__.py
-        - mlddpg/evaluate/during_training.py
-        - mlddpg/evaluate/rollout.py
-        - mlddpg/learn
-        - mlddpg/runs/__init__.py
-        - mlddpg/runs/curve.py
-        - mlddpg/runs/layout.py
-        - mlddpg/runs/spec.py
       params:
         - gym
         - tasks
@@ -734,8 +718,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -759,19 +741,13 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
-      - mlddpg/envs
-      - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/during_training.py
-      - mlddpg/evaluate/rollout.py
-      - mlddpg/learn
-      - mlddpg/runs/__init__.py
-      - mlddpg/runs/curve.py
-      - mlddpg/runs/layout.py
-      - mlddpg/runs/spec.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/pretrain.py
     params:
       - tasks
       - network
@@ -953,8 +929,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -971,13 +945,27 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/evaluate
-      - mlddpg/learn
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_run.py
+      - mlddpg/evaluate/fqe_truth.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/recording.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/auxiliary.py
+      - mlddpg/learn/ddpg.py
+      - mlddpg/learn/engine.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/layout.py
@@ -1009,8 +997,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -1034,19 +1020,13 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
-      - mlddpg/envs
-      - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/during_training.py
-      - mlddpg/evaluate/rollout.py
-      - mlddpg/learn
-      - mlddpg/runs/__init__.py
-      - mlddpg/runs/curve.py
-      - mlddpg/runs/layout.py
-      - mlddpg/runs/spec.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/pretrain.py
     params:
       - representation.size
       - grid.seeds
@@ -1228,8 +1208,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -1246,13 +1224,27 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/evaluate
-      - mlddpg/learn
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_run.py
+      - mlddpg/evaluate/fqe_truth.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/recording.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/auxiliary.py
+      - mlddpg/learn/ddpg.py
+      - mlddpg/learn/engine.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/layout.py
@@ -1360,8 +1352,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -1378,13 +1368,27 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/evaluate
-      - mlddpg/learn
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_run.py
+      - mlddpg/evaluate/fqe_truth.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/recording.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/auxiliary.py
+      - mlddpg/learn/ddpg.py
+      - mlddpg/learn/engine.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/layout.py
@@ -1414,8 +1418,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -1438,17 +1440,19 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
-      - mlddpg/learn
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/report
       - mlddpg/runs
     params:
@@ -1656,8 +1660,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -1680,17 +1682,19 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
-      - mlddpg/learn
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/report
       - mlddpg/runs
     params:
@@ -2042,8 +2046,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -2066,17 +2068,19 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
-      - mlddpg/learn
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/report
       - mlddpg/runs
     params:
@@ -2265,8 +2269,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -2283,13 +2285,27 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/evaluate
-      - mlddpg/learn
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_run.py
+      - mlddpg/evaluate/fqe_truth.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/recording.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/auxiliary.py
+      - mlddpg/learn/ddpg.py
+      - mlddpg/learn/engine.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/layout.py
@@ -2317,8 +2333,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -2335,13 +2349,27 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
-      - mlddpg/evaluate
-      - mlddpg/learn
+      - mlddpg/evaluate/__init__.py
+      - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/final.py
+      - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_run.py
+      - mlddpg/evaluate/fqe_truth.py
+      - mlddpg/evaluate/probe.py
+      - mlddpg/evaluate/recording.py
+      - mlddpg/evaluate/rollout.py
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/auxiliary.py
+      - mlddpg/learn/ddpg.py
+      - mlddpg/learn/engine.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/runs/__init__.py
       - mlddpg/runs/curve.py
       - mlddpg/runs/layout.py
@@ -2539,8 +2567,6 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
-      - mlddpg/build/offline_run.py
-      - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -2563,17 +2589,19 @@ stages:
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
       - mlddpg/data/__init__.py
-      - mlddpg/data/collect.py
       - mlddpg/data/erd.py
-      - mlddpg/data/online_data.py
       - mlddpg/data/replay.py
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
-      - mlddpg/evaluate/during_training.py
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
-      - mlddpg/learn
+      - mlddpg/learn/__init__.py
+      - mlddpg/learn/nets.py
+      - mlddpg/learn/objectives.py
+      - mlddpg/learn/optim.py
+      - mlddpg/learn/policy_file.py
+      - mlddpg/learn/pretrain.py
       - mlddpg/report
       - mlddpg/runs
     params:
