@@ -20,14 +20,13 @@ from pathlib import Path
 import numpy as np
 
 from mlddpg.common.atomic import write_text
-from mlddpg.common.seeding import numpy_rng
-from mlddpg.config.params import ReportConfig, load_params
+from mlddpg.config.params import load_params
 from mlddpg.data.collect import collect
 from mlddpg.envs.make import with_plant
 from mlddpg.report.document import build_report
 from mlddpg.report.figures import mean_curves
-from mlddpg.report.metrics import curve_metrics, final_window, first_reach
-from mlddpg.report.stats import hierarchical_bootstrap, interval, interval_cell, raw_cell
+from mlddpg.report.stats import interval_cell, raw_cell
+from mlddpg.report.studies import fidelity
 from mlddpg.runs.folders import load_runs
 
 
@@ -58,32 +57,15 @@ def _report(exp: Path, baseline: Path, params) -> dict:
 
 
 def arm_data(params, plant: dict, size: int = 30000) -> dict:
-    """The arm's exploration data: joint-angle spread and the actuator limit in data std."""
+    """The arm's exploration data (``fidelity.arm_exploration``) of a fresh collection."""
     erd = collect(with_plant(params, "arm2", plant), "arm2", size, 0)
-    theta, u = erd.arrays["state"][:, :2], erd.arrays["action"]
-    return {"theta1_std": float(theta[:, 0].std()),
-            "theta1_beyond_0.5": float((np.abs(theta[:, 0]) > 0.5).mean()),
-            "action_std": [float(s) for s in u.std(0)],
-            "limit_in_std": float(1.0 / u.std(0).mean())}
+    return fidelity.arm_exploration(erd.arrays["state"], erd.arrays["action"])
 
 
 def octopus_data(params, plant: dict, size: int = 10000) -> dict:
-    """The octopus's exploration data: how near its episodes come to the food."""
+    """The octopus's exploration data (``fidelity.octopus_exploration``) of a fresh collection."""
     erd = collect(with_plant(params, "octopus", plant), "octopus", size, 0)
-    a, u = erd.arrays, erd.arrays["action"]
-    ep = a["episode"]
-    reward = a["reward"]
-    touched = np.array([a["terminated"][ep == e].any() for e in np.unique(ep)])
-    # r = -2 - D without a touch: D is recoverable on the steps that did not touch
-    dist = np.where(a["terminated"], 0.0, -2.0 - reward)
-    nearest = np.array([dist[ep == e].min() for e in np.unique(ep)])
-    return {"episodes": int(len(touched)), "touch_share": float(touched.mean()),
-            "nearest_median": float(np.median(nearest)),
-            "nearest_min": float(nearest.min()),
-            "steps_within_1m": float((dist < 1.0).mean()),
-            "steps_within_1.5m": float((dist < 1.5).mean()),
-            "activation_mean": float(u.mean()), "activation_std": float(u.std()),
-            "at_bounds": float(((u <= 0) | (u >= 1)).mean())}
+    return fidelity.octopus_exploration(erd.arrays)
 
 
 def _cell(m: dict, key: str, scale: float = 1.0, digits: int = 1) -> str:
@@ -158,43 +140,18 @@ def data_tables(params, results_plants: dict) -> list[str]:
     return (lines if len(lines) > 2 else []) + octo
 
 
-def _final(run, col: str) -> np.ndarray:
-    """Each seed's mean of ``col`` over the report's final window."""
-    n = final_window(ReportConfig().final_steps, run.eval_interval)
-    return run.curve[col][:, -n:].mean(axis=1)
-
-
 def per_run(exp: Path) -> dict:
-    """Per (setting, algo): each seed's raw final return per 1000 control steps (the mean
-    reward x 1000, comparable across control rates), the depth of the seed-mean curve's
-    worst evaluation and the critic's mean Q over the realised discounted return."""
-    out = {}
-    for run in load_runs(exp / "report-runs"):
-        if run.path.resolve().parent != (exp / "data" / "runs").resolve():
-            continue  # a linked baseline, not this experiment's run
-        q, g = _final(run, "mean_q"), _final(run, "discounted_return")
-        plant = run.spec.get("plant", {})
-        steps = round(plant["episode_seconds"] / plant["control_dt"]) if "episode_seconds" in plant \
-            else 1000  # the arm's episode in control steps (25 Hz: 500)
-        per_seed = [curve_metrics(c, run.eval_interval) for c in run.curve["return"]]
-        out[(run.key, run.algo)] = {"seeds": run.seeds, "raw": _final(run, "return") * 1000 / steps,
-                                    "worst": float(run.curve["return"].mean(axis=0).min())
-                                    * 1000 / steps,
-                                    "q_over_g": float(np.mean(q / g)),
-                                    "reach": [first_reach(run.curve["return"] * 1000 / steps,
-                                                          level, run.eval_interval)
-                                              for level in LEVELS.get(run.key[0], ())],
-                                    "rise": np.array([m.rise_time for m in per_seed]),
-                                    "settle": np.array([m.settling_time for m in per_seed])}
-    return out
+    """Per (setting, algo) of the experiment's own runs: ``fidelity.run_summary``."""
+    return {(run.key, run.algo): fidelity.run_summary(run) for run in load_runs(exp / "report-runs")
+            if run.path.resolve().parent == (exp / "data" / "runs").resolve()}  # not a linked baseline
 
 
 def reach_tables(runs: dict) -> list[str]:
     """Per plant, experiment, setting and algorithm: the first learning step (thousands) at
     which the seed-mean curve, averaged over 1,000 steps, reaches each raw return level of
-    ``LEVELS`` (``metrics.first_reach``)."""
+    ``fidelity.LEVELS`` (``metrics.first_reach``)."""
     lines: list[str] = []
-    for env, levels in LEVELS.items():
+    for env, levels in fidelity.LEVELS.items():
         rows = [(name, key, algo, r) for name, by_run in runs.items()
                 for (key, algo), r in sorted(by_run.items()) if key[0] == env]
         if not rows:
@@ -209,22 +166,9 @@ def reach_tables(runs: dict) -> list[str]:
     return lines
 
 
-# raw return levels: the arm's of the SB3 control's table (its do-nothing policy scores about
-# -585), the octopus's between its do-nothing -178 and its best policies' -60
-LEVELS = {"arm2": (-500, -400, -300, -200), "octopus": (-150, -125, -100, -75)}
-BASE = {"arm2": "arm-defaults", "octopus": "octo-defaults"}  # each plant's defaults experiment
-# the ablations' own defaults (10 seeds on the arm; the octopus's with both algorithms)
-BASE_OF = {"abl-": "abl-defaults", "octo-abl-": "octo-abl-defaults"}
-
-
-def _base(name: str, plant: str) -> str:
-    return next((b for prefix, b in BASE_OF.items() if name.startswith(prefix)), BASE.get(plant, ""))
-
-
-def _change(r: dict, b: dict, key: str, rng, samples: int, scale: float = 1.0) -> str:
+def _change(m: dict) -> str:
     """The experiment minus the defaults, seed by seed: mean [95% t-interval] (n)."""
-    cell = interval_cell(interval((r[key] - b[key]) / scale, rng, samples), digits=1, signed=True)
-    return cell + (f" ({len(r[key])})" if len(r[key]) >= 3 else " (values)")
+    return interval_cell(m, digits=1, signed=True) + (f" ({m['n']})" if m["n"] >= 3 else " (values)")
 
 
 def change_tables(runs: dict, samples: int = 10000) -> list[str]:
@@ -235,57 +179,42 @@ def change_tables(runs: dict, samples: int = 10000) -> list[str]:
              "mean Q / realised G |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for name, by_run in runs.items():
         for (key, algo), r in sorted(by_run.items()):
-            base = _base(name, key[0])
-            b = runs.get(base, {}).get((key, algo))
-            cells = ["-"] * 3
-            if b is not None and name != base and r["seeds"] == b["seeds"]:
-                rng = numpy_rng(0, f"fidelity/{name}/{algo}")
-                cells = [_change(r, b, "raw", rng, samples), _change(r, b, "rise", rng, samples, 1000),
-                         _change(r, b, "settle", rng, samples, 1000)]
+            changes = fidelity.defaults_change(runs, name, key, algo, samples)
+            cells = ["-"] * 3 if changes is None else [_change(m) for m in changes]
             lines.append(f"| {name} | {key[0]} o_{key[1]} {key[2] // 1000}K | {algo} | "
                          f"{' | '.join(cells)} | {r['worst']:.0f} | {r['q_over_g']:.2f} |")
     return lines
 
 
-def _hier(groups: list[np.ndarray], name: str, samples: int) -> str:
-    """"mean [hierarchical 95%] / [t over ERD means]" of per-ERD per-seed values."""
-    h = hierarchical_bootstrap(groups, numpy_rng(0, f"fidelity/{name}"), samples)
+def _hier(h: dict) -> str:
+    """"mean [hierarchical 95%] / [t over ERD means]" of ``fidelity.over_erds``."""
     cell = lambda m: interval_cell(m, digits=1, signed=True)  # noqa: E731
     return f"{cell(h)} / {cell(h['over_groups'])}"
 
 
 def erd_tables(runs: dict, samples: int = 10000) -> list[str]:
     """The independent ERDs (erd-s*): ML-DDPG minus DDPG seed by seed inside every ERD, and
-    each algorithm's data-size trend (the larger prefix minus the smaller, the same learner
-    seed on nested prefixes of one ERD), each over ERDs then seeds (``hierarchical_bootstrap``)."""
-    erds = sorted(n for n in runs if n.startswith("erd-"))
+    each algorithm's data-size trend (``fidelity.erd_trend``), each over ERDs then seeds."""
+    erds = fidelity.erd_names(runs)
     if len(erds) < 2:
         return []
-    keys = sorted({k for n in erds for (k, _) in runs[n]})
-    raw = {(n, k, a): runs[n][(k, a)]["raw"] for n in erds for (k, a) in runs[n]}
+    keys, raw = fidelity.erd_raw(runs, erds)
     lines = [f"Independent ERDs: {', '.join(erds)}; raw final return per 1000 control steps; "
              "mean [95% hierarchical bootstrap, ERDs then seeds] / [95% t-interval over the ERD "
              "means, df = ERDs - 1]", "",
              "| setting | ERDs x seeds | ML-DDPG - DDPG | per ERD (mean of 5 paired differences) |",
              "| --- | --- | --- | --- |"]
     for k in keys:
-        diffs = [raw[(n, k, "mlddpg")] - raw[(n, k, "ddpg")] for n in erds]
+        diffs = fidelity.erd_differences(raw, erds, k)
         per = ", ".join(f"{d.mean():+.1f}" for d in diffs)
         lines.append(f"| {k[0]} o_{k[1]} {k[2] // 1000}K | {len(erds)} x {len(diffs[0])} | "
-                     f"{_hier(diffs, f'erd/{k}', samples)} | {per} |")
-    sizes = sorted({k[2] for k in keys})
+                     f"{_hier(fidelity.over_erds(diffs, f'erd/{k}', samples))} | {per} |")
     lines += ["", "| algo | prefix | mean raw R | change from the smaller prefix |",
               "| --- | --- | --- | --- |"]
     for algo in ("ddpg", "mlddpg"):
-        for i, size in enumerate(sizes):
-            k = next(x for x in keys if x[2] == size)
-            level = _hier([raw[(n, k, algo)] for n in erds], f"erd/{algo}/{size}", samples)
-            change = "-"
-            if i:
-                small = next(x for x in keys if x[2] == sizes[i - 1])
-                change = _hier([raw[(n, k, algo)] - raw[(n, small, algo)] for n in erds],
-                               f"erd/{algo}/{size}-{sizes[i - 1]}", samples)
-            lines.append(f"| {algo} | {size // 1000}K | {level} | {change} |")
+        for size, level, step in fidelity.erd_trend(raw, erds, keys, algo, samples):
+            lines.append(f"| {algo} | {size // 1000}K | {_hier(level)} | "
+                         f"{'-' if step is None else _hier(step)} |")
     return lines
 
 

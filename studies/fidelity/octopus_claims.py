@@ -19,26 +19,14 @@ from pathlib import Path
 
 import numpy as np
 
-from mlddpg.report.stats import interval, interval_cell
+from mlddpg.report.stats import interval_cell
+from mlddpg.report.studies import octopus
 from mlddpg.runs.folders import load_evals, load_runs
-
-FINAL_EVALS = 10
-
-
-def _first_touch_step(steps: np.ndarray, ended: np.ndarray) -> int | None:
-    """The learning step of the first evaluation that touched the food; None if none did."""
-    hits = np.flatnonzero(ended > 0)
-    return int(steps[hits[0]]) if len(hits) else None
 
 
 def _first_touch(steps: np.ndarray, ended: np.ndarray) -> str:
-    at = _first_touch_step(steps, ended)
+    at = octopus.first_touch_step(steps, ended)
     return "never" if at is None else f"{at:,}"
-
-
-def _of_seed(entries: list[dict], seed: int) -> dict | None:
-    """The entry of ``seed`` in an eval.json list of per-seed results."""
-    return next((s for s in entries if s["seed"] == seed), None)
 
 
 def _episode(e: dict | None, warmup: int = 0) -> str:
@@ -48,33 +36,22 @@ def _episode(e: dict | None, warmup: int = 0) -> str:
     return f"{e['steps'] - warmup} actions" if e["terminated"] else "no touch"
 
 
-def _episodes(ev: dict | None) -> tuple[list[dict], dict | None, int]:
-    """A run's eval.json: its final per-seed entries, the generalisation test (or None) and
-    that test's random actions."""
-    gen = ev.get("generalisation") if ev else None
-    return (ev["seeds"] if ev else []), gen, (gen["random_actions"] if gen else 0)
-
-
 def rows(runs: list, evals: dict) -> list[str]:
     lines = ["| run | seed | first touch at step | last 10 evaluations touching | final policy "
              "| after 2 s random | beyond +-5 std | max abs command [std] |",
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in runs:
-        finals, gen, warm = _episodes(evals.get((r.key, r.algo)))
+        finals, gen, warm = octopus.episodes(evals.get((r.key, r.algo)))
         for i, seed in enumerate(r.seeds):
-            final = _of_seed(finals, seed)
-            after = _of_seed(gen["seeds"], seed) if gen else None
+            final = octopus.of_seed(finals, seed)
+            after = octopus.of_seed(gen["seeds"], seed) if gen else None
             ended = r.curve["terminated_share"][i]
             sat = "-" if final is None else f"{final['saturation_share']:.2f}"
             top = "-" if final is None else f"{final['max_abs_action']:.1f}"
             lines.append(f"| {r.path.name} | {seed} | {_first_touch(r.steps, ended)} | "
-                         f"{(ended[-FINAL_EVALS:] > 0).mean():.1f} | {_episode(final)} | "
+                         f"{octopus.final_touch_share(ended):.1f} | {_episode(final)} | "
                          f"{_episode(after, warm)} | {sat} | {top} |")
     return lines
-
-
-def _actions(e: dict | None, warmup: int = 0) -> float | None:
-    return float(e["steps"] - warmup) if e is not None and e["terminated"] else None
 
 
 def summary(runs: list, evals: dict) -> list[str]:
@@ -85,15 +62,12 @@ def summary(runs: list, evals: dict) -> list[str]:
              "| actions after the excitation | first touching evaluation [steps] |",
              "| --- | --- | --- | --- | --- | --- | --- |"]
     for r in runs:
-        finals, gen, warm = _episodes(evals.get((r.key, r.algo)))
-        final = [_actions(_of_seed(finals, seed)) for seed in r.seeds]
-        after = [_actions(_of_seed(gen["seeds"], seed) if gen else None, warm) for seed in r.seeds]
-        first = [at for e in r.curve["terminated_share"]
-                 if (at := _first_touch_step(r.steps, e)) is not None]
-        cell = lambda xs: interval_cell(interval([x for x in xs if x is not None]), digits=0)  # noqa: E731
-        lines.append(f"| {r.path.name} | {len(r.seeds)} | {sum(x is not None for x in final)} | "
-                     f"{cell(final)} | {sum(x is not None for x in after)} | {cell(after)} | "
-                     f"{interval_cell(interval(first), digits=0)} ({len(first)} touched) |")
+        c = octopus.run_claims(r, evals.get((r.key, r.algo)))
+        touches = lambda xs: sum(x is not None for x in xs)  # noqa: E731
+        lines.append(f"| {r.path.name} | {c['seeds']} | {touches(c['final'])} | "
+                     f"{interval_cell(c['final_interval'], digits=0)} | {touches(c['after'])} | "
+                     f"{interval_cell(c['after_interval'], digits=0)} | "
+                     f"{interval_cell(c['first_interval'], digits=0)} ({len(c['first'])} touched) |")
     return lines
 
 

@@ -17,6 +17,7 @@ import torch
 
 from mlddpg.data import erd as erd_mod
 from mlddpg.learn.policy_file import load_policy
+from mlddpg.report.studies import penalty
 
 
 def main() -> None:
@@ -35,7 +36,8 @@ def main() -> None:
         with torch.no_grad():
             a = pol.actor.greedy()(o.expand(len(pol.seeds), *o.shape)).numpy()
         bound = float(pol.train["saturation_bound"])
-        print(f"| {run} | {len(o)} | {(np.abs(a) > bound).mean():.3f} | {np.abs(a).max():.1f} |")
+        b = penalty.beyond_bound(a, bound)
+        print(f"| {run} | {len(o)} | {b['share']:.3f} | {b['max_abs']:.1f} |")
 
 
 if __name__ == "__main__":

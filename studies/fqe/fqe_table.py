@@ -12,16 +12,15 @@ from mlddpg.common.atomic import write_text
 from mlddpg.report import fqe_section
 from mlddpg.report.figures import fqe_scatter
 from mlddpg.report.stats import number_cell as fmt
+from mlddpg.report.studies import fqe_study
 from mlddpg.runs.folders import load_runs
 
 
 def per_snapshot(doc: dict) -> list[str]:
     lines = ["", f"### {Path(doc['run']).name}", "",
              "| policy | FQE (seed mean) | truth (seed mean) | FQE - truth |", "| --- | --- | --- | --- |"]
-    for p in doc["policies"]:
-        gap = None if p["truth_mean"] is None else p["value_mean"] - p["truth_mean"]
-        lines.append(f"| {p['name']} | {fmt(p['value_mean'], 2)} | {fmt(p['truth_mean'], 2)} | "
-                     f"{fmt(gap, 2)} |")
+    for p in fqe_study.snapshot_gaps(doc):
+        lines.append(f"| {p['name']} | {fmt(p['value'], 2)} | {fmt(p['truth'], 2)} | {fmt(p['gap'], 2)} |")
     return lines
 
 

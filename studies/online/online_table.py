@@ -15,6 +15,7 @@ import sys
 
 from mlddpg.config.algorithms import label
 from mlddpg.report.stats import raw_cell
+from mlddpg.report.studies import online_study
 
 NAMES = {"online": "online", "replay": "offline on the online data"}
 
@@ -27,32 +28,26 @@ def _row(obs: str, data: str, algo: str, n: dict) -> str:
             f"{n['overestimation']:.1f} |")
 
 
+def _comparison(obs: str, a: tuple, b: tuple, p: dict) -> str:
+    name = lambda x: f"{label(x[1])} {NAMES[x[0]]}"  # noqa: E731
+    c = lambda d: f"{d['mean']:+.1f} [{d['ci_low']:+.1f}, {d['ci_high']:+.1f}]"  # noqa: E731
+    r = p["final_return"]
+    return (f"| o_{obs} | {name(a)} minus {name(b)} | {p['n_pairs']} | "
+            f"{c(p['raw_final_return'])} | {r['mean']:+.3f} [{r['ci_low']:+.3f}, "
+            f"{r['ci_high']:+.3f}] |")
+
+
 def table(m: dict, env: str) -> list[str]:
     lines = ["| obs | data | algo | seeds | raw final return | R_f | tau_rise | tau_s | "
              "tip distance [m] | overestimation |", "|" + " --- |" * 10]
-    online = m.get("online", {}).get(env, {})
-    for obs in sorted(set(m.get(env, {})) | set(online), key=lambda o: o != "unrelated"):
-        for size, cell in sorted(m.get(env, {}).get(obs, {}).items(), key=lambda kv: int(kv[0])):
-            for algo in ("ddpg", "mlddpg"):
-                if algo in cell:
-                    lines.append(_row(obs, f"ERD {int(size) // 1000}K (offline)", algo, cell[algo]))
-        for name, n in online.get(obs, {}).items():
-            if name == "paired":
-                continue
-            mode, algo = name.split("/")
+    for obs in online_study.observation_types(m, env):
+        for size, algo, n in online_study.offline_cells(m, env, obs):
+            lines.append(_row(obs, f"ERD {size // 1000}K (offline)", algo, n))
+        for mode, algo, n in online_study.online_cells(m, env, obs):
             lines.append(_row(obs, f"{NAMES[mode]} ({n['data_per_seed']:,} per seed)", algo, n))
     lines += ["", "| obs | comparison (first minus second) | pairs | raw final return | R_f |",
               "| --- | --- | --- | --- | --- |"]
-    for obs, node in online.items():
-        for what, p in node.get("paired", {}).items():
-            a, b = what.split(" - ")
-            name = lambda x: f"{label(x.split('/')[1])} {NAMES[x.split('/')[0]]}"  # noqa: E731
-            c = lambda d: f"{d['mean']:+.1f} [{d['ci_low']:+.1f}, {d['ci_high']:+.1f}]"  # noqa: E731
-            r = p["final_return"]
-            lines.append(f"| o_{obs} | {name(a)} minus {name(b)} | {p['n_pairs']} | "
-                         f"{c(p['raw_final_return'])} | {r['mean']:+.3f} [{r['ci_low']:+.3f}, "
-                         f"{r['ci_high']:+.3f}] |")
-    return lines
+    return lines + [_comparison(*c) for c in online_study.comparisons(m, env)]
 
 
 if __name__ == "__main__":

@@ -16,15 +16,8 @@ import json
 from pathlib import Path
 
 from mlddpg.config.algorithms import label
-from mlddpg.report.document import PAPER_TABLE2
 from mlddpg.report.stats import interval_cell, method_cell
-
-
-def _settings(m: dict):
-    for env in ("arm2", "octopus"):
-        for obs in ("unrelated", "redundant"):
-            for size, node in sorted(m.get(env, {}).get(obs, {}).items(), key=lambda kv: int(kv[0])):
-                yield env, obs, int(size), node
+from mlddpg.report.studies import results
 
 
 def _num(v, scale=1.0, digits=1) -> str:
@@ -34,13 +27,13 @@ def _num(v, scale=1.0, digits=1) -> str:
 def table2(now: dict, before: dict) -> list[str]:
     lines = ["| env | obs | ERD | algo | tau_rise | tau_s | tau_s robust | R_f | raw R | tip distance |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for env, obs, size, node in _settings(now):
-        old = before.get(env, {}).get(obs, {}).get(str(size), {})
+    for env, obs, size, node in results.settings(now):
+        old = results.previous(before, env, obs, size)
         for algo in ("ddpg", "mlddpg"):
             n, o = node.get(algo), old.get(algo, {})
             if n is None:
                 continue
-            paper = PAPER_TABLE2.get((env, obs, size), {}).get(algo)
+            paper = results.paper_cells(env, obs, size, algo)
             cells = []
             for i, (k, scale, digits) in enumerate((("rise_time", 1000, 1), ("settling_time", 1000, 1))):
                 cell = f"{_num(n[k], scale, digits)} ({_num(o.get(k), scale, digits)})"
@@ -58,7 +51,7 @@ def table2(now: dict, before: dict) -> list[str]:
 def per_seed(now: dict) -> list[str]:
     lines = ["| env | obs | ERD | algo | n, interval | tau_rise | tau_s | R_f |",
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for env, obs, size, node in _settings(now):
+    for env, obs, size, node in results.settings(now):
         for algo in ("ddpg", "mlddpg"):
             n = node.get(algo)
             if n is None:
@@ -75,11 +68,11 @@ def paired(now: dict, before: dict) -> list[str]:
     lines = ["| env | obs | ERD | n, interval | raw R | (previous, its own method) | R_f "
              "| R_f of the seed-averaged curves | tip distance |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
-    for env, obs, size, node in _settings(now):
+    for env, obs, size, node in results.settings(now):
         p = node.get("paired")
         if p is None:
             continue
-        old = before.get(env, {}).get(obs, {}).get(str(size), {}).get("paired", {})
+        old = results.previous(before, env, obs, size).get("paired", {})
         prev_cell = interval_cell(old.get("raw_final_return"), digits=0, signed=True)
         flip = " (sign differs)" if p["final_return"].get("sign_differs") else ""
         lines.append(f"| {env} | {obs} | {size // 1000}K | {method_cell(p['raw_final_return'])} | "
@@ -93,11 +86,9 @@ def paired(now: dict, before: dict) -> list[str]:
 def headline(now: dict) -> list[str]:
     lines = ["| obs | number | ours | the paper's Table II, same formula | the paper states |",
              "| --- | --- | --- | --- | --- |"]
-    for obs, h in now.get("headline_percentages", {}).items():
-        for name in ("final_performance", "rise", "settling"):
-            cells = ["-" if h[k][name] is None else f"{h[k][name]:+.1f}%"
-                     for k in ("ours", "paper_table", "paper_stated")]
-            lines.append(f"| o_{obs} | {name.replace('_', ' ')} | " + " | ".join(cells) + " |")
+    for obs, name, values in results.headline_rows(now):
+        cells = ["-" if v is None else f"{v:+.1f}%" for v in values]
+        lines.append(f"| o_{obs} | {name.replace('_', ' ')} | " + " | ".join(cells) + " |")
     return lines
 
 
