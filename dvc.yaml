@@ -1453,7 +1453,16 @@ stages:
       - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
       - mlddpg/learn/pretrain.py
-      - mlddpg/report
+      - mlddpg/report/__init__.py
+      - mlddpg/report/document.py
+      - mlddpg/report/figures.py
+      - mlddpg/report/fqe_section.py
+      - mlddpg/report/learners_section.py
+      - mlddpg/report/metrics.py
+      - mlddpg/report/objectives_section.py
+      - mlddpg/report/online_section.py
+      - mlddpg/report/policy_sections.py
+      - mlddpg/report/stats.py
       - mlddpg/runs
     params:
       - arm2
@@ -1695,7 +1704,16 @@ stages:
       - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
       - mlddpg/learn/pretrain.py
-      - mlddpg/report
+      - mlddpg/report/__init__.py
+      - mlddpg/report/document.py
+      - mlddpg/report/figures.py
+      - mlddpg/report/fqe_section.py
+      - mlddpg/report/learners_section.py
+      - mlddpg/report/metrics.py
+      - mlddpg/report/objectives_section.py
+      - mlddpg/report/online_section.py
+      - mlddpg/report/policy_sections.py
+      - mlddpg/report/stats.py
       - mlddpg/runs
     params:
       - arm2
@@ -2081,7 +2099,16 @@ stages:
       - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
       - mlddpg/learn/pretrain.py
-      - mlddpg/report
+      - mlddpg/report/__init__.py
+      - mlddpg/report/document.py
+      - mlddpg/report/figures.py
+      - mlddpg/report/fqe_section.py
+      - mlddpg/report/learners_section.py
+      - mlddpg/report/metrics.py
+      - mlddpg/report/objectives_section.py
+      - mlddpg/report/online_section.py
+      - mlddpg/report/policy_sections.py
+      - mlddpg/report/stats.py
       - mlddpg/runs
     params:
       - arm2
@@ -2602,7 +2629,16 @@ stages:
       - mlddpg/learn/optim.py
       - mlddpg/learn/policy_file.py
       - mlddpg/learn/pretrain.py
-      - mlddpg/report
+      - mlddpg/report/__init__.py
+      - mlddpg/report/document.py
+      - mlddpg/report/figures.py
+      - mlddpg/report/fqe_section.py
+      - mlddpg/report/learners_section.py
+      - mlddpg/report/metrics.py
+      - mlddpg/report/objectives_section.py
+      - mlddpg/report/online_section.py
+      - mlddpg/report/policy_sections.py
+      - mlddpg/report/stats.py
       - mlddpg/runs
     params:
       - arm2
