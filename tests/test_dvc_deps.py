@@ -35,25 +35,39 @@ def test_training_does_not_run_the_report_and_pretraining_builds_no_plant():
     assert both == pre | train
 
 
-def test_a_stage_missing_a_module_fails_and_write_restores_it(tmp_path):
-    """Drop one module from one stage: --check names exactly that stage and module; --write
-    puts it back and keeps the data deps and everything else."""
+def _tmp_pipeline(tmp_path, edit=None):
     for name in ("dvc.yaml", "params.yaml"):
         shutil.copy(ROOT / name, tmp_path / name)
     (tmp_path / ".dvc").mkdir()
     (tmp_path / ".dvc" / "config").write_text("[core]\n    no_scm = true\n")
     text = (tmp_path / "dvc.yaml").read_text()
-    head, sep, rest = text.partition("\n  eval:\n")
-    cut = rest.replace("      - mlddpg/evaluate/final.py\n", "", 1)
-    assert cut != rest, "the eval stage lists mlddpg/evaluate/final.py"
-    (tmp_path / "dvc.yaml").write_text(head + sep + cut)
-    stale = deps.missing(tmp_path)
-    assert stale and all(n.startswith("eval@") for n, _ in stale)
-    assert all(miss == ["mlddpg/evaluate/final.py"] for _, miss in stale)
+    if edit is not None:
+        (tmp_path / "dvc.yaml").write_text(edit(text))
+    return text
+
+
+def _fails_then_restored(tmp_path, text: str, found, stage: str, expected: list[str]) -> None:
+    """``found`` (deps.missing or deps.missing_params) names exactly ``stage``'s variants and
+    ``expected``; --check fails; --write puts dvc.yaml back byte for byte."""
+    stale = found(tmp_path)
+    assert stale and all(n.startswith(f"{stage}@") for n, _ in stale)
+    assert all(miss == expected for _, miss in stale)
     assert deps.main(["--root", str(tmp_path), "--check"]) == 1
     assert deps.main(["--root", str(tmp_path), "--write"]) == 0
     assert (tmp_path / "dvc.yaml").read_text() == text
-    assert deps.missing(tmp_path) == []
+    assert found(tmp_path) == []
+
+
+def test_a_stage_missing_a_module_fails_and_write_restores_it(tmp_path):
+    """Drop one module from one stage: --check names exactly that stage and module; --write
+    puts it back and keeps the data deps and everything else."""
+    def cut(text):
+        head, sep, rest = text.partition("\n  eval:\n")
+        assert "      - mlddpg/evaluate/final.py\n" in rest, "the eval stage lists mlddpg/evaluate/final.py"
+        return head + sep + rest.replace("      - mlddpg/evaluate/final.py\n", "", 1)
+
+    text = _tmp_pipeline(tmp_path, cut)
+    _fails_then_restored(tmp_path, text, deps.missing, "eval", ["mlddpg/evaluate/final.py"])
 
 
 def test_listing_collapses_a_whole_subpackage():
@@ -82,17 +96,6 @@ def test_every_parameter_a_stage_names_is_in_params_yaml():
     assert not missing, sorted(missing)
 
 
-def _tmp_pipeline(tmp_path, edit=None):
-    for name in ("dvc.yaml", "params.yaml"):
-        shutil.copy(ROOT / name, tmp_path / name)
-    (tmp_path / ".dvc").mkdir()
-    (tmp_path / ".dvc" / "config").write_text("[core]\n    no_scm = true\n")
-    text = (tmp_path / "dvc.yaml").read_text()
-    if edit is not None:
-        (tmp_path / "dvc.yaml").write_text(edit(text))
-    return text
-
-
 def test_a_stage_missing_a_param_its_command_reads_fails_and_write_restores_it(tmp_path):
     """Drop train.tau from the grid's DDPG stage: --check names exactly that stage's variants
     and that key; --write lists it again and changes nothing else."""
@@ -103,13 +106,7 @@ def test_a_stage_missing_a_param_its_command_reads_fails_and_write_restores_it(t
         return head + sep + block.replace("      - train.tau\n", "", 1) + nxt + tail
 
     text = _tmp_pipeline(tmp_path, cut)
-    stale = deps.missing_params(tmp_path)
-    assert stale and all(n.startswith("ddpg@") for n, _ in stale)
-    assert all(keys == ["train.tau"] for _, keys in stale)
-    assert deps.main(["--root", str(tmp_path), "--check"]) == 1
-    assert deps.main(["--root", str(tmp_path), "--write"]) == 0
-    assert (tmp_path / "dvc.yaml").read_text() == text
-    assert deps.missing_params(tmp_path) == []
+    _fails_then_restored(tmp_path, text, deps.missing_params, "ddpg", ["train.tau"])
 
 
 def test_what_a_command_reads_and_what_its_flags_set():
