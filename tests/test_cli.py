@@ -8,7 +8,8 @@ import pytest
 from typer.testing import CliRunner
 
 from mlddpg.cli import app
-from mlddpg.config.params import Params
+from mlddpg.common.errors import UserError
+from mlddpg.config.params import Params, load_params
 from mlddpg.data import collect, erd
 
 runner = CliRunner()
@@ -98,15 +99,25 @@ def test_pretrain_and_train_cli(arm_erd_file, tmp_path, params_file):
                      (["--seeds", "x"], "bad --seeds"),
                      (["--seeds", "5"], "no pre-trained model for seed 5"),
                      (["--size", "999999"], "out of range"),
-                     (["--obs", "unrelated"], "pre-trained on redundant"),
+                     (["--obs", "unrelated"], "pre-trained on o_redundant, not o_unrelated"),
                      (["--size", "1500"], "pre-trained on 2000 transitions"),
                      (["--algo", "ppo"], "--algo must be one of"),
                      (["--model", str(tmp_path / "none.pt")], "model file not found"),
+                     (["--objective", "sale", "--model", str(tmp_path / "none-sale.pt")],
+                      "--objective sale --out"),   # the hint makes the model asked for
                      (["--data", str(model)], "not an mlddpg ERD"),
                      (["--model", str(arm_erd_file)], "unreadable model file")]:
         r = runner.invoke(app, args + bad)
         assert r.exit_code == 2, (bad, r.output)
         assert msg in r.stderr and len(r.stderr.strip().splitlines()) == 1, (bad, r.stderr)
+    # a model of the arm on another plant's data: the line names the plants, not the types
+    from mlddpg.learn import layer1
+
+    other = erd.load(arm_erd_file).prefix(2000)
+    other.meta["env"] = "HalfCheetah-v5"
+    req = layer1.Layer1Request(other, "redundant", (1,), load_params(params_file).network, model)
+    with pytest.raises(UserError, match=r"another plant's data \(arm2, 24 inputs\), not HalfCheetah-v5's"):
+        layer1.weights("pretrained", req)
 
 
 def test_train_takes_the_objective_from_the_model(arm_erd_file, tmp_path, params_file):

@@ -20,9 +20,13 @@ def collect_hint(path: Path, env: str, seed: int | None = None) -> str:
             f"(or `dvc repro` for the pipeline's files)")
 
 
-def pretrain_hint(model: Path, data: Path, obs: str, size: int, seeds: str) -> str:
+def pretrain_hint(model: Path, data: Path, obs: str, size: int, seeds: str,
+                  objective: str | None = None) -> str:
+    """The `mlddpg pretrain` that makes a missing model file (with its objective where it is
+    not the paper's, so the model is what `train` asked for)."""
+    named = "" if objective in (None, "predictive") else f" --objective {objective}"
     return (f"make it with `mlddpg pretrain --data {data} --obs {obs} --size {size} "
-            f"--seeds {seeds} --out {model}` (or `dvc repro` for the pipeline's files)")
+            f"--seeds {seeds}{named} --out {model}` (or `dvc repro` for the pipeline's files)")
 
 
 def load_prefix(data: Path, size: int | None, p: Params | None = None) -> erd.ERD:

@@ -81,7 +81,7 @@ def offline_run(p: Params, d: TrainDefaults, c: TrainConfig, erd_: ERD, data: Pa
     model_path = Path(model or str(d.model).format(**fields)) if pretrained else None
     if model_path is not None and not model_path.is_file():
         raise DataError(f"{model_path}: model file not found; "
-                        + pretrain_hint(model_path, data, d.obs, d.size, d.seeds))
+                        + pretrain_hint(model_path, data, d.obs, d.size, d.seeds, objective))
     req = layer1.Layer1Request(erd_, d.obs, seed_list, p.network, model_path, objective)
     weights = layer1.weights(algo.layer1, req)
     spec = RunSpec(env, d.algo, d.obs, seed_list, str(data), d.size,

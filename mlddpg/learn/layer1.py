@@ -39,8 +39,13 @@ def _pretrained(req: Layer1Request) -> dict[str, torch.Tensor]:
     if req.model is None:
         raise UserError("this algorithm needs a pre-trained model (--model)")
     blob = pretrain.load(req.model)
-    if blob["obs_type"] != req.obs or blob["obs_dim"] != req.data.obs(req.obs)[0].shape[1]:
-        raise UserError(f"{req.model}: model was pre-trained on {blob['obs_type']}, not {req.obs}")
+    env, width = req.data.meta["env"], req.data.obs(req.obs)[0].shape[1]
+    if blob.get("env", env) != env or blob["obs_dim"] != width and blob["obs_type"] == req.obs:
+        raise UserError(f"{req.model}: model was pre-trained on another plant's data "
+                        f"({blob.get('env', '?')}, {blob['obs_dim']} inputs), not {env}'s "
+                        f"({width} inputs of o_{req.obs})")
+    if blob["obs_type"] != req.obs:
+        raise UserError(f"{req.model}: model was pre-trained on o_{blob['obs_type']}, not o_{req.obs}")
     have = pretrain.model_objective(blob)
     if have != req.objective:
         raise UserError(f"{req.model}: model was pre-trained with objective {have}, not "
