@@ -12,6 +12,7 @@ tests/test_dvc_deps.py checks it against the options the CLI declares.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import fields
 
 from mlddpg.config.algorithms import ALGORITHMS
@@ -83,11 +84,11 @@ def _options(call: list[str]) -> dict[str, str | None]:
     return out
 
 
-def _train_extra(opts: dict[str, str | None]) -> set[str]:
-    """What `mlddpg train` reads beyond its own section, as ``build.offline_run``/``online_run``
-    decide it: the learner's sections, the model's objective, the auxiliary objective's settings,
-    the online loop's."""
-    keys = set(section_keys("network"))
+def _train_reads(opts: dict[str, str | None], own: set[str]) -> set[str]:
+    """What `mlddpg train` reads of its own section ``own`` and beyond, as
+    ``build.offline_run``/``online_run`` decide it: the learner's sections, the model's objective,
+    the auxiliary objective's settings, the online loop's; no model path without a model."""
+    keys = own | section_keys("network")
     learner = opts.get("--learner")
     for name in ([learner] if learner in LEARNERS else list(LEARNERS)):
         for s in LEARNERS[name].sections:
@@ -103,6 +104,8 @@ def _train_extra(opts: dict[str, str | None]) -> set[str]:
         keys |= {f"pretrain.{f.name}" for f in fields(PretrainConfig)} | section_keys("online")
     if online and "--data" not in opts:
         keys |= section_keys("collect")
+    if "--model" in opts or not _pretrained(opts):   # train.model: the model path's template
+        keys.discard("train.model")
     return keys
 
 
@@ -112,15 +115,8 @@ def reads(call: list[str]) -> set[str]:
     if command not in FLAGS:
         return set()
     opts = _options(call)
-    keys = section_keys(command)   # each command's own section is named as the command
-    if command == "pretrain":
-        keys |= section_keys("network")
-    elif command == "train":
-        keys |= _train_extra(opts)
-        if "--model" in opts or not _pretrained(opts):
-            keys.discard("train.model")
-    elif command == "report":
-        keys.add("train.saturation_bound")   # the curves' bound, the runs' own where recorded
+    # each command's own section is named as the command; READS widens (or narrows) it
+    keys = READS.get(command, lambda _, own: own)(opts, section_keys(command))
     return keys - {FLAGS[command][o] for o in opts if o in FLAGS[command]}
 
 
@@ -128,3 +124,11 @@ def _pretrained(opts: dict[str, str | None]) -> bool:
     """Whether the call's layer 1 comes from a model file (``--algo``, else train.algo's: unknown)."""
     algo = opts.get("--algo")
     return algo is None or algo not in ALGORITHMS or ALGORITHMS[algo].layer1 == "pretrained"
+
+
+# what a command reads, from its options and its own section's keys (the rest: that section)
+READS: dict[str, Callable[[dict[str, str | None], set[str]], set[str]]] = {
+    "pretrain": lambda _, own: own | section_keys("network"),
+    "train": _train_reads,
+    "report": lambda _, own: own | {"train.saturation_bound"},  # the curves' bound (a run's own wins)
+}

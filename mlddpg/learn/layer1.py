@@ -40,7 +40,8 @@ def _pretrained(req: Layer1Request) -> dict[str, torch.Tensor]:
         raise UserError("this algorithm needs a pre-trained model (--model)")
     blob = pretrain.load(req.model)
     env, width = req.data.meta["env"], req.data.obs(req.obs)[0].shape[1]
-    if blob.get("env", env) != env or blob["obs_dim"] != width and blob["obs_type"] == req.obs:
+    other_plant = blob.get("env", env) != env
+    if other_plant or (blob["obs_dim"] != width and blob["obs_type"] == req.obs):
         raise UserError(f"{req.model}: model was pre-trained on another plant's data "
                         f"({blob.get('env', '?')}, {blob['obs_dim']} inputs), not {env}'s "
                         f"({width} inputs of o_{req.obs})")

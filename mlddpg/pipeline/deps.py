@@ -113,19 +113,25 @@ def _variants(root: Path) -> dict[str, tuple[str, list[str], set[str]]]:
     return found
 
 
-def stages(root: Path) -> dict[str, tuple[list[str], set[str]]]:
+def stages(root: Path, variants: dict | None = None) -> dict[str, tuple[list[str], set[str]]]:
     """Every stage variant (``_variants``) -> (its code deps, the files it needs)."""
-    return {name: (deps, required(cmd)) for name, (cmd, deps, _) in _variants(root).items()}
+    variants = _variants(root) if variants is None else variants
+    return {name: (deps, required(cmd)) for name, (cmd, deps, _) in variants.items()}
 
 
-def missing(root: Path) -> list[tuple[str, list[str]]]:
-    """(stage variant, files it needs that no code dependency covers), for each stale one."""
+def _stale(rows: dict[str, tuple], covers) -> list[tuple[str, list[str]]]:
+    """(stage variant, what it needs that ``covers(listed, item)`` finds unlisted), stale ones."""
     out = []
-    for name, (deps, need) in stages(root).items():
-        miss = sorted(f for f in need if not any(_covers(d, f) for d in deps))
+    for name, (listed, need) in rows.items():
+        miss = sorted(x for x in need if not covers(listed, x))
         if miss:
             out.append((name, miss))
     return out
+
+
+def missing(root: Path, variants: dict | None = None) -> list[tuple[str, list[str]]]:
+    """(stage variant, files it needs that no code dependency covers), for each stale one."""
+    return _stale(stages(root, variants), lambda deps, f: any(_covers(d, f) for d in deps))
 
 
 def needed_params(cmd: str | list[str]) -> set[str]:
@@ -150,19 +156,15 @@ def _lists(listed: set[str], key: str) -> bool:
     return any(key == e or key.startswith(e + ".") for e in listed)
 
 
-def param_stages(root: Path) -> dict[str, tuple[set[str], set[str]]]:
+def param_stages(root: Path, variants: dict | None = None) -> dict[str, tuple[set[str], set[str]]]:
     """Every stage variant (``_variants``) -> (the params it lists, the params it reads)."""
-    return {name: (listed, needed_params(cmd)) for name, (cmd, _, listed) in _variants(root).items()}
+    variants = _variants(root) if variants is None else variants
+    return {name: (listed, needed_params(cmd)) for name, (cmd, _, listed) in variants.items()}
 
 
-def missing_params(root: Path) -> list[tuple[str, list[str]]]:
+def missing_params(root: Path, variants: dict | None = None) -> list[tuple[str, list[str]]]:
     """(stage variant, params it reads that it does not list), for each stale one."""
-    out = []
-    for name, (listed, need) in param_stages(root).items():
-        miss = sorted(k for k in need if not _lists(listed, k))
-        if miss:
-            out.append((name, miss))
-    return out
+    return _stale(param_stages(root, variants), _lists)
 
 
 def param_listing(keys: set[str]) -> list[str]:
@@ -203,11 +205,12 @@ def _with_params(lines: list[str], need: dict[str, set[str]]) -> list[str]:
 def write(root: Path) -> None:
     """Set each stage's code deps in dvc.yaml to what its variants need; data deps, comments
     and everything else stay as they are."""
+    variants = _variants(root)   # read once: DVC's index under both params files
     need: dict[str, set[str]] = {}
-    for name, (_, files) in stages(root).items():
+    for name, (_, files) in stages(root, variants).items():
         need.setdefault(name.split("@")[0], set()).update(files)
     need_params: dict[str, set[str]] = {}
-    for name, (_, keys) in param_stages(root).items():
+    for name, (_, keys) in param_stages(root, variants).items():
         need_params.setdefault(name.split("@")[0], set()).update(keys)
     path, out, stage, indent = root / "dvc.yaml", [], None, None
     for line in path.read_text().splitlines() + [""]:
@@ -237,10 +240,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.write:
         write(args.root)
         return 0
-    stale = missing(args.root)
+    variants = _variants(args.root)
+    stale = missing(args.root, variants)
     for name, files in stale:
         print(f"{name}: missing {' '.join(files)}")
-    unlisted = missing_params(args.root)
+    unlisted = missing_params(args.root, variants)
     for name, keys in unlisted:
         print(f"{name}: missing params {' '.join(keys)}")
     return 1 if stale or unlisted else 0
