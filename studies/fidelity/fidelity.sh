@@ -25,6 +25,17 @@ ABL_SET="-S grid.seeds=0-9 -S train.eval_workers=0"
 # ERD_SIZES=30000 runs the 30K prefix alone (the ML-DDPG minus DDPG comparison without the trend).
 ERDS=()
 for n in ${ERD_SIZES:-15000 30000 90000}; do ERDS+=("ddpg@arm2-unrelated-$n" "mlddpg@arm2-unrelated-$n"); done
+# The decisive comparison (dec-*, docs/method.md "Endpoints"): 10 seeds, evaluations in the
+# trainer's process. ML-DDPG as published and (a) the paper's DDPG on the six ERD-0 settings of
+# one observation type (dec-erd0-OBS) or on 30K o_unrelated of ERD 1 or 2 (dec-erdN); (b) DDPG
+# with the ERD's fixed input standardisation on the same settings (the -fixed experiments).
+DEC_SET="-S grid.seeds=0-9 -S train.eval_workers=0"
+dec_targets() {  # dec_targets ALGOS OBS SIZES: the train and eval stages of those cells
+  local a o n
+  for a in $1; do for o in $2; do for n in $3; do
+    DEC+=("$a@arm2-$o-$n" "eval@arm2-$o-$n-$a")
+  done; done; done
+}
 # The octopus's controls (octo-abl-*): both algorithms, both observation types, 3 seeds.
 OCTO_BOTH=("${OCTO[@]}" octopus-ddpg@octopus-unrelated-90000 octopus-ddpg@octopus-redundant-90000
            octopus-eval@octopus-unrelated-90000-ddpg octopus-eval@octopus-redundant-90000-ddpg)
@@ -47,6 +58,14 @@ declare -A CHANGE=(
   [erd-s0]="-S collect.seed=0"
   [erd-s1]="-S collect.seed=1"
   [erd-s2]="-S collect.seed=2"
+  [dec-erd0-unrelated]=""
+  [dec-erd0-redundant]=""
+  [dec-fixed-unrelated]="-S network.bn_placement=fixed"
+  [dec-fixed-redundant]="-S network.bn_placement=fixed"
+  [dec-erd1]="-S collect.seed=1"
+  [dec-erd2]="-S collect.seed=2"
+  [dec-erd1-fixed]="-S collect.seed=1 -S network.bn_placement=fixed"
+  [dec-erd2-fixed]="-S collect.seed=2 -S network.bn_placement=fixed"
   [octo-abl-defaults]=""
   [octo-abl-lambda0]="-S train.saturation_weight=0"
   [octo-abl-lambda500]="-S train.saturation_weight=500"
@@ -58,6 +77,8 @@ declare -A CHANGE=(
 ORDER=(arm-before arm-defaults arm-damping arm-dt arm-bn octo-pretrain octo-target-gradient
        abl-defaults abl-lambda0 abl-bn-layers abl-bn-fixed abl-bn-none abl-action-input abl-tanh
        erd-s0 erd-s1 erd-s2
+       dec-erd0-unrelated dec-erd0-redundant dec-fixed-unrelated dec-fixed-redundant
+       dec-erd1 dec-erd2 dec-erd1-fixed dec-erd2-fixed
        octo-abl-defaults octo-abl-lambda0 octo-abl-lambda500 octo-abl-before octo-abl-std0.2
        octo-abl-std0.3)
 
@@ -67,6 +88,15 @@ run() {
     arm-*) targets=("${ARM[@]}") ;;
     abl-*) targets=("${ABL[@]}"); extra=$ABL_SET ;;
     erd-*) targets=("${ERDS[@]}") ;;
+    dec-*)
+      DEC=(); extra=$DEC_SET
+      case $name in
+        dec-erd0-*) dec_targets "ddpg mlddpg" "${name#dec-erd0-}" "15000 30000 90000" ;;
+        dec-fixed-*) dec_targets ddpg "${name#dec-fixed-}" "15000 30000 90000" ;;
+        *-fixed) dec_targets ddpg unrelated 30000 ;;
+        *) dec_targets "ddpg mlddpg" unrelated 30000 ;;
+      esac
+      targets=("${DEC[@]}") ;;
     octo-abl-*) targets=("${OCTO_BOTH[@]}") ;;
     *) targets=("${OCTO[@]}") ;;
   esac
