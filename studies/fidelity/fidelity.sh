@@ -8,7 +8,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 export DVC_NO_ANALYTICS=1
-PAPER_SET=$(make -s paper-set)
+# the paper's -S values from the config (as `make paper-set` prints them), without make: a clone
+# of fidelity_queue.sh has no .venv of its own and runs on this checkout's (PATH)
+PY=.venv/bin/python; [[ -x $PY ]] || PY=python
+PAPER_SET=$("$PY" -m mlddpg.config.protocol)
 OUT=data/fidelity
 ARM=(ddpg@arm2-unrelated-30000 mlddpg@arm2-unrelated-30000
      eval@arm2-unrelated-30000-ddpg eval@arm2-unrelated-30000-mlddpg)
