@@ -1454,7 +1454,10 @@ stages:
       - mlddpg/learn/policy_file.py
       - mlddpg/learn/pretrain.py
       - mlddpg/report/__init__.py
+      - mlddpg/report/aggregate.py
+      - mlddpg/report/comparisons_section.py
       - mlddpg/report/document.py
+      - mlddpg/report/families.py
       - mlddpg/report/figures.py
       - mlddpg/report/fqe_section.py
       - mlddpg/report/learners_section.py
@@ -1468,11 +1471,14 @@ stages:
       - arm2
       - octopus
       - gym
+      - report.aggregate_samples
       - report.bootstrap_samples
+      - report.families
       - report.final_steps
       - report.fqe
       - report.probe
       - report.probe_samples
+      - report.references
       - report.seed
       - report.settle_eps
       - train.saturation_bound
@@ -1705,7 +1711,10 @@ stages:
       - mlddpg/learn/policy_file.py
       - mlddpg/learn/pretrain.py
       - mlddpg/report/__init__.py
+      - mlddpg/report/aggregate.py
+      - mlddpg/report/comparisons_section.py
       - mlddpg/report/document.py
+      - mlddpg/report/families.py
       - mlddpg/report/figures.py
       - mlddpg/report/fqe_section.py
       - mlddpg/report/learners_section.py
@@ -1719,10 +1728,13 @@ stages:
       - arm2
       - octopus
       - gym
+      - report.aggregate_samples
       - report.bootstrap_samples
+      - report.families
       - report.final_steps
       - report.probe
       - report.probe_samples
+      - report.references
       - report.seed
       - report.settle_eps
       - train.saturation_bound
@@ -2100,7 +2112,10 @@ stages:
       - mlddpg/learn/policy_file.py
       - mlddpg/learn/pretrain.py
       - mlddpg/report/__init__.py
+      - mlddpg/report/aggregate.py
+      - mlddpg/report/comparisons_section.py
       - mlddpg/report/document.py
+      - mlddpg/report/families.py
       - mlddpg/report/figures.py
       - mlddpg/report/fqe_section.py
       - mlddpg/report/learners_section.py
@@ -2113,12 +2128,15 @@ stages:
     params:
       - arm2
       - octopus
+      - report.aggregate_samples
       - report.bootstrap_samples
       - report.evals
+      - report.families
       - report.final_steps
       - report.fqe
       - report.probe
       - report.probe_samples
+      - report.references
       - report.seed
       - report.settle_eps
       - train.saturation_bound
@@ -2630,7 +2648,10 @@ stages:
       - mlddpg/learn/policy_file.py
       - mlddpg/learn/pretrain.py
       - mlddpg/report/__init__.py
+      - mlddpg/report/aggregate.py
+      - mlddpg/report/comparisons_section.py
       - mlddpg/report/document.py
+      - mlddpg/report/families.py
       - mlddpg/report/figures.py
       - mlddpg/report/fqe_section.py
       - mlddpg/report/learners_section.py
@@ -2644,12 +2665,15 @@ stages:
       - arm2
       - octopus
       - gym
+      - report.aggregate_samples
       - report.bootstrap_samples
       - report.evals
+      - report.families
       - report.final_steps
       - report.fqe
       - report.probe
       - report.probe_samples
+      - report.references
       - report.seed
       - report.settle_eps
       - train.saturation_bound

@@ -231,3 +231,7 @@ report:                        # `mlddpg report`
   seed: 0
   probe: true
   probe_samples: 4000
+  families: []                 # [ours] Holm families, [{name, settings: [env/obs/size globs]}]; []: one of every setting
+  references:                  # [ours] the reward's upper bound per env (the aggregate's score 1)
+    - {env: arm2, high: 0.0}
+  aggregate_samples: 2000      # the rliable aggregate's stratified bootstrap

@@ -356,3 +356,44 @@ def test_penalty_support_on_a_short_fixture_run(arm_erd_file, tmp_path, monkeypa
         cells = out[2].split(" | ")
         assert cells[:3] == [f"| {run}", str(n), "0.000"], out   # 100 learning steps: none beyond +-5
         assert 0.0 < float(cells[3].rstrip(" |")) < 5.0
+
+
+def _dec_run(root: Path, erd: int, size: int, algo: str, offsets, fixed: bool = False) -> None:
+    """A decisive-comparison run: ERD ``erd``'s o_unrelated prefix, RAMP x 150 (final -300) plus
+    each seed's offset; ``fixed``: DDPG with the fixed input standardisation."""
+    plant = to_dict(plant_config(Params(), "arm2"))
+    d = _write_run(root, "arm2", "unrelated", size, algo,
+                   {s: _curve(RAMP * 150 + o) for s, o in enumerate(offsets)}, plant)
+    spec = json.loads((d / "run.json").read_text())
+    spec |= {"data": f"data/erd/arm2-s{erd}.npz",
+             "network": {"bn_placement": "fixed"} if fixed else {}}
+    (d / "run.json").write_text(json.dumps(spec))
+
+
+def test_normalisation_table_holm_over_eight_settings(tmp_path, monkeypatch, capsys, params_file):
+    fid = tmp_path / "fid"
+    # ML-DDPG minus (a) per seed: ERD 0 15K 10, 20, 30; ERD 1 30K 40, 50, 60; ERD 2 30K 20 x 3
+    for name, erd, size, ml in (("dec-erd0-unrelated", 0, 15000, (10, 20, 30)),
+                                ("dec-erd1", 1, 30000, (40, 50, 60)), ("dec-erd2", 2, 30000, (20,) * 3)):
+        _dec_run(fid / name / "data" / "runs", erd, size, "ddpg", (0, 0, 0))
+        _dec_run(fid / name / "data" / "runs", erd, size, "mlddpg", ml)
+    _dec_run(fid / "dec-fixed-unrelated" / "data" / "runs", 0, 15000, "ddpg", (0, 10, 50), fixed=True)
+    out = tmp_path / "out"
+    _script(monkeypatch, capsys, "fidelity/normalisation_table.py", "--fidelity", str(fid),
+            "--out", str(out), "--params", str(params_file))
+    lines = (out / "summary.md").read_text().splitlines()
+    # p: 1 - t / sqrt(t^2 + 2) at t = 2 sqrt(3) (0.0742) and 5 sqrt(3) (0.0131); s = 0: p = 0.
+    # Holm over three: 0, 2 x 0.0131 = 0.0261, max(0.0742, 0.0261) = 0.0742
+    row = next(r for r in lines if r.startswith("| ERD 0 unrelated 15K | 3 | (a) |"))
+    assert row.split(" | ")[3:6] == ["+20 [-4.84, +44.8]", "0.0742", "0.0742"], row
+    assert any(r.startswith("| ERD 1 unrelated 30K | 3 | (a) | +50 [+25.2, +74.8] | 0.0131 | 0.0261 *")
+               for r in lines)
+    # (b): 10 - 0, 20 - 10, 30 - 50: mean 0, one family of one setting
+    assert any(r.startswith("| ERD 0 unrelated 15K | 3 | (b) | +0 [") and r.endswith("| 2 / 1 |")
+               for r in lines)
+    doc = json.loads((out / "summary.json").read_text())
+    assert doc["cells"]["ERD 0 unrelated 15K"]["ddpg-fixed"]["values"]["raw_final_return"] == \
+        pytest.approx([-300.0, -290.0, -250.0])
+    # over ERDs 0-2 (the 15K setting is not 30K o_unrelated: ERDs 1 and 2 only)
+    assert doc["over_erds"]["a"]["group_means"] == pytest.approx([50.0, 20.0])
+    assert (out / "curves.png").stat().st_size > 0

@@ -250,6 +250,27 @@ class EvalConfig:
 
 
 @dataclass(frozen=True)
+class ReportFamily:
+    """One family of paired comparisons, Holm-corrected together (docs/method.md#endpoints)."""
+
+    name: str
+    settings: tuple[str, ...]    # globs over the report's ``env/obs/size`` settings
+
+    def __post_init__(self) -> None:
+        if not self.name or not self.settings:
+            raise ConfigError("report.families: each family needs a name and at least one setting")
+
+
+@dataclass(frozen=True)
+class ScoreReference:
+    """A task's upper reference for the rliable aggregate; its lower one is the zero-action
+    return on the evaluation reference."""
+
+    env: str
+    high: float
+
+
+@dataclass(frozen=True)
 class ReportConfig:
     """`mlddpg report`: Table II and friends over every run in ``runs``."""
 
@@ -263,10 +284,23 @@ class ReportConfig:
     seed: int = 0                # of the bootstrap streams
     probe: bool = True
     probe_samples: int = 4000    # ERD transitions for the representation probe (half fit, half test)
+    # [ours] families of ML-DDPG minus DDPG comparisons; none: one family of every setting
+    families: tuple[ReportFamily, ...] = field(default=(), metadata=_OMIT)
+    # [ours] the reward's upper bound per env, for the aggregate's normalised scores
+    references: tuple[ScoreReference, ...] = field(default=(ScoreReference("arm2", 0.0),),
+                                                   metadata=_OMIT)
+    aggregate_samples: int = field(default=2000, metadata=_OMIT)  # the aggregate's bootstrap
 
     def __post_init__(self) -> None:
         positive("report", final_steps=self.final_steps, settle_eps=self.settle_eps,
-                  bootstrap_samples=self.bootstrap_samples, probe_samples=self.probe_samples)
+                  bootstrap_samples=self.bootstrap_samples, probe_samples=self.probe_samples,
+                  aggregate_samples=self.aggregate_samples)
+        names = [f.name for f in self.families]
+        if len(set(names)) != len(names):
+            raise ConfigError(f"report.families: two families named {names}")
+        envs = [r.env for r in self.references]
+        if len(set(envs)) != len(envs):
+            raise ConfigError(f"report.references: an env listed twice in {envs}")
 
 
 @dataclass(frozen=True)

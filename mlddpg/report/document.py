@@ -26,7 +26,14 @@ from mlddpg.envs.make import eval_episodes, make_builders, make_task, with_plant
 from mlddpg.evaluate.probe import probe_run
 from mlddpg.evaluate.rollout import zero_action_return
 from mlddpg.learn.policy_file import load_policy
-from mlddpg.report import fqe_section, learners_section, objectives_section, online_section, policy_sections
+from mlddpg.report import (
+    comparisons_section,
+    fqe_section,
+    learners_section,
+    objectives_section,
+    online_section,
+    policy_sections,
+)
 from mlddpg.report.figures import fig3, online_curves, size_label
 from mlddpg.report.policy_sections import order
 from mlddpg.report.stats import interval_cell, method_cell, paired, raw_cell, run_numbers
@@ -211,11 +218,13 @@ class Parts:
     fqe: list[dict]
     unevaluated: list[RunData]
     study: dict
+    families: dict
+    aggregate: dict | str | None
 
 
 def _markdown(x: Parts, cfg: ReportConfig) -> str:
     lines = (_table2(x.table, cfg) + _beyond(x.table, cfg) + _paired_section(x.table, x.zero, cfg)
-             + _headline_section(x.heads) + policy_sections.limits_section(x.limits, x.bound)
+             + comparisons_section.section(x.families, x.aggregate) + _headline_section(x.heads) + policy_sections.limits_section(x.limits, x.bound)
              + policy_sections.evals_section(x.evals, x.runs) + policy_sections.probe_section(x.probes)
              + objectives_section.section(x.table, x.probes, x.losses, cfg)
              + objectives_section.pretraining_section(x.losses)
@@ -339,6 +348,11 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     online_lines, online_metrics = _online([r for r in everything if r.mode != "offline"], zero,
                                            cfg, out)
     metrics = _metrics(table, zero, probes) | {"saturation_limits": limits}
+    fams, aggregate = comparisons_section.families(table, cfg), comparisons_section.aggregate(table, zero, cfg)
+    if fams:
+        metrics["families"] = fams
+    if isinstance(aggregate, dict):
+        metrics["aggregate"] = aggregate
     if heads := headlines(table):
         metrics["headline_percentages"] = heads
     if online_metrics:
@@ -353,6 +367,6 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     evals = load_evals(cfg.evals, [r.path for r in runs])
     losses = objectives_section.held_out_losses(runs)
     parts = Parts(runs, table, zero, probes, evals, figures, limits, bound, losses, online_lines,
-                  heads, fqe_docs, [r for r in found if not r.evaluated], study)
+                  heads, fqe_docs, [r for r in found if not r.evaluated], study, fams, aggregate)
     write_text(out / "report.md", _markdown(parts, cfg))
     return metrics
