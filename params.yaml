@@ -124,6 +124,9 @@ network:                       # docs/method.md
   bn_placement: input          # [ours] input | every-layer | fixed (docs/method.md#network-shapes-and-batch-normalisation)
   critic_action: layer2        # [ours] where the action enters the critic: layer2 | input
   actor_output: linear         # [ours] linear (held by the saturation penalty) | tanh
+  bn_affine: true              # [ours] batch norm's scale and shift learned (false: 1 and 0)
+  bn_actor_loss: batch         # [ours] the critic's statistics in the actor's loss: batch | running
+  bn_target: running           # [ours] the target networks' statistics: running | batch
 
 pretrain:                      # model network, loss L_m (docs/method.md)
   data: data/erd/arm2-s0.npz

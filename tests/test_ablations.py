@@ -134,3 +134,77 @@ def test_greedy_of_an_ablated_actor_is_the_evaluation_policy_in_any_mode(tr):
     assert not torch.allclose(lr.actor.greedy()(10 * o), a)  # not the constant of batch statistics
     lr.actor.eval()
     torch.testing.assert_close(lr.actor(o), a, rtol=0, atol=0)
+
+
+# --- why batch norm costs DDPG: one change each (network.bn_affine, bn_actor_loss, bn_target) ---
+def test_bn_affine_false_keeps_scale_one_and_shift_zero(tr):
+    net = dataclasses.replace(P.network, bn_affine=False)
+    lr = ddpg.make_learner(18, 2, (0, 1), net, CFG)
+    _steps(lr, tr)
+    for m in (lr.actor, lr.critic):
+        norm = m.state.norm
+        assert torch.equal(norm.weight, torch.ones_like(norm.weight))
+        assert torch.equal(norm.bias, torch.zeros_like(norm.bias))
+        assert not torch.equal(norm.running_mean, torch.zeros_like(norm.running_mean))  # still moves
+    opt = {id(p) for p in lr.critic_opt.params + lr.actor_opt.params}
+    assert id(lr.critic.state.norm.weight) not in opt
+    on = ddpg.make_learner(18, 2, (0, 1), P.network, CFG)  # the default learns them
+    _steps(on, tr)
+    assert not torch.equal(on.critic.state.norm.weight, torch.ones_like(on.critic.state.norm.weight))
+
+
+def _moved_stats(lr, tr):
+    """Some steps, so that running and batch statistics differ."""
+    _steps(lr, tr, 20)
+    return tr.batch(tr.indices(lr.gens, 64))
+
+
+def test_bn_actor_loss_running_is_the_eval_mode_critic_in_the_actor_loss(tr):
+    net = dataclasses.replace(P.network, bn_actor_loss="running")
+    lr = ddpg.make_learner(18, 2, (0, 1), net, CFG)
+    b = _moved_stats(lr, tr)
+    stats = _copy(lr.critic.state.norm)
+    got = ddpg.actor_loss(lr.actor, lr.critic, b.obs, 1.0, 5.0)
+    lr.critic.eval()
+    pi = lr.actor(b.obs)
+    want = (-lr.critic(b.obs, pi) + ddpg.saturation_penalty(pi, 5.0)).mean(-1)
+    lr.critic.train()
+    torch.testing.assert_close(got, want, rtol=0, atol=0)
+    assert all(torch.equal(v, stats[k]) for k, v in lr.critic.state.norm.state_dict().items())
+    default = ddpg.make_learner(18, 2, (0, 1), P.network, CFG)
+    b = _moved_stats(default, tr)
+    assert not torch.equal(ddpg.actor_loss(default.actor, default.critic, b.obs, 1.0, 5.0),
+                           _eval_actor_loss(default, b.obs))
+
+
+def _eval_actor_loss(lr, o):
+    lr.critic.eval()
+    try:
+        pi = lr.actor(o)
+        return (-lr.critic(o, pi) + ddpg.saturation_penalty(pi, 5.0)).mean(-1)
+    finally:
+        lr.critic.train()
+
+
+def test_bn_target_batch_normalises_the_targets_with_each_batch(tr):
+    net = dataclasses.replace(P.network, bn_target="batch")
+    lr = ddpg.make_learner(18, 2, (0, 1), net, CFG)
+    b = _moved_stats(lr, tr)
+    t = lr.critic_target.state.norm
+    before = _copy(t)
+    x = b.next_obs
+    mean, var = x.mean(1, keepdim=True), (x - x.mean(1, keepdim=True)).square().mean(1, keepdim=True)
+    want = lr.critic_target.state.linear((x - mean) * torch.rsqrt(var + t.eps) * t.weight + t.bias).relu()
+    with torch.no_grad():
+        torch.testing.assert_close(lr.critic_target.state(x), want)
+    assert all(torch.equal(v, before[k]) for k, v in t.state_dict().items())  # no stat moved
+    assert lr.critic_target.training and lr.actor_target.training  # batch statistics
+    default = ddpg.make_learner(18, 2, (0, 1), P.network, CFG)
+    assert not default.critic_target.training and not default.actor_target.training
+
+
+def test_the_batch_norm_changes_need_a_batch_norm():
+    with pytest.raises(ConfigError, match="bn_target needs network.batch_norm"):
+        NetworkConfig(bn_placement="fixed", bn_target="batch")
+    with pytest.raises(ConfigError, match="bn_affine needs"):
+        NetworkConfig(batch_norm=False, bn_affine=False)

@@ -70,9 +70,20 @@ class NetworkConfig:
     bn_placement: Literal["input", "every-layer", "fixed"] = field(default="input", metadata=_OMIT)
     critic_action: Literal["layer2", "input"] = field(default="layer2", metadata=_OMIT)
     actor_output: Literal["linear", "tanh"] = field(default="linear", metadata=_OMIT)
+    # [ours] why batch norm costs DDPG (docs/results/fidelity.md): one change each
+    bn_affine: bool = field(default=True, metadata=_OMIT)   # learned scale and shift
+    bn_actor_loss: Literal["batch", "running"] = field(default="batch", metadata=_OMIT)  # the
+                                 # statistics the critic's batch norm uses in the actor's loss
+    bn_target: Literal["running", "batch"] = field(default="running", metadata=_OMIT)  # those the
+                                 # target networks normalise with
 
     def __post_init__(self) -> None:
         positive("network", hidden=self.hidden)
+        changed = [k for k, d in (("bn_affine", True), ("bn_actor_loss", "batch"),
+                                  ("bn_target", "running")) if getattr(self, k) != d]
+        if changed and (not self.batch_norm or self.bn_placement == "fixed"):
+            raise ConfigError(f"network.{changed[0]} needs network.batch_norm: true and a "
+                              "bn_placement other than fixed (a fixed standardisation has none)")
         for key, allowed in _CHOICES.items():
             if getattr(self, key) not in allowed:
                 raise ConfigError(f"network.{key} must be {' or '.join(allowed)}, got {getattr(self, key)!r}")

@@ -20,7 +20,7 @@ from mlddpg.common.seeding import torch_generator
 from mlddpg.config.params import NetworkConfig, TrainConfig
 from mlddpg.data.replay import Batch
 from mlddpg.learn.auxiliary import Auxiliary, auxiliary_loss
-from mlddpg.learn.nets import Actor, Critic, actor_critic, frozen_stats
+from mlddpg.learn.nets import Actor, Critic, actor_critic, batch_norms, frozen_stats, running_stats
 from mlddpg.learn.optim import Adam
 
 
@@ -45,9 +45,9 @@ def actor_loss(actor: Actor, critic: Critic, o: torch.Tensor, weight: float,
                bound: float) -> torch.Tensor:
     """Per seed (K,): mean_B [-Q(o, pi(o)) + lambda_a * saturation_penalty(pi(o))] (the paper's
     DDPG background and Sec. III-D); the critic's batch norm uses the batch statistics and
-    leaves its running ones."""
+    leaves its running ones (``network.bn_actor_loss: running``: its running ones)."""
     pi = actor(o)
-    with frozen_stats(critic):
+    with frozen_stats(critic), running_stats(critic, critic.actor_loss_running):
         q = critic(o, pi)
     return (-q + weight * saturation_penalty(pi, bound)).mean(-1)
 
@@ -104,7 +104,9 @@ def with_target(module: torch.nn.Module, net: NetworkConfig, layer1: dict | None
                 obs: torch.Tensor | None) -> tuple[torch.nn.Module, torch.nn.Module]:
     """``module`` (an actor or a critic) with its layer 1 as the run asks: ``layer1``
     copied in and frozen (ML-DDPG), or a learned one whose batch-norm statistics start at the
-    observations' where ``net.data_stats``; then its target copy, which takes no gradients."""
+    observations' where ``net.data_stats``; then its target copy, which takes no gradients and
+    normalises with its running statistics (``network.bn_target: batch``: with each batch's
+    own, its running ones never read)."""
     if layer1 is None and net.data_stats:
         if obs is None:
             raise ValueError("network.bn_init: data and bn_placement: fixed need the observations")
@@ -115,6 +117,10 @@ def with_target(module: torch.nn.Module, net: NetworkConfig, layer1: dict | None
     target = copy.deepcopy(module).eval()
     for p in target.parameters():
         p.requires_grad_(False)
+    if net.bn_target == "batch":
+        target.train()
+        for m in batch_norms(target):
+            m.update_stats = False
     return module.train(), target
 
 

@@ -53,7 +53,8 @@ class BatchNorm(nn.Module):
     Training mode normalises with the batch statistics and, when ``update_stats`` is on,
     moves the running statistics by ``momentum``; evaluation mode uses the running ones.
     ``fixed``: a fixed standardisation, always the running statistics (set once from the data,
-    ``Layer1.start_stats``), scale 1 and shift 0 never learned.
+    ``Layer1.start_stats``), scale 1 and shift 0 never learned. ``use_running`` (set by
+    ``running_stats``) makes training mode use the running statistics too, none moved.
     """
 
     def __init__(self, k: int, dim: int, momentum: float, eps: float = 1e-5, fixed: bool = False):
@@ -64,9 +65,10 @@ class BatchNorm(nn.Module):
         self.register_buffer("running_mean", torch.zeros(k, 1, dim))
         self.register_buffer("running_var", torch.ones(k, 1, dim))
         self.update_stats = True
+        self.use_running = False
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        if self.training and not self.fixed:
+        if self.training and not self.fixed and not self.use_running:
             # two plain reductions: torch.var_mean over dim 1 is ~20x slower here
             mean = x.mean(dim=1, keepdim=True)
             var = (x - mean).square().mean(dim=1, keepdim=True)
@@ -91,6 +93,25 @@ def frozen_stats(module: nn.Module):
     finally:
         for m in norms:
             m.update_stats = True
+
+
+@contextlib.contextmanager
+def running_stats(module: nn.Module, on: bool = True):
+    """With ``on``, batch norm inside uses its running statistics even in training mode (none
+    moved); without, nothing changes."""
+    norms = [m for m in module.modules() if isinstance(m, BatchNorm)] if on else []
+    for m in norms:
+        m.use_running = True
+    try:
+        yield
+    finally:
+        for m in norms:
+            m.use_running = False
+
+
+def batch_norms(module: nn.Module) -> list[BatchNorm]:
+    """The batch-norm layers inside ``module``."""
+    return [m for m in module.modules() if isinstance(m, BatchNorm)]
 
 
 def avg_l1_norm(x: torch.Tensor, eps: float = 1e-8) -> torch.Tensor:
@@ -251,6 +272,7 @@ class Critic(nn.Module):
         self.out = Linear(hidden, 1, gens, bound=3e-3)
         every = batch_norm and placement == "every-layer"
         self.norm = BatchNorm(k, hidden, momentum) if every else None
+        self.actor_loss_running = False  # network.bn_actor_loss: running (ddpg.actor_loss)
 
     def forward(self, o: torch.Tensor, a: torch.Tensor) -> torch.Tensor:
         if self.action_in is not None:
@@ -270,10 +292,17 @@ class Critic(nn.Module):
 
 def actor_critic(k: int, obs_dim: int, act_dim: int, gens, net, bound: float) -> tuple[Actor, Critic]:
     """The actor and critic of ``network`` options ``net`` (a NetworkConfig), K seeds;
-    ``bound`` the saturation penalty's (a tanh actor's range)."""
+    ``bound`` the saturation penalty's (a tanh actor's range). ``network.bn_affine: false``
+    leaves every batch norm's scale at 1 and shift at 0 (not learned)."""
     args = (k, obs_dim, act_dim, net.hidden, gens, net.batch_norm, net.bn_momentum)
-    return (Actor(*args, placement=net.bn_placement, output=net.actor_output, bound=bound),
-            Critic(*args, placement=net.bn_placement, action_at=net.critic_action))
+    actor = Actor(*args, placement=net.bn_placement, output=net.actor_output, bound=bound)
+    critic = Critic(*args, placement=net.bn_placement, action_at=net.critic_action)
+    critic.actor_loss_running = net.bn_actor_loss == "running"
+    if not net.bn_affine:
+        for m in batch_norms(actor) + batch_norms(critic):
+            m.weight.requires_grad_(False)
+            m.bias.requires_grad_(False)
+    return actor, critic
 
 
 class ModelNetwork(nn.Module):

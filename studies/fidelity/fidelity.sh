@@ -69,6 +69,12 @@ declare -A CHANGE=(
   [dec-erd2]="-S collect.seed=2"
   [dec-erd1-fixed]="-S collect.seed=1 -S network.bn_placement=fixed"
   [dec-erd2-fixed]="-S collect.seed=2 -S network.bn_placement=fixed"
+  # why batch norm costs DDPG (why-*): DDPG alone, ERD 0's 30K o_unrelated, 10 seeds, one change
+  # each against dec-erd0-unrelated's DDPG (its defaults)
+  [why-bn-affine]="-S network.bn_affine=false"            # scale 1 and shift 0, not learned
+  [why-bn-actor-loss]="-S network.bn_actor_loss=running"  # the critic's running statistics in the actor's loss
+  [why-bn-momentum]="-S network.bn_momentum=0.001"        # running statistics 10x slower
+  [why-bn-target]="-S network.bn_target=batch"            # the targets normalise with each batch
   [octo-abl-defaults]=""
   [octo-abl-lambda0]="-S train.saturation_weight=0"
   [octo-abl-lambda500]="-S train.saturation_weight=500"
@@ -82,6 +88,7 @@ ORDER=(arm-before arm-defaults arm-damping arm-dt arm-bn octo-pretrain octo-targ
        erd-s0 erd-s1 erd-s2
        dec-erd0-unrelated dec-erd0-redundant dec-fixed-unrelated dec-fixed-redundant
        dec-erd1 dec-erd2 dec-erd1-fixed dec-erd2-fixed
+       why-bn-affine why-bn-actor-loss why-bn-momentum why-bn-target
        octo-abl-defaults octo-abl-lambda0 octo-abl-lambda500 octo-abl-before octo-abl-std0.2
        octo-abl-std0.3)
 
@@ -100,6 +107,7 @@ run() {
         *) dec_targets "ddpg mlddpg" unrelated 30000 ;;
       esac
       targets=("${DEC[@]}") ;;
+    why-*) DEC=(); extra=$DEC_SET; dec_targets ddpg unrelated 30000; targets=("${DEC[@]}") ;;
     octo-abl-*) targets=("${OCTO_BOTH[@]}") ;;
     *) targets=("${OCTO[@]}") ;;
   esac
