@@ -121,3 +121,21 @@ def test_report_families_and_rectangular_scores():
         _table(), {"arm2": (-500.0, 1)}, cfg))
     assert any(line.startswith("| arm2/unrelated/15000 | 3 |") for line in lines)
     assert any("probability that ML-DDPG improves on DDPG" in line for line in lines)
+
+
+def test_fqe_regret_at_1_within_each_seed_over_seeds():
+    from mlddpg.report.fqe_section import regret_over_seeds
+
+    def pol(*cells):  # (value, truth) per seed
+        return {"seeds": [{"value": v, "truth": t} for v, t in cells]}
+    # seed 0: FQE picks policy 1 (value -1), truth -5; best truth -2 -> regret 3
+    # seed 1: FQE picks policy 2 (value 0), truth -1, the best -> regret 0
+    # seed 2: FQE picks policy 0 (value 9), truth -4; best -3 -> regret 1
+    doc = {"seeds": [0, 1, 2], "policies": [pol((-3, -2), (-5, -3), (9, -4)),
+                                            pol((-1, -5), (-2, -6), (1, -3)),
+                                            pol((-2, -4), (0, -1), (0, -9))]}
+    r = regret_over_seeds(doc)
+    assert r["values"] == [3.0, 0.0, 1.0] and r["n"] == 3 and r["method"] == "t-interval"
+    assert r["mean"] == pytest.approx(4 / 3)
+    doc["policies"][0]["seeds"][0]["truth"] = None  # no plant: no truth, no regret
+    assert regret_over_seeds(doc) is None

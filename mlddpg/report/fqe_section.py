@@ -12,6 +12,7 @@ import json
 from pathlib import Path
 
 from mlddpg.common.errors import DataError
+from mlddpg.report.stats import interval, interval_cell
 from mlddpg.report.stats import number_cell as _fmt
 from mlddpg.runs import layout
 from mlddpg.runs.folders import RunData
@@ -41,6 +42,22 @@ def _interval(score: dict | None) -> str:
     return f"{_fmt(score['value'], 3)} [{_fmt(score['ci_low'], 3)}, {_fmt(score['ci_high'], 3)}]"
 
 
+def regret_over_seeds(doc: dict) -> dict | None:
+    """regret@1 within each seed, over that seed's policies (its best true value minus the true
+    value of the policy FQE ranks first among them), and ``interval`` of those over the seeds
+    (a t-interval, n = seeds): the seeds are the independent units, where the percentile
+    bootstrap over members resamples snapshots of one learning history and a max. None
+    without a truth."""
+    regrets = []
+    for k in range(len(doc["seeds"])):
+        cells = [p["seeds"][k] for p in doc["policies"]]
+        if any(c.get("truth") is None for c in cells):
+            return None
+        best = max(range(len(cells)), key=lambda i: cells[i]["value"])
+        regrets.append(max(c["truth"] for c in cells) - cells[best]["truth"])
+    return interval(regrets)
+
+
 def _row(doc: dict, unevaluated: set[str]) -> str:
     last = doc["policies"][-1]
     cmp = doc.get("comparison") or {}
@@ -49,7 +66,8 @@ def _row(doc: dict, unevaluated: set[str]) -> str:
     evaluated = "no (FQE only)" if str(Path(doc["run"])) in unevaluated else "yes"
     return (f"| {doc['run']} | {doc['env']} | {doc['obs_type']} | {doc['algo']} | "
             f"{len(doc['policies'])} x {len(doc['seeds'])} | {_fmt(last['value_mean'], 2)} | {truth} | "
-            f"{_interval(cmp.get('spearman'))} | {_interval(cmp.get('regret_at_1'))} | "
+            f"{_interval(cmp.get('spearman'))} | {_fmt((cmp.get('regret_at_1') or {}).get('value'), 3)} | "
+            f"{interval_cell(regret_over_seeds(doc), digits=3, signed=False)} | "
             f"{_interval(cmp.get('mean_abs_error'))} | {members} | {evaluated} |")
 
 
@@ -69,12 +87,14 @@ def section(docs: list[dict], unevaluated_runs: list[RunData]) -> list[str]:
         "Q(o, pi(o)) with Q fitted to the data (not Table II's undiscounted return). Final: the "
         "run's last policy, mean over seeds. Beside it, where the plant runs, the same discounted "
         "quantity measured by rollouts from the training reset, and FQE's ranking of every "
-        "policy x seed (snapshots and final) against it: Spearman rank correlation, regret@1 "
-        "(the best true value minus that of FQE's pick) and mean absolute error, each with a 95% "
-        "percentile bootstrap interval over members (n = members).", "",
+        "policy x seed (snapshots and final) against it: Spearman rank correlation and mean "
+        "absolute error, each with a 95% percentile bootstrap interval over members (n = "
+        "members); regret@1 (the best true value minus that of FQE's pick) over all members, "
+        "without an interval (a max over members), and within each seed with a 95% t-interval "
+        "over the seeds.", "",
         "| run | env | obs | algo | policies x seeds | final: FQE | final: truth | Spearman | "
-        "regret@1 | mean abs error | n | evaluated |",
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
+        "regret@1 | regret@1 per seed | mean abs error | n | evaluated |",
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
         *(_row(d, unevaluated) for d in docs)]
 
 
@@ -82,4 +102,5 @@ def metrics(docs: list[dict]) -> dict:
     """metrics.json's ``fqe``: per run, the final policy's estimate and the comparison."""
     return {d["run"]: {"final_value": d["policies"][-1]["value_mean"],
                        "final_truth": d["policies"][-1]["truth_mean"],
-                       "comparison": d.get("comparison")} for d in docs}
+                       "comparison": d.get("comparison"),
+                       "regret_at_1_over_seeds": regret_over_seeds(d)} for d in docs}
