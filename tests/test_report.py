@@ -365,3 +365,28 @@ def test_probe_fits_do_not_depend_on_the_machine_s_thread_settings():
     out = {subprocess.run([sys.executable, "-c", code], env=env | {"OMP_NUM_THREADS": t},
                           capture_output=True, text=True, check=True).stdout for t in ("1", "2")}
     assert len(out) == 1, out
+
+
+def test_report_pairs_only_like_with_like_and_leaves_out_what_it_cannot_read(tmp_path, params_file):
+    runs = tmp_path / "runs"
+    _write_run(runs, "ddpg", STEP_DDPG)
+    # ML-DDPG ran 3,000 steps (30 evaluations) where DDPG ran 2,000: not a pair
+    _write_run(runs, "mlddpg", {s: np.concatenate([c, np.full(10, -2.0)]) for s, c in STEP_MLDDPG.items()})
+    _write_run(runs, "ddpg", {0: STEP_DDPG[0][:5]}, size=15000)          # too short: left out
+    (_write_run(runs, "mlddpg", STEP_MLDDPG, size=90000) / "run.json").write_text("{oops")
+    out = tmp_path / "report"
+    r = runner.invoke(app, ["report", "--runs", str(runs), "--out", str(out), "--no-probe",
+                            "--params", str(params_file)])
+    assert r.exit_code == 0, r.output
+    md = (out / "report.md").read_text()
+    assert "Not paired, the two runs differ: arm2 unrelated 30K (steps 3000 against 2000)." in md
+    assert "- " + str(runs / "arm2-unrelated-15000-ddpg") + ": " in md and "fewer than the 10" in md
+    assert str(runs / "arm2-unrelated-90000-mlddpg" / "run.json") + ": unreadable JSON" in md
+    m = json.loads((out / "metrics.json").read_text())
+    assert "paired" not in m["arm2"]["unrelated"]["30000"] and len(m["left_out"]) == 2
+    assert set(m["arm2"]["unrelated"]) == {"30000"}
+    assert r.stderr.count("left out: ") == 2
+    # seeds that differ are not a pair either
+    numbers = {"ddpg": {"seeds": [0, 1], "protocol": {"steps": 10}},
+               "mlddpg": {"seeds": [0, 2], "protocol": {"steps": 10}}}
+    assert stats.unlike(numbers["mlddpg"], numbers["ddpg"]) == "seeds [0, 2] against [0, 1]"

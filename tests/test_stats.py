@@ -2,6 +2,8 @@
 bootstrap's coverage at the seed counts the report meets, the small-n rule, the paper's headline
 percentages, and the R_f sign check."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -115,3 +117,23 @@ def test_hierarchical_bootstrap_resamples_groups_then_seeds():
     assert flat["ci_low"] == flat["ci_high"] == 7.0
     with pytest.raises(ValueError):
         hierarchical_bootstrap([np.ones(3)], rng)
+
+
+def test_the_gain_ratio_is_withheld_where_r_zero_is_near_0():
+    from mlddpg.runs.curve import CURVE_COLUMNS
+    from mlddpg.runs.folders import RunData
+
+    def run(finals):
+        n = 20
+        curve = {c: np.zeros((len(finals), n)) for c in CURVE_COLUMNS}
+        curve["return"] = np.array([[-500.0] * 5 + [f] * 15 for f in finals])
+        curve["discounted_return"] = np.ones((len(finals), n))
+        spec = {"env": "x", "algo": "ddpg", "obs_type": "unrelated", "size": 1,
+                "seeds": list(range(len(finals))), "data": "d.npz"}
+        return RunData(Path("/r"), spec, np.arange(1, n + 1) * 100, curve)
+    # HalfCheetah-like: R_zero -0.8, final returns 300 and 500 (std 141): the ratio is withheld
+    n = stats.run_numbers(run([300.0, 500.0]), -0.8, ReportConfig())
+    assert n["over_zero_action"] == pytest.approx(400.8) and n["gain_over_zero_action"] is None
+    # the arm: R_zero -585 against a spread of 14: the ratio stays, (R - R_zero) / |R_zero|
+    n = stats.run_numbers(run([-150.0, -170.0]), -585.0, ReportConfig())
+    assert n["gain_over_zero_action"] == pytest.approx(425 / 585)

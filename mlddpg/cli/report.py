@@ -35,5 +35,7 @@ def report(
     c = override(p.report, "report", runs=runs, out=None if out is None else str(out),
                  evals=None if evals is None else str(evals),
                  fqe=None if fqe is None else str(fqe), probe=probe, final_steps=final_steps)
-    build_report(c.runs, c.out, p, c, probe=c.probe)
+    metrics = build_report(c.runs, c.out, p, c, probe=c.probe)
+    for line in metrics.get("left_out", []):
+        err.print(f"left out: {line}", markup=False, highlight=False)
     err.print(f"wrote {c.out}/report.md, metrics.json and figures")

@@ -36,7 +36,7 @@ from mlddpg.report import (
 )
 from mlddpg.report.figures import fig3, online_curves, size_label
 from mlddpg.report.policy_sections import order
-from mlddpg.report.stats import interval_cell, method_cell, paired, raw_cell, run_numbers
+from mlddpg.report.stats import interval_cell, method_cell, paired, raw_cell, run_numbers, unlike
 from mlddpg.report.stats import number_cell as _fmt
 from mlddpg.runs import layout
 from mlddpg.runs.folders import RunData, load_evals, load_runs
@@ -93,27 +93,38 @@ def _beyond(table: dict, cfg: ReportConfig) -> list[str]:
     lines = ["", "## Beyond the paper's normalisation", "",
               "The paper divides each curve by its own worst value, which rewards a run that collapses "
               "early. Here also: the raw final return (mean +- sample std over seeds), the final tip "
-              "distance, the gain over doing nothing, (R - R_zero) / |R_zero| with R_zero the "
-              "zero-action return on the same reference (0 = no better than doing nothing, "
-              "positive = better, for any sign of reward; on the arm 1 = perfect), the share of "
+              "distance, the difference to doing nothing, R - R_zero with R_zero the zero-action "
+              "return on the same reference, and in brackets the gain (R - R_zero) / |R_zero| (0 = "
+              "no better than doing nothing, positive = better, for any sign of reward; on the arm "
+              "1 = perfect; withheld where |R_zero| is below the returns' standard deviation over "
+              "seeds, where the ratio would only measure how near 0 R_zero is), the share of "
               "action components beyond the "
               "saturation bound (beyond +-5 std of the data, the paper's penalty) and beyond the "
               "actuator's own limits (clipped by the plant), the share of evaluation episodes the "
               "task ended itself (the octopus: touching the food; over the window / at the last "
               "evaluation) and the critic's overestimation (mean Q minus realised discounted "
               f"return), all over the last {cfg.final_steps} steps.", "",
-              "| env | obs | ERD | algo | raw R | tip distance [m] | gain over zero action | beyond +-5 "
+              "| env | obs | ERD | algo | raw R | tip distance [m] | R - R_zero (gain) | beyond +-5 "
               "| beyond limits | ended by the task | overestimation |",
               "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for key, algos in table.items():
         for algo, n in algos["algos"].items():
             lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | "
                          f"{raw_cell(n)} | "
-                         f"{_fmt(n['final_distance'], 3)} | {_fmt(n['gain_over_zero_action'], 3)} | "
+                         f"{_fmt(n['final_distance'], 3)} | {_zero_cell(n)} | "
                          f"{n['saturation_share']:.3f} | {_fmt(n['limit_share'], 3)} | "
                          f"{_fmt(n['terminated_share'])} / {_fmt(n['final_terminated_share'])} | "
                          f"{n['overestimation']:.1f} |")
     return lines
+
+
+def _zero_cell(n: dict) -> str:
+    """R - R_zero and, in brackets, the gain (R - R_zero) / |R_zero|, or "ratio withheld"
+    where |R_zero| is below the returns' spread (``stats.gain_is_meaningful``)."""
+    if n.get("over_zero_action") is None:       # a metrics.json of before the raw difference
+        return _fmt(n["gain_over_zero_action"], 3)
+    gain = n["gain_over_zero_action"]
+    return f"{n['over_zero_action']:+.1f} ({'ratio withheld' if gain is None else f'{gain:.3f}'})"
 
 
 def _paired_section(table: dict, zero: dict, cfg: ReportConfig) -> list[str]:
@@ -140,6 +151,10 @@ def _paired_section(table: dict, zero: dict, cfg: ReportConfig) -> list[str]:
             flips.append(f"{key[0]} {key[1]} {size_label(key[2])} (per seed "
                          f"{p['final_return']['mean']:+.3f}, seed-averaged curves "
                          f"{p['final_return']['of_seed_averaged_curves']:+.3f})")
+    unpaired = [f"{key[0]} {key[1]} {size_label(key[2])} ({algos['unpaired']})"
+                for key, algos in table.items() if algos.get("unpaired")]
+    if unpaired:
+        lines += ["", "Not paired, the two runs differ: " + "; ".join(unpaired) + "."]
     if flips:
         lines += ["", "The mean of the per-seed R_f differences and the difference of Table II's R_f "
                   "(on the seed-averaged curves) have opposite signs at " + "; ".join(flips) + ": "
@@ -220,16 +235,20 @@ class Parts:
     study: dict
     families: dict
     aggregate: dict | str | None
+    skipped: list[str]
 
 
 def _markdown(x: Parts, cfg: ReportConfig) -> str:
     lines = (_table2(x.table, cfg) + _beyond(x.table, cfg) + _paired_section(x.table, x.zero, cfg)
-             + comparisons_section.section(x.families, x.aggregate) + _headline_section(x.heads) + policy_sections.limits_section(x.limits, x.bound)
+             + comparisons_section.section(x.families, x.aggregate) + _headline_section(x.heads)
+             + policy_sections.limits_section(x.limits, x.bound)
              + policy_sections.evals_section(x.evals, x.runs) + policy_sections.probe_section(x.probes)
              + objectives_section.section(x.table, x.probes, x.losses, cfg)
              + objectives_section.pretraining_section(x.losses)
              + learners_section.section(x.table, x.study)
              + fqe_section.section(x.fqe, x.unevaluated))
+    if x.skipped:
+        lines += ["", "## Left out", ""] + [f"- {line}" for line in x.skipped]
     lines += ["", "## Figures", ""] + [f"![{f}]({f})" for f in x.figures] + x.online + [""]
     return "\n".join(lines)
 
@@ -274,15 +293,25 @@ def _limits(runs: list[RunData], params: Params, bound: float) -> dict[str, list
     return out
 
 
-def _table(runs: list[RunData], zero: dict, cfg: ReportConfig) -> dict:
+def _table(runs: list[RunData], zero: dict, cfg: ReportConfig, skipped: list[str]) -> dict:
+    """Per setting each run's numbers and the paired comparison where the pair is alike
+    (else ``unpaired``, the reason); a run too short for the final window is left out, its
+    line appended to ``skipped``."""
     table: dict = {}
     for r in sorted(runs, key=order):
+        try:
+            numbers = run_numbers(r, zero[r.key[0]][0], cfg)
+        except DataError as exc:
+            skipped.append(str(exc))
+            continue
         entry = table.setdefault(r.key, {"algos": {}})
         if r.algo in entry["algos"]:
             raise DataError(f"{r.path}: a second {r.algo} run for {r.key}")
-        entry["algos"][r.algo] = run_numbers(r, zero[r.key[0]][0], cfg)
+        entry["algos"][r.algo] = numbers
     for key, entry in table.items():
         entry["paired"] = paired(entry["algos"], cfg, key)
+        if entry["paired"] is None and set(PAIRED) <= set(entry["algos"]):
+            entry["unpaired"] = unlike(entry["algos"][PAIRED[1]], entry["algos"][PAIRED[0]])
     return table
 
 
@@ -332,11 +361,15 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     their own (``report.online_section``). One thread: the probe's fits are then the same
     bits on every machine of a kind."""
     setup_threads(RULE_THREADS)
-    found, out = load_runs(runs_dir), Path(out)
+    skipped: list[str] = []
+    found, out = load_runs(runs_dir, skipped), Path(out)
     everything = [r for r in found if r.evaluated]   # the rest: judged by FQE alone
     runs = [r for r in everything if r.mode == "offline"]
     zero = _zero_returns(everything, params)
-    table = _table(runs, zero, cfg)
+    table = _table(runs, zero, cfg, skipped)
+    if runs and not table:
+        raise DataError("no run can be reported: " + "; ".join(skipped))
+    runs = [r for r in runs if r.algo in table.get(r.key, {}).get("algos", {})]  # the short left out
     probes = _probes(runs, params, cfg) if probe else {}
     envs = sorted({r.key[0] for r in runs})
     figures = [f"figures/fig3-{file_safe(env)}.png" for env in envs]
@@ -348,11 +381,14 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     online_lines, online_metrics = _online([r for r in everything if r.mode != "offline"], zero,
                                            cfg, out)
     metrics = _metrics(table, zero, probes) | {"saturation_limits": limits}
-    fams, aggregate = comparisons_section.families(table, cfg), comparisons_section.aggregate(table, zero, cfg)
+    fams = comparisons_section.families(table, cfg)
+    aggregate = comparisons_section.aggregate(table, zero, cfg)
     if fams:
         metrics["families"] = fams
     if isinstance(aggregate, dict):
         metrics["aggregate"] = aggregate
+    if skipped:
+        metrics["left_out"] = skipped
     if heads := headlines(table):
         metrics["headline_percentages"] = heads
     if online_metrics:
@@ -367,6 +403,7 @@ def build_report(runs_dir: str | Path, out: str | Path, params: Params, cfg: Rep
     evals = load_evals(cfg.evals, [r.path for r in runs])
     losses = objectives_section.held_out_losses(runs)
     parts = Parts(runs, table, zero, probes, evals, figures, limits, bound, losses, online_lines,
-                  heads, fqe_docs, [r for r in found if not r.evaluated], study, fams, aggregate)
+                  heads, fqe_docs, [r for r in found if not r.evaluated], study, fams, aggregate,
+                  skipped)
     write_text(out / "report.md", _markdown(parts, cfg))
     return metrics

@@ -13,9 +13,9 @@ conservative next to Holm's test), and the sign count with its exact two-sided s
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from fnmatch import fnmatchcase
 from math import comb
-from typing import Sequence
 
 import numpy as np
 

@@ -72,7 +72,8 @@ def table(runs: list[RunData], zero: dict, cfg: ReportConfig) -> dict:
     for key, entry in out.items():
         for a, b in PAIRS:
             if a in entry["runs"] and b in entry["runs"] and _replays_match(entry["runs"], a, b):
-                p = paired(entry["numbers"], cfg, (*key[:4], "online"), (a, b))
+                # alike by construction: one setting (``_setting``), a replay of its own run
+                p = paired(entry["numbers"], cfg, (*key[:4], "online"), (a, b), alike=False)
                 if p is not None:
                     entry["paired"][f"{b} - {a}"] = p
     return out

@@ -169,6 +169,15 @@ def gain_over_zero_action(ret: float, zero: float) -> float | None:
     return None if zero == 0 else (ret - zero) / abs(zero)
 
 
+def gain_is_meaningful(zero: float, spread: float | None, difference: float) -> bool:
+    """Whether ``gain_over_zero_action``'s ratio says anything: |R_zero| at least the returns'
+    spread over seeds (their sample std; for one seed, a tenth of |R - R_zero|). Where R_zero
+    is near 0 against the returns (HalfCheetah's -0.8) the ratio explodes and only the raw
+    difference R - R_zero is shown."""
+    scale = spread if spread is not None else 0.1 * abs(difference)
+    return abs(zero) > 0 and abs(zero) >= scale
+
+
 PER_SEED = ("rise_time", "settling_time", "settling_time_robust", "final_return")
 
 
@@ -177,8 +186,9 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
 
     Paper metrics (the paper's Appendix) on the seed-averaged curve; beside them the same
     metrics per seed (``seed_<name>``: their mean with ``interval``), the raw final return
-    (mean and sample std over seeds), the final tip distance, the gain over doing nothing
-    (``gain_over_zero_action``), the shares of actions
+    (mean and sample std over seeds), the final tip distance, the raw difference to doing
+    nothing and the gain over it (``gain_over_zero_action``, None where
+    ``gain_is_meaningful`` says the ratio says nothing), the shares of actions
     beyond the saturation bound and beyond the actuator's limits, the share of evaluation
     episodes that ended on the task's terms (the octopus's touch; over the window and at the
     last evaluation), and overestimation (mean Q minus realised discounted return) over the
@@ -199,17 +209,39 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
         **m.as_dict(),
         **{f"seed_{k}": interval([p[k] for p in per_seed]) for k in PER_SEED},
         "raw_final_return": float(raw.mean()), "raw_final_return_std": sample_std(raw),
-        "gain_over_zero_action": gain_over_zero_action(float(raw.mean()), zero_return),
+        "over_zero_action": float(raw.mean()) - zero_return,
+        "gain_over_zero_action": gain_over_zero_action(float(raw.mean()), zero_return)
+        if gain_is_meaningful(zero_return, sample_std(raw), float(raw.mean()) - zero_return) else None,
         "final_distance": float(final("final_distance").mean()),
         "saturation_share": float(final("saturation_share").mean()),
         "limit_share": float(final("limit_share").mean()),
         "terminated_share": float(final("terminated_share").mean()),
         "final_terminated_share": float(run.curve["terminated_share"][:, -1].mean()),
         "overestimation": float(over.mean()),
+        "protocol": protocol(run),
         "per_seed": {"raw_final_return": raw.tolist(),
                      "final_return": [p.final_return for p in per_seed],
                      "final_distance": final("final_distance").tolist()},
     }
+
+
+def protocol(run: RunData) -> dict:
+    """What two runs must share to be paired seed by seed: learning steps, evaluation interval,
+    the ERD file and its prefix size."""
+    return {"steps": int(run.steps[-1]), "eval_interval": run.eval_interval,
+            "data": str(run.spec.get("data")), "size": int(run.spec["size"])}
+
+
+def unlike(a: dict, b: dict) -> str | None:
+    """Why runs ``a`` and ``b`` (``run_numbers``) cannot be paired: the first ``protocol``
+    entry or the seeds that differ ("steps 2000 against 1000"); None where they match."""
+    pa, pb = a.get("protocol", {}), b.get("protocol", {})
+    for k in ("steps", "eval_interval", "data", "size"):
+        if pa.get(k) != pb.get(k):
+            return f"{k.replace('_', ' ')} {pa.get(k)} against {pb.get(k)}"
+    if sorted(a["seeds"]) != sorted(b["seeds"]):
+        return f"seeds {a['seeds']} against {b['seeds']}"
+    return None
 
 
 def raw_cell(n: dict) -> str:
@@ -221,15 +253,20 @@ def raw_cell(n: dict) -> str:
 PAIRED_NUMBERS = ("raw_final_return", "final_return", "final_distance")
 
 
-def paired(numbers: dict, cfg: ReportConfig, key: tuple, pair: tuple[str, str] = PAIRED) -> dict | None:
-    """``pair[1]`` minus ``pair[0]`` (default ML-DDPG minus DDPG) on the same ERD, seed by seed
-    (seeds both ran): each number's ``interval`` of the per-seed differences, the percentile
+def paired(numbers: dict, cfg: ReportConfig, key: tuple, pair: tuple[str, str] = PAIRED,
+           alike: bool = True) -> dict | None:
+    """``pair[1]`` minus ``pair[0]`` (default ML-DDPG minus DDPG) on the same ERD, seed by seed,
+    where the two runs are alike (``unlike``: the same steps, evaluation interval, ERD prefix
+    and seeds; else None; ``alike=False``: the caller has matched them, on the seeds both
+    ran): each number's ``interval`` of the per-seed differences, the percentile
     bootstrap beside it. For R_f also the difference of the two seed-averaged curves' R_f
     (Table II's cells), and whether its sign differs from the per-seed mean's: each seed's
     curve is normalised by its own worst value, the averaged curve by the average's."""
     if not all(a in numbers for a in pair):
         return None
     d, m = numbers[pair[0]], numbers[pair[1]]
+    if alike and unlike(m, d) is not None:   # only like with like (the report says why not)
+        return None
     common = [s for s in m["seeds"] if s in d["seeds"]]
     if not common:
         return None

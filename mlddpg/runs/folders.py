@@ -57,9 +57,26 @@ class RunData:
         return int(self.steps[0])
 
 
-def load_runs(runs_dir: str | Path) -> list[RunData]:
+def _run(d: Path) -> RunData:
+    """One run folder; DataError where it cannot be read."""
+    info = d / layout.RUN
+    if not info.is_file():
+        raise DataError(f"{d}: run folder has no run.json (the run did not finish)")
+    spec = read_run_json(info)
+    if is_empty(d / layout.CURVE):   # trained with evaluation off: nothing but its data to judge it
+        k = len(spec["seeds"])
+        return RunData(d, spec, np.zeros(0), {c: np.zeros((k, 0)) for c in CURVE_COLUMNS})
+    steps, seeds, cols = read_curve(d / layout.CURVE)
+    if seeds != sorted(spec["seeds"]):
+        raise DataError(f"{d}: curve.csv has seeds {seeds}, run.json {spec['seeds']}")
+    order = [seeds.index(s) for s in spec["seeds"]]
+    return RunData(d, spec, steps, {c: v[order] for c, v in cols.items()})
+
+
+def load_runs(runs_dir: str | Path, skipped: list[str] | None = None) -> list[RunData]:
     """Every run folder under ``runs_dir`` (each immediate sub-folder is one run); several
-    folders may be given separated by commas."""
+    folders may be given separated by commas. A folder that cannot be read is a DataError, or,
+    given a ``skipped`` list, left out with its one-line reason appended there."""
     roots = [Path(r) for r in str(runs_dir).split(",") if r]
     for root in roots:
         if not root.is_dir():
@@ -68,24 +85,16 @@ def load_runs(runs_dir: str | Path) -> list[RunData]:
     folders = [p for root in roots for p in sorted(root.iterdir())
                if p.is_dir() and not p.name.startswith(".")]
     for d in folders:
-        info = d / layout.RUN
-        if not info.is_file():
-            raise DataError(f"{d}: run folder has no run.json (the run did not finish)")
-        spec = read_run_json(info)
-        if is_empty(d / layout.CURVE):   # trained with evaluation off: nothing but its data to judge it
-            k = len(spec["seeds"])
-            runs.append(RunData(d, spec, np.zeros(0), {c: np.zeros((k, 0)) for c in CURVE_COLUMNS}))
-            continue
-        steps, seeds, cols = read_curve(d / layout.CURVE)
-        if seeds != sorted(spec["seeds"]):
-            raise DataError(f"{d}: curve.csv has seeds {seeds}, run.json {spec['seeds']}")
-        order = [seeds.index(s) for s in spec["seeds"]]
-        runs.append(RunData(d, spec, steps, {c: v[order] for c, v in cols.items()}))
+        try:
+            runs.append(_run(d))
+        except DataError as exc:
+            if skipped is None:
+                raise
+            skipped.append(str(exc))
     if not runs:
-        raise UserError(f"runs folder {runs_dir} holds no runs")
+        raise UserError(f"runs folder {runs_dir} holds no runs"
+                        + (f" that can be read ({'; '.join(skipped)})" if skipped else ""))
     return runs
-
-
 
 
 def load_evals(evals_dir: str | Path, runs: list[Path]) -> dict[tuple, dict]:
