@@ -214,3 +214,29 @@ def test_sigkill_then_resume_matches_uninterrupted(arm_erd_file, tmp_path, param
     for part in ("actor", "critic"):
         assert all(torch.equal(a[part][k], b[part][k]) for k in a[part]), part
     assert (full / "curve.csv").read_text() == (cut / "curve.csv").read_text()
+
+
+def test_help_at_80_columns_shows_whole_default_paths():
+    env = dict(os.environ, COLUMNS="80", TERM="xterm")
+    out = subprocess.run([sys.executable, "-m", "mlddpg", "train", "--help"], capture_output=True,
+                         text=True, env=env, cwd=Path(__file__).parents[1], check=True).stdout
+    assert "…" not in out
+    flat = "".join(line.strip("│ ").strip() for line in out.splitlines())
+    assert "data/models/{env}-{obs}-{size}{objective}.pt" in flat.replace(" ", "")
+    assert "--no-resume" not in out and "--resume" in out
+
+
+def test_without_a_terminal_progress_is_plain_lines():
+    from mlddpg.cli.progress import LogLines, seeds_label
+
+    t = [0.0]
+    lines: list[str] = []
+    log = LogLines("train x", 1000, "steps", every=10.0, write=lines.append, clock=lambda: t[0])
+    for _ in range(4):      # 100 steps per 4 s: a line at 12 s (after 10 s), none before
+        t[0] += 4.0
+        log.advance(100)
+    assert lines == ["train x: 300/1,000 steps, 25 steps/s, 0:12 elapsed, 0:28 left"]
+    log.extra = ", eval return -12.5"
+    log.finish()
+    assert lines[-1] == "train x: 400/1,000 steps, 25 steps/s, 0:16 elapsed, 0:24 left, eval return -12.5"
+    assert seeds_label([0, 1, 2, 3, 5, 7, 8]) == "0-3,5,7-8"

@@ -14,10 +14,28 @@ from pathlib import Path
 
 import typer
 from rich.console import Console
+from rich.text import Text
+from typer import rich_utils
 
 from mlddpg.cli.help import default
 from mlddpg.common.errors import Interrupted, SimulationError, TrainingDiverged, UserError, WriteFailed
 from mlddpg.common.interrupts import handling
+
+
+def _folding_help_text(make):
+    """typer's help-text builder with long words folded onto the next line instead of cut with
+    an ellipsis, so a default path shows whole at 80 columns (typer 0.29's rich help renders
+    each option's help in a table cell that cuts a word longer than the cell)."""
+    @functools.wraps(make)
+    def build(**kwargs):
+        text = make(**kwargs)
+        if isinstance(text, Text):
+            text.overflow = "fold"
+        return text
+    return build
+
+
+rich_utils._make_rich_text = _folding_help_text(rich_utils._make_rich_text)
 
 app = typer.Typer(no_args_is_help=True, add_completion=False,
                   help="ML-DDPG (Munk, Kober, Babuska, CDC 2016) and DDPG on a fixed ERD.")

@@ -61,18 +61,20 @@ def train(
     objective: str | None = OBJECTIVE_OPT,
     layer1_mode: str | None = LAYER1_OPT,
     out: Path | None = typer.Option(None, help=default("run folder", "train_defaults.out")),
-    resume: bool = typer.Option(False, help="continue from the run folder's checkpoint"),
-    force: bool = typer.Option(False, help="start over in a run folder that holds a checkpoint"),
-    plant_mismatch_ok: bool = typer.Option(False, help="train although the params file's plant "
+    resume: bool = typer.Option(False, "--resume", help="continue from the run folder's checkpoint"),
+    force: bool = typer.Option(False, "--force", help="start over in a run folder that holds a checkpoint"),
+    plant_mismatch_ok: bool = typer.Option(False, "--plant-mismatch-ok",
+                                           help="train although the params file's plant "
                                            "differs from the ERD's (the ERD's is used)"),
-    online: bool = typer.Option(False, help="learn while collecting: one env step per seed per "
+    online: bool = typer.Option(False, "--online", help="learn while collecting: one env step per seed per "
                                 "learning step (from --data, or a --warmup of OU exploration)"),
     env: str | None = typer.Option(None, help=default("--online without --data: the plant or "
                                                       "Gymnasium id", "collect.env")),
     warmup: int | None = typer.Option(None, help=default("--online: OU steps per seed first",
                                                          "online.warmup")),
     replay: Path | None = typer.Option(None, help=REPLAY_HELP),
-    allow_code_change: bool = typer.Option(False, help="--resume a checkpoint written by other "
+    allow_code_change: bool = typer.Option(False, "--allow-code-change",
+                                           help="--resume a checkpoint written by other "
                                            "learning code (the run then mixes two versions)"),
     threads: int | None = threads_opt("train", automatic=True),
     params: Path = ParamsOpt,
