@@ -117,3 +117,32 @@ def test_the_truth_runs_past_a_time_limit_as_fqe_bootstraps_through_it():
         rewards.append(env.step(np.zeros(1, dtype=np.float32))[1])
     np.testing.assert_allclose(long, np.sum(0.99 ** np.arange(688) * rewards), rtol=1e-6)
     np.testing.assert_allclose(short, np.sum(0.85 ** np.arange(200) * rewards[:200]), rtol=1e-6)
+
+
+@pytest.mark.slow
+def test_convergence_is_recorded_without_changing_the_fit():
+    tr, episode = _chain(200)
+    policy = fqe.stack_actors([_constant(0.5, 2), _constant(1.0, 2)])
+    starts = tr.obs[fqe.episode_starts(episode)]
+    for steps, converged in ((1500, True), (200, False)):
+        cfg = FQEConfig(steps=steps, lr=2e-3, batch=64, target_update=100, hidden=32)
+        plain, _ = fqe.fit(tr, policy, fqe.members_of(2, [0, 1]), cfg, GAMMA, Engine(False, 1))
+        st, _ = fqe.fit(tr, policy, fqe.members_of(2, [0, 1]), cfg, GAMMA, Engine(False, 1),
+                        start_obs=starts)
+        values = fqe.start_values(st, policy, starts)
+        np.testing.assert_array_equal(values, fqe.start_values(plain, policy, starts))
+        c = fqe.convergence(values, st.earlier, fqe.convergence_window(cfg))
+        assert c["window"] == 100 and c["converged"] is converged, c
+
+
+def test_the_unconverged_warning_names_the_run_and_the_change():
+    from mlddpg.report.fqe_section import unconverged
+
+    conv = {"window": 200, "max_relative_change": 0.31, "threshold": 0.05, "converged": False}
+    doc = {"run": "data/runs/x", "converged": False, "fqe": {"steps": 2000},
+           "data": [{"convergence": conv}]}
+    assert unconverged(doc) == ("FQE of data/runs/x had not converged: an estimate moved by 31% over "
+                                "the last 200 of 2,000 regression steps (more than 5%); raise "
+                                "fqe.steps (--steps) before trusting its values")
+    assert unconverged(doc | {"converged": True}) is None and unconverged({"run": "old"}) is None
+    assert fqe.convergence_window(FQEConfig(steps=20000, target_update=100)) == 2000

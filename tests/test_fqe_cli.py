@@ -53,16 +53,20 @@ def test_snapshots_are_the_policy_at_their_step(snap_run):
 
 
 def test_fqe_estimates_every_snapshot_from_the_data_s_episode_starts(snap_run, params_file, tmp_path):
-    _ok(["fqe", str(snap_run), "--steps", "30", "--truth-episodes", "2", "--out", str(tmp_path),
-         "--params", str(params_file)])
+    r = _ok(["fqe", str(snap_run), "--steps", "30", "--truth-episodes", "2", "--out", str(tmp_path),
+             "--params", str(params_file)])
+    # 30 regression steps do not converge: fqe.json records it and the command says so
+    assert "warning: FQE of " in r.stderr and "had not converged" in r.stderr
     text = (tmp_path / "fqe.json").read_text()
     assert "NaN" not in text and "Infinity" not in text
     doc = json.loads(text)
     assert doc["discounted"] is True and doc["gamma"] == 0.99
     # the last snapshot is the final policy: judged once
     assert [p["name"] for p in doc["policies"]] == ["step-50", "step-100"]
+    conv = doc["data"][0].pop("convergence")
     assert doc["data"] == [{"path": doc["data"][0]["path"], "seeds": [0, 1], "transitions": 3000,
                             "episode_starts": 3}]
+    assert conv["window"] == 29 and not conv["converged"] and doc["converged"] is False
     for p in doc["policies"]:
         for s in p["seeds"]:
             assert s["ci_low"] <= s["value"] <= s["ci_high"]

@@ -65,6 +65,10 @@ def fqe(
               + ("" if cmp is None else f"; against the truth: Spearman {_num(cmp['spearman']['value'])}, "
                  f"regret@1 {_num(cmp['regret_at_1']['value'])}, mean abs error "
                  f"{_num(cmp['mean_abs_error']['value'])}"), highlight=False, soft_wrap=True)
+    from mlddpg.report.fqe_section import unconverged
+
+    if warning := unconverged(doc):
+        err.print(f"warning: {warning}", markup=False, highlight=False, soft_wrap=True)
 
 
 def _num(x: float | None) -> str:

@@ -39,6 +39,12 @@ SNAPSHOT_OPT = typer.Option(None, help=default("keep the policy every n learning
                                                "train.snapshot_interval"))
 
 
+PLANT_MISMATCH_OPT = typer.Option(False, "--plant-mismatch-ok", help="train although the params file's "
+                                  "plant differs from the ERD's (the ERD's is used)")
+CODE_CHANGE_OPT = typer.Option(False, "--allow-code-change", help="--resume a checkpoint written by "
+                               "other learning code (the run then mixes two versions)")
+
+
 @app.command()
 @user_errors
 def train(
@@ -63,9 +69,7 @@ def train(
     out: Path | None = typer.Option(None, help=default("run folder", "train_defaults.out")),
     resume: bool = typer.Option(False, "--resume", help="continue from the run folder's checkpoint"),
     force: bool = typer.Option(False, "--force", help="start over in a run folder that holds a checkpoint"),
-    plant_mismatch_ok: bool = typer.Option(False, "--plant-mismatch-ok",
-                                           help="train although the params file's plant "
-                                           "differs from the ERD's (the ERD's is used)"),
+    plant_mismatch_ok: bool = PLANT_MISMATCH_OPT,
     online: bool = typer.Option(False, "--online", help="learn while collecting: one env step per seed per "
                                 "learning step (from --data, or a --warmup of OU exploration)"),
     env: str | None = typer.Option(None, help=default("--online without --data: the plant or "
@@ -73,9 +77,7 @@ def train(
     warmup: int | None = typer.Option(None, help=default("--online: OU steps per seed first",
                                                          "online.warmup")),
     replay: Path | None = typer.Option(None, help=REPLAY_HELP),
-    allow_code_change: bool = typer.Option(False, "--allow-code-change",
-                                           help="--resume a checkpoint written by other "
-                                           "learning code (the run then mixes two versions)"),
+    allow_code_change: bool = CODE_CHANGE_OPT,
     threads: int | None = threads_opt("train", automatic=True),
     params: Path = ParamsOpt,
 ) -> None:

@@ -68,6 +68,27 @@ class FQEState:
     q_target: Critic
     opt: Adam
     gens: list[torch.Generator]
+    earlier: np.ndarray | None = None   # (members, starts): the start values ``window`` steps before the end
+
+
+CONVERGED = 0.05   # [ours] a fit has converged where no member's J moved more than 5% over its window
+
+
+def convergence_window(cfg: FQEConfig) -> int:
+    """The last regression steps over which a fit's convergence is read: a tenth of the steps,
+    at least one copy into Q' (a whole number of copies), never all of them."""
+    w = max(cfg.target_update, cfg.steps // 10 // cfg.target_update * cfg.target_update)
+    return min(w, cfg.steps - 1)
+
+
+def convergence(values: np.ndarray, earlier: np.ndarray, window: int) -> dict:
+    """How much each member's J (the mean of its start values) moved over the last ``window``
+    steps, relative to |J|: the largest such change and whether it is below ``CONVERGED``."""
+    now, before = np.asarray(values).mean(-1), np.asarray(earlier).mean(-1)
+    rel = np.abs(now - before) / np.maximum(np.abs(now), 1e-8)
+    return {"window": int(window), "change": (now - before).tolist(),
+            "max_relative_change": float(rel.max()), "threshold": CONVERGED,
+            "converged": bool(rel.max() < CONVERGED)}
 
 
 def fqe_step(st: FQEState, next_action: torch.Tensor, batch: Batch, gamma: float) -> torch.Tensor:
@@ -118,14 +139,23 @@ def start_state(obs_dim: int, act_dim: int, members: Sequence[tuple[int, int]], 
 
 
 def fit(tr: Transitions, policy: Actor, members: Sequence[tuple[int, int]], cfg: FQEConfig,
-        gamma: float, engine: Engine, progress=None) -> tuple[FQEState, np.ndarray]:
+        gamma: float, engine: Engine, progress=None,
+        start_obs: torch.Tensor | None = None) -> tuple[FQEState, np.ndarray]:
     """``cfg.steps`` regression steps of every member at once (discount ``gamma``, the run's);
-    the loss (members,) at every copy into Q', stacked (copies, members)."""
+    the loss (members,) at every copy into Q', stacked (copies, members). With ``start_obs``
+    the start values ``convergence_window`` steps before the end are kept in ``st.earlier``
+    (reading them changes nothing the fit computes)."""
     st = start_state(tr.obs.shape[1], tr.action_dim(), members, cfg, tr.obs)
     step = wrap(engine, sys.modules[__name__], "fqe_step")
     table = next_action_table(policy, tr.next_obs, len(members))
-    return st, np.array(regress(st, step, policy, table, tr, cfg, gamma, range(1, cfg.steps + 1),
-                                progress))
+    split = cfg.steps - convergence_window(cfg) if start_obs is not None else cfg.steps
+    losses = regress(st, step, policy, table, tr, cfg, gamma, range(1, split + 1), progress)
+    if start_obs is not None:
+        st.earlier = start_values(st, policy, start_obs)
+        st.q.train()
+        losses += regress(st, step, policy, table, tr, cfg, gamma, range(split + 1, cfg.steps + 1),
+                          progress)
+    return st, np.array(losses)
 
 
 def regress(st: FQEState, step, policy: Actor, table: torch.Tensor | None, tr: Transitions,

@@ -129,18 +129,19 @@ def check_data(g: DataGroup, f: PolicyFile, params: Params) -> None:
 
 
 def estimate_group(cands: list[Candidate], g: DataGroup, cfg: FQEConfig, gamma: float,
-                   engine: Engine, progress=None) -> tuple[np.ndarray, np.ndarray, int]:
-    """(values (policies, seeds of g), the last loss per member, episodes) on group ``g``,
-    the run's action scaling applied to the data's actions."""
+                   engine: Engine, progress=None) -> tuple[np.ndarray, np.ndarray, int, dict]:
+    """(values (policies, seeds of g), the last loss per member, episodes, the fit's
+    ``fqe.convergence``) on group ``g``, the run's action scaling applied to the data's actions."""
     first = cands[0].file
     tr = Transitions.from_erd(g.erd, first.spec.obs_type, (first.action_mean, first.action_std))
     policy = fqe.stack_actors([c.file.actor for c in cands], g.rows)
     seeds = [first.seeds[k] for k in g.rows]
     members = fqe.members_of(len(cands), seeds)
-    st, losses = fqe.fit(tr, policy, members, cfg, gamma, engine, progress)
     starts = torch.as_tensor(fqe.episode_starts(g.erd.arrays["episode"]))
+    st, losses = fqe.fit(tr, policy, members, cfg, gamma, engine, progress, tr.obs[starts])
     values = fqe.start_values(st, policy, tr.obs[starts])
-    return values, losses[-1] if len(losses) else np.full(len(members), np.nan), len(starts)
+    last = losses[-1] if len(losses) else np.full(len(members), np.nan)
+    return values, last, len(starts), fqe.convergence(values, st.earlier, fqe.convergence_window(cfg))
 
 
 def _truth(cands: list[Candidate], params: Params, cfg: FQEConfig, gamma: float) -> np.ndarray | None:
@@ -185,19 +186,21 @@ def _no_bar(what: str, total: int):
     yield None
 
 
-def _fit_all(cands, groups, cfg: FQEConfig, gamma: float, progress) -> tuple[dict, list[int]]:
-    """Every group's fit; (policies, seeds) arrays of value, interval and last loss."""
+def _fit_all(cands, groups, cfg: FQEConfig, gamma: float, progress) -> tuple[dict, list[int], list[dict]]:
+    """Every group's fit; (policies, seeds) arrays of value, interval and last loss, the
+    episodes and the convergence of each group."""
     p, k = len(cands), len(cands[0].file.seeds)
     arr = {n: np.full((p, k), np.nan) for n in ("value", "ci_low", "ci_high", "loss")}
-    engine, episodes = Engine(cfg.steps >= COMPILE_FROM_STEPS, cfg.threads), []
+    engine, episodes, conv = Engine(cfg.steps >= COMPILE_FROM_STEPS, cfg.threads), [], []
     for g in groups:
-        values, loss, n = estimate_group(cands, g, cfg, gamma, engine, progress)
+        values, loss, n, c = estimate_group(cands, g, cfg, gamma, engine, progress)
+        conv.append(c)
         est = fqe.estimate(values, cfg.seed, cfg.bootstrap_samples)
         for name in ("value", "ci_low", "ci_high"):
             arr[name][:, g.rows] = np.asarray(est[name]).reshape(p, len(g.rows))
         arr["loss"][:, g.rows] = np.asarray(loss).reshape(p, len(g.rows))
         episodes.append(n)
-    return arr, episodes
+    return arr, episodes, conv
 
 
 def fqe_run(run_dir: str | Path, params: Params, cfg: FQEConfig, data: Path | None = None,
@@ -217,7 +220,7 @@ def fqe_run(run_dir: str | Path, params: Params, cfg: FQEConfig, data: Path | No
     gamma = float(f.train["gamma"])
     what = f"FQE {len(cands)} policies x {len(f.seeds)} seeds"
     with (bar or _no_bar)(what, cfg.steps * len(groups)) as advance:
-        arr, episodes = _fit_all(cands, groups, cfg, gamma, advance)
+        arr, episodes, conv = _fit_all(cands, groups, cfg, gamma, advance)
     truth = _truth(cands, params, cfg, gamma)
     comparison = None if truth is None else fqe.compare(arr["value"].ravel(), truth.mean(-1).ravel(),
                                                         cfg.seed, cfg.bootstrap_samples)
@@ -225,7 +228,9 @@ def fqe_run(run_dir: str | Path, params: Params, cfg: FQEConfig, data: Path | No
            "obs_type": f.spec.obs_type, "algo": f.spec.algo, "seeds": f.seeds, "gamma": gamma,
            "estimate": ESTIMATE, "discounted": True,
            "data": [{"path": g.path, "seeds": [f.seeds[k] for k in g.rows], "transitions": g.erd.size,
-                     "episode_starts": n} for g, n in zip(groups, episodes)],
+                     "episode_starts": n, "convergence": c}
+                    for g, n, c in zip(groups, episodes, conv)],
+           "converged": all(c["converged"] for c in conv),
            "interval": f"percentile bootstrap over episodes, {cfg.bootstrap_samples} samples, 95%",
            "fqe": to_dict(cfg),
            "policies": _policies_json(cands, f.seeds, arr["value"], arr["ci_low"], arr["ci_high"],

@@ -42,6 +42,19 @@ def _interval(score: dict | None) -> str:
     return f"{_fmt(score['value'], 3)} [{_fmt(score['ci_low'], 3)}, {_fmt(score['ci_high'], 3)}]"
 
 
+def unconverged(doc: dict) -> str | None:
+    """The one-line warning for an fqe.json whose fit had not converged (``evaluate.fqe
+    .convergence``), None where it had or the file predates the record."""
+    if doc.get("converged", True):
+        return None
+    worst = max((d["convergence"] for d in doc["data"] if "convergence" in d),
+                key=lambda c: c["max_relative_change"])
+    return (f"FQE of {doc['run']} had not converged: an estimate moved by "
+            f"{100 * worst['max_relative_change']:.0f}% over the last {worst['window']:,} of "
+            f"{doc['fqe']['steps']:,} regression steps (more than {100 * worst['threshold']:.0f}%); "
+            "raise fqe.steps (--steps) before trusting its values")
+
+
 def regret_over_seeds(doc: dict) -> dict | None:
     """regret@1 within each seed, over that seed's policies (its best true value minus the true
     value of the policy FQE ranks first among them), and ``interval`` of those over the seeds
@@ -81,6 +94,7 @@ def section(docs: list[dict], unevaluated_runs: list[RunData]) -> list[str]:
                   + ", ".join(missing) + "."]
     if not docs:
         return lines
+    warnings = [f"- {w}." for w in map(unconverged, docs) if w]
     return lines + [
         "", "## Fitted Q evaluation (`mlddpg fqe`)", "",
         "Discounted value of the data's episode starts, J = mean over episode starts of "
@@ -95,7 +109,7 @@ def section(docs: list[dict], unevaluated_runs: list[RunData]) -> list[str]:
         "| run | env | obs | algo | policies x seeds | final: FQE | final: truth | Spearman | "
         "regret@1 | regret@1 per seed | mean abs error | n | evaluated |",
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |",
-        *(_row(d, unevaluated) for d in docs)]
+        *(_row(d, unevaluated) for d in docs)] + (["", *warnings] if warnings else [])
 
 
 def metrics(docs: list[dict]) -> dict:
@@ -103,4 +117,5 @@ def metrics(docs: list[dict]) -> dict:
     return {d["run"]: {"final_value": d["policies"][-1]["value_mean"],
                        "final_truth": d["policies"][-1]["truth_mean"],
                        "comparison": d.get("comparison"),
-                       "regret_at_1_over_seeds": regret_over_seeds(d)} for d in docs}
+                       "regret_at_1_over_seeds": regret_over_seeds(d),
+                       "converged": d.get("converged")} for d in docs}
