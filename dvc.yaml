@@ -306,6 +306,7 @@ stages:
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/final.py
       - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_format.py
       - mlddpg/evaluate/fqe_run.py
       - mlddpg/evaluate/fqe_truth.py
       - mlddpg/evaluate/probe.py
@@ -629,6 +630,7 @@ stages:
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/final.py
       - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_format.py
       - mlddpg/evaluate/fqe_run.py
       - mlddpg/evaluate/fqe_truth.py
       - mlddpg/evaluate/probe.py
@@ -952,6 +954,7 @@ stages:
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/final.py
       - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_format.py
       - mlddpg/evaluate/fqe_run.py
       - mlddpg/evaluate/fqe_truth.py
       - mlddpg/evaluate/probe.py
@@ -1231,6 +1234,7 @@ stages:
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/final.py
       - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_format.py
       - mlddpg/evaluate/fqe_run.py
       - mlddpg/evaluate/fqe_truth.py
       - mlddpg/evaluate/probe.py
@@ -1375,6 +1379,7 @@ stages:
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/final.py
       - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_format.py
       - mlddpg/evaluate/fqe_run.py
       - mlddpg/evaluate/fqe_truth.py
       - mlddpg/evaluate/probe.py
@@ -1445,6 +1450,7 @@ stages:
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
       - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/fqe_format.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
@@ -1702,6 +1708,7 @@ stages:
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
       - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/fqe_format.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
@@ -2103,6 +2110,7 @@ stages:
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
       - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/fqe_format.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
@@ -2337,6 +2345,7 @@ stages:
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/final.py
       - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_format.py
       - mlddpg/evaluate/fqe_run.py
       - mlddpg/evaluate/fqe_truth.py
       - mlddpg/evaluate/probe.py
@@ -2401,6 +2410,7 @@ stages:
       - mlddpg/evaluate/figures.py
       - mlddpg/evaluate/final.py
       - mlddpg/evaluate/fqe.py
+      - mlddpg/evaluate/fqe_format.py
       - mlddpg/evaluate/fqe_run.py
       - mlddpg/evaluate/fqe_truth.py
       - mlddpg/evaluate/probe.py
@@ -2639,6 +2649,7 @@ stages:
       - mlddpg/envs
       - mlddpg/evaluate/__init__.py
       - mlddpg/evaluate/figures.py
+      - mlddpg/evaluate/fqe_format.py
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py

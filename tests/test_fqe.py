@@ -136,7 +136,7 @@ def test_convergence_is_recorded_without_changing_the_fit():
 
 
 def test_the_unconverged_warning_names_the_run_and_the_change():
-    from mlddpg.report.fqe_section import unconverged
+    from mlddpg.evaluate.fqe_format import unconverged
 
     conv = {"window": 200, "max_relative_change": 0.31, "threshold": 0.05, "converged": False}
     doc = {"run": "data/runs/x", "converged": False, "fqe": {"steps": 2000},

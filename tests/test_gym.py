@@ -202,3 +202,18 @@ def test_a_reexported_dataset_without_an_env_takes_eval_env_and_a_foreign_record
     r = runner.invoke(app, ["collect", "--minari", "me/noenv-back-v0", "--out", str(tmp_path / "d.npz"),
                             "--params", params])
     assert r.exit_code == 2 and "version 99" in r.stderr and len(r.stderr.strip().splitlines()) == 1, r.output
+
+
+def test_mujoco_s_repeated_compiler_warning_is_shown_once(capfd):
+    from mlddpg.config.plant_constants import GymConfig
+    from mlddpg.envs import native_output
+    from mlddpg.envs.from_gym import make_env
+
+    native_output._SEEN.clear()
+    for _ in range(3):
+        make_env(GymConfig(id="HalfCheetah-v5")).close()
+    err = capfd.readouterr().err
+    assert err.count("settotalmass") == 1, err
+    assert list(native_output._SEEN.values()) == [3]
+    assert native_output.emit("a\n\nb\na\n") == ["a", "b"] and native_output._SEEN["a"] == 2
+    native_output._SEEN.clear()

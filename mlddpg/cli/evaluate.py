@@ -53,6 +53,7 @@ def fqe(
     """Fitted Q evaluation: each policy's discounted value of the data's episode starts, without
     the simulator; checked against true discounted returns where the plant runs."""
     from mlddpg.cli.progress import progress_bar
+    from mlddpg.evaluate.fqe_format import unconverged
     from mlddpg.evaluate.fqe_run import fqe_run
 
     p = load_params(params)
@@ -65,8 +66,6 @@ def fqe(
               + ("" if cmp is None else f"; against the truth: Spearman {_num(cmp['spearman']['value'])}, "
                  f"regret@1 {_num(cmp['regret_at_1']['value'])}, mean abs error "
                  f"{_num(cmp['mean_abs_error']['value'])}"), highlight=False, soft_wrap=True)
-    from mlddpg.report.fqe_section import unconverged
-
     if warning := unconverged(doc):
         err.print(f"warning: {warning}", markup=False, highlight=False, soft_wrap=True)
 

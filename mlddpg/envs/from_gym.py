@@ -15,6 +15,7 @@ import numpy as np
 from mlddpg.common.errors import ConfigError
 from mlddpg.config.plant_constants import GymConfig
 from mlddpg.config.plants import PLANTS
+from mlddpg.envs.native_output import deduplicated
 from mlddpg.envs.observations import (
     Parts,
     RedundantObservation,
@@ -28,7 +29,8 @@ def make_env(cfg: GymConfig) -> gym.Env:
     """``gym.make(cfg.id)``, checked: Box actions with finite bounds and a flat Box observation."""
     try:
         kwargs = {"max_episode_steps": cfg.max_episode_steps} if cfg.max_episode_steps else {}
-        env = gym.make(cfg.id, **kwargs)
+        with deduplicated():      # MuJoCo's compiler warnings, once each
+            env = gym.make(cfg.id, **kwargs)
     except gym.error.Error as exc:
         raise ConfigError(f"unknown env {cfg.id!r}: not a built-in plant ({', '.join(PLANTS)}) nor "
                           f"a usable Gymnasium id ({str(exc).splitlines()[0]})") from None

@@ -27,13 +27,13 @@ from mlddpg.data import erd as erd_mod
 from mlddpg.data.replay import Transitions
 from mlddpg.envs.make import plant_differences, with_plant
 from mlddpg.evaluate import fqe
+from mlddpg.evaluate.fqe_format import FQE_FORMAT, FQE_VERSION
 from mlddpg.evaluate.fqe_truth import horizon, true_values
 from mlddpg.learn.engine import COMPILE_FROM_STEPS, Engine
 from mlddpg.learn.policy_file import PolicyFile, load_policy
 from mlddpg.runs import layout
 from mlddpg.runs.spec import read_run_json
 
-FQE_FORMAT, FQE_VERSION = "mlddpg-fqe", 1
 ESTIMATE = ("discounted value of the data's episode starts: J = mean over episode starts s of "
             "Q(o_s, pi(o_s)), Q fitted to r + gamma (1 - terminal) Q'(o', pi(o'))")
 

@@ -12,12 +12,11 @@ import json
 from pathlib import Path
 
 from mlddpg.common.errors import DataError
+from mlddpg.evaluate.fqe_format import FQE_FORMAT, unconverged
 from mlddpg.report.stats import interval, interval_cell
 from mlddpg.report.stats import number_cell as _fmt
 from mlddpg.runs import layout
 from mlddpg.runs.folders import RunData
-
-FQE_FORMAT = "mlddpg-fqe"
 
 
 def load(folder: str | Path | None, runs: list[RunData]) -> list[dict]:
@@ -40,19 +39,6 @@ def _interval(score: dict | None) -> str:
     if score is None or score.get("value") is None:
         return "undefined"
     return f"{_fmt(score['value'], 3)} [{_fmt(score['ci_low'], 3)}, {_fmt(score['ci_high'], 3)}]"
-
-
-def unconverged(doc: dict) -> str | None:
-    """The one-line warning for an fqe.json whose fit had not converged (``evaluate.fqe
-    .convergence``), None where it had or the file predates the record."""
-    if doc.get("converged", True):
-        return None
-    worst = max((d["convergence"] for d in doc["data"] if "convergence" in d),
-                key=lambda c: c["max_relative_change"])
-    return (f"FQE of {doc['run']} had not converged: an estimate moved by "
-            f"{100 * worst['max_relative_change']:.0f}% over the last {worst['window']:,} of "
-            f"{doc['fqe']['steps']:,} regression steps (more than {100 * worst['threshold']:.0f}%); "
-            "raise fqe.steps (--steps) before trusting its values")
 
 
 def regret_over_seeds(doc: dict) -> dict | None:

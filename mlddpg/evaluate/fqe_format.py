@@ -1,0 +1,20 @@
+"""fqe.json's format, owned here for its writer (``evaluate.fqe_run``) and its readers (the
+report, `mlddpg fqe`'s summary line), without the fitting code: its name and version, and the
+one-line warning for a fit that had not converged."""
+
+from __future__ import annotations
+
+FQE_FORMAT, FQE_VERSION = "mlddpg-fqe", 1
+
+
+def unconverged(doc: dict) -> str | None:
+    """The one-line warning for an fqe.json whose fit had not converged (``evaluate.fqe
+    .convergence``), None where it had or the file predates the record."""
+    if doc.get("converged", True):
+        return None
+    worst = max((d["convergence"] for d in doc["data"] if "convergence" in d),
+                key=lambda c: c["max_relative_change"])
+    return (f"FQE of {doc['run']} had not converged: an estimate moved by "
+            f"{100 * worst['max_relative_change']:.0f}% over the last {worst['window']:,} of "
+            f"{doc['fqe']['steps']:,} regression steps (more than {100 * worst['threshold']:.0f}%); "
+            "raise fqe.steps (--steps) before trusting its values")
