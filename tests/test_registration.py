@@ -58,3 +58,34 @@ def test_the_top_level_package_registers_nothing_and_loads_no_gymnasium():
     code = ("import sys, mlddpg\n"
             "print('gymnasium' in sys.modules, [m for m in sys.modules if m.startswith('mlddpg.envs')])")
     assert _run(code) == "False []"
+
+
+def test_the_arm_renders_rgb_frames_headless():
+    import os
+
+    import gymnasium as gym
+    import numpy as np
+    import pytest
+
+    import mlddpg.envs  # noqa: F401
+
+    if not os.environ.get("DISPLAY"):
+        assert os.environ.get("MUJOCO_GL") == "egl"
+    env = gym.make("mlddpg/TwoLinkArm-v0", render_mode="rgb_array")
+    env.reset(seed=0)
+    try:
+        first = env.render()
+    except Exception as exc:   # a machine without an OpenGL backend: say which
+        pytest.skip(f"no MuJoCo rendering backend here ({type(exc).__name__}: {exc})")
+    assert first.shape == (480, 480, 3) and first.dtype == np.uint8 and first.max() > 0
+    for _ in range(20):
+        env.step(np.full(2, 5.0, dtype=np.float32))
+    assert np.abs(env.render().astype(int) - first).sum() > 0   # the arm moved
+    env.close()
+    plain = gym.make("mlddpg/TwoLinkArm-v0")
+    plain.reset(seed=0)
+    assert plain.render() is None
+    from mlddpg.envs.arm2 import TwoLinkArm
+
+    with pytest.raises(ValueError, match="renders rgb_array"):
+        TwoLinkArm(render_mode="depth_array")

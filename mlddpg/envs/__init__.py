@@ -4,8 +4,17 @@ MJCF in ``assets/``, any Gymnasium env as a task (``from_gym.py``) and any task 
 env (``as_gym.py``). Importing ``mlddpg.envs`` (or any module in it) registers
 ``mlddpg/TwoLinkArm-v0`` and ``mlddpg/OctopusArm-v0`` with Gymnasium (``registration.py``), so
 ``gym.register_envs(mlddpg.envs)`` and ``gym.make("mlddpg.envs:mlddpg/TwoLinkArm-v0")`` work;
-``import mlddpg`` alone loads no Gymnasium."""
+``import mlddpg`` alone loads no Gymnasium.
 
-from mlddpg.envs.registration import register_plants
+Rendering (``render_mode="rgb_array"``) is headless by default: without a display (no
+``DISPLAY``) ``MUJOCO_GL`` is set to ``egl`` here, before any module of the package imports
+mujoco (which reads it once, at its import); a value already set is kept."""
+
+import os
+
+if not os.environ.get("DISPLAY"):
+    os.environ.setdefault("MUJOCO_GL", "egl")
+
+from mlddpg.envs.registration import register_plants  # noqa: E402
 
 register_plants()

@@ -327,10 +327,11 @@ class TwoLinkArm(TaskEnv):
     mapping); info carries the internal state, the tip and its distance."""
 
     def __init__(self, obs_type: str = "unrelated", reference: str = "train",
-                 params: Arm2Config | dict | None = None):
+                 params: Arm2Config | dict | None = None, render_mode: str | None = None):
         self.cfg = constants(Arm2Config, params)
         self.obs_type = check_obs_type(obs_type)
-        super().__init__(TwoLinkArmTask(self.cfg, reference), make_builders(self.cfg)[obs_type])
+        super().__init__(TwoLinkArmTask(self.cfg, reference), make_builders(self.cfg)[obs_type],
+                         render_mode)
 
     def _info(self) -> dict:
         return super()._info() | {"tip": self.task.plant.tip.copy()}

@@ -203,7 +203,7 @@ class OctopusPlant:
 
     def __del__(self):
         model = getattr(self, "model", None)
-        if model is not None:
+        if model is not None and _KERNELS is not None:   # None at interpreter shutdown
             _KERNELS.pop(model._address, None)
 
     def reset(self) -> None:
@@ -349,10 +349,11 @@ class OctopusArm(TaskEnv):
     tip; info["state"] is the 96-dim internal state."""
 
     def __init__(self, obs_type: str = "unrelated", reference: str = "train",
-                 params: OctopusConfig | dict | None = None):
+                 params: OctopusConfig | dict | None = None, render_mode: str | None = None):
         self.cfg = constants(OctopusConfig, params)
         self.obs_type = check_obs_type(obs_type)
-        super().__init__(OctopusTask(self.cfg, reference), make_builders(self.cfg)[obs_type])
+        super().__init__(OctopusTask(self.cfg, reference), make_builders(self.cfg)[obs_type],
+                         render_mode)
 
     def _info(self) -> dict:
         return super()._info() | {"touched": self.task.touched}
