@@ -378,22 +378,31 @@ def test_normalisation_table_holm_over_eight_settings(tmp_path, monkeypatch, cap
         _dec_run(fid / name / "data" / "runs", erd, size, "ddpg", (0, 0, 0))
         _dec_run(fid / name / "data" / "runs", erd, size, "mlddpg", ml)
     _dec_run(fid / "dec-fixed-unrelated" / "data" / "runs", 0, 15000, "ddpg", (0, 10, 50), fixed=True)
+    # ERD 0 30K: ML-DDPG minus (a) 1, -1, 0 (mean 0, p = 1); one why-* change, +5, +10, +15
+    _dec_run(fid / "dec-erd0-unrelated" / "data" / "runs", 0, 30000, "ddpg", (0, 0, 0))
+    _dec_run(fid / "dec-erd0-unrelated" / "data" / "runs", 0, 30000, "mlddpg", (1, -1, 0))
+    _dec_run(fid / "why-bn-affine" / "data" / "runs", 0, 30000, "ddpg", (5, 10, 15))
     out = tmp_path / "out"
     _script(monkeypatch, capsys, "fidelity/normalisation_table.py", "--fidelity", str(fid),
             "--out", str(out), "--params", str(params_file))
     lines = (out / "summary.md").read_text().splitlines()
-    # p: 1 - t / sqrt(t^2 + 2) at t = 2 sqrt(3) (0.0742) and 5 sqrt(3) (0.0131); s = 0: p = 0.
-    # Holm over three: 0, 2 x 0.0131 = 0.0261, max(0.0742, 0.0261) = 0.0742
+    # p: 1 - t / sqrt(t^2 + 2) at t = 2 sqrt(3) (0.0742) and 5 sqrt(3) (0.0131); s = 0: p = 0;
+    # mean 0: p = 1. Holm over four: 0, 3 x 0.0131 = 0.0392, 2 x 0.0742 = 0.148, 1
     row = next(r for r in lines if r.startswith("| ERD 0 unrelated 15K | 3 | (a) |"))
-    assert row.split(" | ")[3:6] == ["+20 [-4.84, +44.8]", "0.0742", "0.0742"], row
-    assert any(r.startswith("| ERD 1 unrelated 30K | 3 | (a) | +50 [+25.2, +74.8] | 0.0131 | 0.0261 *")
+    assert row.split(" | ")[3:6] == ["+20 [-4.84, +44.8]", "0.0742", "0.148"], row
+    assert any(r.startswith("| ERD 1 unrelated 30K | 3 | (a) | +50 [+25.2, +74.8] | 0.0131 | 0.0392 *")
                for r in lines)
+    assert any("the paper's DDPG is +0.0 to +50.0 in raw final return, positive after Holm's "
+               "correction in 2 of 4 settings; minus DDPG with a fixed input standardisation it is "
+               "+0.0 to +0.0, positive after Holm's correction in 0 of 1 settings." in r for r in lines)
+    why = next(r for r in lines if r.startswith("| scale and shift not learned"))
+    assert why.endswith("| -290.0 [-302.4, -277.6] | +10 [-2.42, +22.4] | - |"), why
     # (b): 10 - 0, 20 - 10, 30 - 50: mean 0, one family of one setting
     assert any(r.startswith("| ERD 0 unrelated 15K | 3 | (b) | +0 [") and r.endswith("| 2 / 1 |")
                for r in lines)
     doc = json.loads((out / "summary.json").read_text())
     assert doc["cells"]["ERD 0 unrelated 15K"]["ddpg-fixed"]["values"]["raw_final_return"] == \
         pytest.approx([-300.0, -290.0, -250.0])
-    # over ERDs 0-2 (the 15K setting is not 30K o_unrelated: ERDs 1 and 2 only)
-    assert doc["over_erds"]["a"]["group_means"] == pytest.approx([50.0, 20.0])
+    # 30K o_unrelated over ERDs 0-2: per-ERD mean differences 0, 50, 20 (15K is not in it)
+    assert doc["over_erds"]["a"]["group_means"] == pytest.approx([0.0, 50.0, 20.0])
     assert (out / "curves.png").stat().st_size > 0

@@ -61,6 +61,40 @@ def load(fid: Path, zero: float, cfg: ReportConfig) -> tuple[dict, dict, dict]:
     return cells, tables, runs
 
 
+def load_why(fid: Path, zero: float, cfg: ReportConfig) -> dict:
+    """The why-* experiments' DDPG runs (30K o_unrelated of ERD 0), each checked to carry its
+    change and nothing else of the batch-norm options."""
+    out = {}
+    for name in nm.WHY:
+        runs = fid / name / "data" / "runs"
+        if not runs.is_dir():
+            continue
+        (run,) = load_runs(runs)
+        if run.key != ("arm2", *nm.WHY_SETTING[1:]) or not run.spec["data"].endswith("-s0.npz"):
+            sys.exit(f"{run.path}: not ERD 0 {nm.WHY_SETTING[1]} {nm.WHY_SETTING[2]}")
+        out[name] = {"seeds": run.seeds, "values": nm.per_seed(run_numbers(run, zero, cfg)),
+                     "network": run.spec.get("network", {})}
+    return out
+
+
+def why_lines(w: dict) -> list[str]:
+    if not w:
+        return []
+    gap = w.get("gap")
+    lines = ["", "## Why batch norm costs DDPG: one change at a time (30K o_unrelated, ERD 0)", "",
+             "Each change alone on the paper's DDPG, 10 seeds paired with its defaults (the row "
+             "(a) above) and with the fixed standardisation (b); 95% t-intervals over seeds. "
+             + ("" if gap is None else f"The whole gap, (b) minus (a): {interval_cell(gap)} (n = "
+                f"{gap['n']})."), "",
+             "| change | raw final return | change - (a) | (b) - change |", "| --- | --- | --- | --- |"]
+    for name, label in nm.WHY.items():
+        if name in w:
+            r = w[name]
+            lines.append(f"| {label} | {interval_cell(r['level'], signed=False, digits=1)} | "
+                         f"{interval_cell(r['effect'])} | {interval_cell(r['left'])} |")
+    return lines
+
+
 def _p(v) -> str:
     return "-" if v is None else f"{v:.3g}"
 
@@ -168,6 +202,8 @@ def main() -> None:
     fams, sec = nm.primary(cells), nm.secondary(cells, tables)
     erds, agg_result = nm.over_erds(cells), nm.aggregates(cells, zero)
     head, heads = headline_lines(tables)
+    changed = load_why(args.fidelity, zero, cfg)
+    why = nm.why(cells, {k: {"seeds": v["seeds"], "values": v["values"]} for k, v in changed.items()})
     args.out.mkdir(parents=True, exist_ok=True)
     panels = {nm.setting_name(s): {nm.LABELS[v]: (r.steps, r.curve["return"])
                                    for v, r in runs[s].items()} for s in nm.SETTINGS if s in runs}
@@ -176,7 +212,8 @@ def main() -> None:
            "Co-primary endpoints (docs/method.md, Endpoints): per setting, the per-seed paired "
            "difference of the raw final return, its 95% t-interval (n - 1 df), the two-sided "
            "t-test's p, Holm-adjusted within each baseline's family of the eight settings (* : "
-           "adjusted p < 0.05), the Bonferroni-width interval and the sign count.", ""]
+           "adjusted p < 0.05), the Bonferroni-width interval and the sign count.", "",
+           nm.headline_sentence(fams) if {"a", "b"} <= set(fams) else "", ""]
           + primary_lines(fams) + ["", "## Levels", ""] + level_lines(cells, tables)
           + ["", "## Secondary endpoints (uncorrected; tau_rise in thousands of steps)", ""]
           + secondary_lines(sec) + ["", "## 30K o_unrelated over ERDs 0-2", ""]
@@ -184,13 +221,15 @@ def main() -> None:
              f"({v['method']}, {v['groups']} ERDs, n = {v['n']}); t-interval over the ERD means "
              f"{interval_cell(v['over_groups'])}" for k, v in erds.items()]
           + ["", "## The paper's headline percentages with each baseline as DDPG", ""] + head
+          + why_lines(why)
           + ["", "## Aggregate (rliable; exploratory)", ""] + _agg_lines(agg_result)
           + ["", "![curves](curves.png)", ""])
     write_text(args.out / "summary.md", "\n".join(md))
     doc = {"zero_action_return": zero, "cells": {nm.setting_name(s): c for s, c in cells.items()},
            "table2": {nm.setting_name(s): t for s, t in tables.items()}, "primary": fams,
            "secondary": sec, "over_erds": erds, "headline_percentages": heads,
-           "aggregate": agg_result}
+           "aggregate": agg_result, "why": why,
+           "why_runs": {k: v for k, v in changed.items()}}
     write_text(args.out / "summary.json", json.dumps(_jsonable(doc), indent=1) + "\n")
     print("\n".join(md))
 

@@ -126,3 +126,63 @@ def aggregates(cells: dict, zero: float, samples: int = 2000) -> dict | str | No
             return agg.MISSING
         out[letter] = got
     return out
+
+
+def counts(fams: dict) -> dict:
+    """Per baseline letter of ``primary``'s families: the range of the mean differences over
+    the settings, and how many are positive and negative after Holm (of how many)."""
+    out = {}
+    for letter, fam in fams.items():
+        means = [m["mean"] for m in fam["members"].values()]
+        out[letter] = {"low": min(means), "high": max(means), "m": fam["m"],
+                       "positive": sum(m["rejected"] and m["mean"] > 0 for m in fam["members"].values()),
+                       "negative": sum(m["rejected"] and m["mean"] < 0 for m in fam["members"].values())}
+    return out
+
+
+def _signed_range(c: dict) -> str:
+    return f"{c['low']:+.1f} to {c['high']:+.1f}"
+
+
+def _verdict(c: dict) -> str:
+    parts = [f"positive after Holm's correction in {c['positive']} of {c['m']} settings"]
+    if c["negative"]:
+        parts.append(f"negative in {c['negative']}")
+    return ", ".join(parts)
+
+
+def headline_sentence(fams: dict) -> str:
+    """The decisive comparison in one sentence, from ``primary``'s families (README.md and
+    docs/results/README.md state it verbatim; tests/test_results_claims.py checks it)."""
+    c = counts(fams)
+    return (f"ML-DDPG as published minus the paper's DDPG is {_signed_range(c['a'])} in raw final "
+            f"return, {_verdict(c['a'])}; minus DDPG with a fixed input standardisation it is "
+            f"{_signed_range(c['b'])}, {_verdict(c['b'])}.")
+
+
+WHY = {"why-bn-affine": "scale and shift not learned (network.bn_affine: false)",
+       "why-bn-actor-loss": "the critic's running statistics in the actor's loss "
+                            "(network.bn_actor_loss: running)",
+       "why-bn-momentum": "running statistics 10x slower (network.bn_momentum: 0.001)",
+       "why-bn-target": "the targets normalise with each batch (network.bn_target: batch)"}
+WHY_SETTING = (0, "unrelated", 30000)
+
+
+def why(cells: dict, changed: dict[str, dict]) -> dict:
+    """Each one-change DDPG run (``changed``: experiment -> {"seeds", "values"}) on
+    ``WHY_SETTING`` against the paper's DDPG there (the change's effect) and against the fixed
+    standardisation (the gap left), raw final return seed by seed, ``interval`` each; beside
+    them the whole gap, fixed minus the paper's DDPG."""
+    base = cells.get(WHY_SETTING, {})
+    if "ddpg" not in base:
+        return {}
+    a, b = base["ddpg"], base.get("ddpg-fixed")
+    raw = lambda r: r["values"]["raw_final_return"]  # noqa: E731
+    out: dict = {"gap": None if b is None else interval(raw(b) - raw(a))}
+    for name, r in changed.items():
+        if r["seeds"] != a["seeds"]:
+            raise ValueError(f"{name}: seeds {r['seeds']}, the defaults' {a['seeds']}")
+        out[name] = {"effect": interval(raw(r) - raw(a)),
+                     "left": None if b is None else interval(raw(b) - raw(r)),
+                     "level": interval(raw(r))}
+    return out
