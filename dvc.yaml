@@ -1470,6 +1470,7 @@ stages:
       - mlddpg/report/metrics.py
       - mlddpg/report/objectives_section.py
       - mlddpg/report/online_section.py
+      - mlddpg/report/paper_numbers.py
       - mlddpg/report/policy_sections.py
       - mlddpg/report/stats.py
       - mlddpg/runs
@@ -1728,6 +1729,7 @@ stages:
       - mlddpg/report/metrics.py
       - mlddpg/report/objectives_section.py
       - mlddpg/report/online_section.py
+      - mlddpg/report/paper_numbers.py
       - mlddpg/report/policy_sections.py
       - mlddpg/report/stats.py
       - mlddpg/runs
@@ -2130,6 +2132,7 @@ stages:
       - mlddpg/report/metrics.py
       - mlddpg/report/objectives_section.py
       - mlddpg/report/online_section.py
+      - mlddpg/report/paper_numbers.py
       - mlddpg/report/policy_sections.py
       - mlddpg/report/stats.py
       - mlddpg/runs
@@ -2669,6 +2672,7 @@ stages:
       - mlddpg/report/metrics.py
       - mlddpg/report/objectives_section.py
       - mlddpg/report/online_section.py
+      - mlddpg/report/paper_numbers.py
       - mlddpg/report/policy_sections.py
       - mlddpg/report/stats.py
       - mlddpg/runs

@@ -9,7 +9,7 @@ import pytest
 
 from mlddpg.config.params import ReportConfig
 from mlddpg.report import stats
-from mlddpg.report.document import PAPER_TABLE2, headline
+from mlddpg.report.paper_numbers import PAPER_TABLE2, headline
 
 
 @pytest.mark.parametrize("df, t975", [(1, 12.7062047), (2, 4.30265273), (4, 2.77644511),

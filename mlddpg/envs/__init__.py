@@ -6,15 +6,9 @@ env (``as_gym.py``). Importing ``mlddpg.envs`` (or any module in it) registers
 ``gym.register_envs(mlddpg.envs)`` and ``gym.make("mlddpg.envs:mlddpg/TwoLinkArm-v0")`` work;
 ``import mlddpg`` alone loads no Gymnasium.
 
-Rendering (``render_mode="rgb_array"``) is headless by default: without a display (no
-``DISPLAY``) ``MUJOCO_GL`` is set to ``egl`` here, before any module of the package imports
-mujoco (which reads it once, at its import); a value already set is kept."""
+Rendering (``render_mode="rgb_array"``) is headless by default (``registration.py``, imported
+first, sets ``MUJOCO_GL``)."""
 
-import os
-
-if not os.environ.get("DISPLAY"):
-    os.environ.setdefault("MUJOCO_GL", "egl")
-
-from mlddpg.envs.registration import register_plants  # noqa: E402
+from mlddpg.envs.registration import register_plants
 
 register_plants()

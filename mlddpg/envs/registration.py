@@ -3,11 +3,20 @@ when ``mlddpg.envs`` is imported (the package runs ``register_plants`` once), th
 packages do: ``import mlddpg.envs`` or ``gym.register_envs(mlddpg.envs)`` before
 ``gym.make("mlddpg/TwoLinkArm-v0")``, or ``gym.make("mlddpg.envs:mlddpg/TwoLinkArm-v0")`` with no
 import before it. An id is registered lazily (its entry point names the plant's module, loaded
-by the first ``gym.make``), so the registration loads no simulator."""
+by the first ``gym.make``), so the registration loads no simulator.
+
+Rendering is headless by default: without a display (no ``DISPLAY``) ``MUJOCO_GL`` is set to
+``egl`` here, a value already set kept. mujoco reads it once, at its import, and the package
+imports this module before any module that imports mujoco."""
 
 from __future__ import annotations
 
+import os
+
 import gymnasium as gym
+
+if not os.environ.get("DISPLAY"):
+    os.environ.setdefault("MUJOCO_GL", "egl")
 
 from mlddpg.config.plants import PLANTS
 

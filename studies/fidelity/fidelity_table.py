@@ -30,6 +30,11 @@ from mlddpg.report.studies import fidelity
 from mlddpg.runs.folders import load_runs
 
 
+# metrics.json's top-level keys that are not an env's table
+NOT_ENVS = ("zero_action_return", "eval_episodes", "saturation_limits", "families", "aggregate",
+            "left_out", "headline_percentages", "online", "study", "fqe")
+
+
 def _stage(exp: Path, baseline: Path) -> Path:
     """A runs folder for the report: the experiment's runs, plus for an octopus experiment
     without DDPG runs of its own the defaults' DDPG runs (links) to pair with."""
@@ -87,8 +92,7 @@ def tables(results: dict) -> list[str]:
               "| --- | --- | --- | --- | --- | --- |"]
     for name, metrics in results.items():
         for env, by_obs in metrics.items():
-            if not isinstance(by_obs, dict) or env in ("zero_action_return", "eval_episodes",
-                                                       "saturation_limits"):
+            if not isinstance(by_obs, dict) or env in NOT_ENVS:
                 continue
             for obs, by_size in by_obs.items():
                 for size, node in by_size.items():

@@ -20,7 +20,7 @@ from pathlib import Path
 from mlddpg.common.atomic import write_text
 from mlddpg.config.params import ReportConfig, load_params
 from mlddpg.evaluate.rollout import zero_action_return
-from mlddpg.report.document import headline
+from mlddpg.report.paper_numbers import headline
 from mlddpg.report.figures import mean_curves
 from mlddpg.report.stats import interval_cell, run_numbers, spread_cell
 from mlddpg.report.studies import normalisation as nm

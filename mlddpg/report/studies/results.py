@@ -1,11 +1,11 @@
 """docs/results/README.md's numbers from two reports' metrics.json (studies/results/results_tables.py):
 the settings in Table II's order, each setting's cell in the previous report and in the paper's
 Table II, and the paper's headline percentages (its Sec. IV-A, docs/method.md#the-papers-results;
-the report's ``document.headlines``)."""
+the report's ``paper_numbers.headlines``)."""
 
 from __future__ import annotations
 
-from mlddpg.report.document import PAPER_TABLE2
+from mlddpg.report.paper_numbers import PAPER_TABLE2
 
 ENVS, OBS = ("arm2", "octopus"), ("unrelated", "redundant")
 HEADLINE = ("final_performance", "rise", "settling")
