@@ -137,10 +137,10 @@ def secondary_lines(sec: dict) -> list[str]:
             rise = m.get("rise_time_of_means")
             rf = m.get("final_return_of_means")
             lines.append(f"| {s} | ({letter}) | {'-' if rise is None else f'{rise:+.1f}'} | "
-                         f"{interval_cell(m['seed_rise_time'], digits=1)} | "
+                         f"{interval_cell(m['seed_rise_time'], digits=1, signed=True)} | "
                          f"{'-' if rf is None else f'{rf:+.3f}'} | "
-                         f"{interval_cell(m['seed_final_return'], digits=3)} | "
-                         f"{interval_cell(m['final_distance'], digits=3)} |")
+                         f"{interval_cell(m['seed_final_return'], digits=3, signed=True)} | "
+                         f"{interval_cell(m['final_distance'], digits=3, signed=True)} |")
     return lines
 
 
