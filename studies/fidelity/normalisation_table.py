@@ -113,6 +113,23 @@ def primary_lines(fams: dict) -> list[str]:
     return lines
 
 
+def side_by_side_lines(fams: dict, tables: dict) -> list[str]:
+    """Both baselines in one row per setting: each co-primary difference with its Holm p, and
+    Table II's final-return column (R_f of the seed-averaged curves) of all three."""
+    lines = ["| setting | ML-DDPG - (a) the paper's DDPG | p (Holm) | ML-DDPG - (b) fixed "
+             "standardisation | p (Holm) | R_f: ML-DDPG / (a) / (b) |",
+             "| --- | --- | --- | --- | --- | --- |"]
+    for s in nm.SETTINGS:
+        name = nm.setting_name(s)
+        a, b = (fams.get(k, {}).get("members", {}).get(name) for k in ("a", "b"))
+        if a is None or b is None:
+            continue
+        rf = " / ".join(f"{tables[s][v][2]:.3f}" for v in nm.VARIANTS)
+        lines.append(f"| {name} | {interval_cell(a)} | {_p(a['p_holm'])} | {interval_cell(b)} | "
+                     f"{_p(b['p_holm'])} | {rf} |")
+    return lines
+
+
 def level_lines(cells: dict, tables: dict) -> list[str]:
     lines = ["| setting | learner | seeds | raw final return | tau_rise | tau_s | R_f | "
              "final tip distance [m] |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
@@ -175,7 +192,7 @@ def _agg_lines(a) -> list[str]:
     cell = lambda d: f"{d['value']:.3f} [{d['ci_low']:.3f}, {d['ci_high']:.3f}]"  # noqa: E731
     for letter, base in nm.BASELINES.items():
         r = a[letter]
-        lines.append(f"| ({letter}) {nm.LABELS[base]} | {cell(r['iqm'][nm.ML])} | "
+        lines.append(f"| {nm.LABELS[base]} | {cell(r['iqm'][nm.ML])} | "
                      f"{cell(r['iqm'][base])} | {cell(r['probability_of_improvement'])} |")
     return lines
 
@@ -214,7 +231,8 @@ def main() -> None:
            "t-test's p, Holm-adjusted within each baseline's family of the eight settings (* : "
            "adjusted p < 0.05), the Bonferroni-width interval and the sign count.", "",
            nm.headline_sentence(fams) if {"a", "b"} <= set(fams) else "", ""]
-          + primary_lines(fams) + ["", "## Levels", ""] + level_lines(cells, tables)
+          + primary_lines(fams) + ["", "## Both baselines side by side", ""]
+          + side_by_side_lines(fams, tables) + ["", "## Levels", ""] + level_lines(cells, tables)
           + ["", "## Secondary endpoints (uncorrected; tau_rise in thousands of steps)", ""]
           + secondary_lines(sec) + ["", "## 30K o_unrelated over ERDs 0-2", ""]
           + [f"- ({k}) {v['mean']:+.1f} [{v['ci_low']:+.1f}, {v['ci_high']:+.1f}] "
