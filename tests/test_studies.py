@@ -394,7 +394,8 @@ def test_normalisation_table_holm_over_eight_settings(tmp_path, monkeypatch, cap
                for r in lines)
     assert any("the paper's DDPG is +0.0 to +50.0 in raw final return, positive after Holm's "
                "correction in 2 of 4 settings; minus DDPG with a fixed input standardisation it is "
-               "+0.0 to +0.0, positive after Holm's correction in 0 of 1 settings." in r for r in lines)
+               "+0.0 to +0.0, distinguished from 0 after Holm's correction in none of the 1 settings." in r
+               for r in lines)
     why = next(r for r in lines if r.startswith("| scale and shift not learned"))
     assert why.endswith("| -290.0 [-302.4, -277.6] | +10 [-2.42, +22.4] | - |"), why
     # (b): 10 - 0, 20 - 10, 30 - 50: mean 0, one family of one setting

@@ -145,6 +145,8 @@ def _signed_range(c: dict) -> str:
 
 
 def _verdict(c: dict) -> str:
+    if not c["positive"] and not c["negative"]:
+        return f"distinguished from 0 after Holm's correction in none of the {c['m']} settings"
     parts = [f"positive after Holm's correction in {c['positive']} of {c['m']} settings"]
     if c["negative"]:
         parts.append(f"negative in {c['negative']}")
