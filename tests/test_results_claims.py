@@ -42,3 +42,17 @@ def test_the_families_are_the_per_seed_values():
             diff = [a - b for a, b in zip(cell["mlddpg"]["values"]["raw_final_return"],
                                           cell[base]["values"]["raw_final_return"])]
             assert abs(sum(diff) / len(diff) - m["mean"]) < 1e-9, (letter, setting)
+
+
+def test_the_paper_s_numbers_quoted_are_the_paper_s():
+    from mlddpg.report.paper_numbers import PAPER_HEADLINE, PAPER_TABLE2
+
+    u, r = PAPER_HEADLINE["unrelated"], PAPER_HEADLINE["redundant"]
+    assert f"+{u[0]}% final performance on o_unrelated, +{r[0]}% on o_redundant" in _flat(PAGES["README.md"])
+    page = _flat(PAGES["docs/results/README.md"])
+    pct = lambda v: f"{v:+.1f}%"  # noqa: E731
+    assert (f"the paper states {', '.join(map(pct, u))} on o_unrelated and "
+            f"{', '.join(map(pct, r))} on o_redundant") in page
+    rf = {a: " / ".join(f"{PAPER_TABLE2[('arm2', 'unrelated', n)][a][2]:.2f}" for n in (15000, 30000, 90000))
+          for a in ("ddpg", "mlddpg")}
+    assert f"the paper's Table II gives DDPG {rf['ddpg']} and ML-DDPG {rf['mlddpg']} on o_unrelated" in page

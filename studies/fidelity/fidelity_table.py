@@ -29,7 +29,6 @@ from mlddpg.report.stats import interval_cell, raw_cell
 from mlddpg.report.studies import fidelity
 from mlddpg.runs.folders import load_runs
 
-
 # metrics.json's top-level keys that are not an env's table
 NOT_ENVS = ("zero_action_return", "eval_episodes", "saturation_limits", "families", "aggregate",
             "left_out", "headline_percentages", "online", "study", "fqe")

@@ -20,8 +20,8 @@ from pathlib import Path
 from mlddpg.common.atomic import write_text
 from mlddpg.config.params import ReportConfig, load_params
 from mlddpg.evaluate.rollout import zero_action_return
-from mlddpg.report.paper_numbers import headline
 from mlddpg.report.figures import mean_curves
+from mlddpg.report.paper_numbers import headline
 from mlddpg.report.stats import interval_cell, run_numbers, spread_cell
 from mlddpg.report.studies import normalisation as nm
 from mlddpg.runs.folders import load_runs
@@ -184,9 +184,10 @@ def _agg_lines(a) -> list[str]:
         return ["No rectangular set (every variant on the six ERD-0 settings with the same seeds)."]
     if isinstance(a, str):
         return [a + "."]
-    lines = [f"Settings: {', '.join(a['settings'])}; scores (R - R_zero) / (0 - R_zero), "
-             f"R_zero = {a['zero_action_return']:.1f} (the zero-action return); 95% stratified "
-             "percentile bootstrap intervals, 2000 resamples.", "",
+    lines = [f"Settings: {', '.join(a['settings'])}; scores (R - R_zero) / (R_high - R_zero), "
+             f"R_zero = {a['zero_action_return']:.1f} (the zero-action return), R_high = "
+             f"{a['upper_reference']:g} (params report.references); 95% stratified percentile "
+             f"bootstrap intervals, {a['a']['reps']} resamples.", "",
              "| comparison | IQM, ML-DDPG | IQM, baseline | P(ML-DDPG > baseline) |",
              "| --- | --- | --- | --- |"]
     cell = lambda d: f"{d['value']:.3f} [{d['ci_low']:.3f}, {d['ci_high']:.3f}]"  # noqa: E731
@@ -217,7 +218,9 @@ def main() -> None:
     if not cells:
         sys.exit(f"no dec-* experiments under {args.fidelity} (studies/fidelity/fidelity.sh dec-...)")
     fams, sec = nm.primary(cells), nm.secondary(cells, tables)
-    erds, agg_result = nm.over_erds(cells), nm.aggregates(cells, zero)
+    high = next((r.high for r in params.report.references if r.env == "arm2"), 0.0)
+    erds = nm.over_erds(cells)
+    agg_result = nm.aggregates(cells, zero, params.report.aggregate_samples, high)
     head, heads = headline_lines(tables)
     changed = load_why(args.fidelity, zero, cfg)
     why = nm.why(cells, {k: {"seeds": v["seeds"], "values": v["values"]} for k, v in changed.items()})

@@ -111,14 +111,15 @@ def rectangular(cells: dict, zero: float, high: float = 0.0) -> tuple[list, dict
     return [setting_name(s) for s in keys], mats
 
 
-def aggregates(cells: dict, zero: float, samples: int = 2000) -> dict | str | None:
+def aggregates(cells: dict, zero: float, samples: int = 2000, high: float = 0.0) -> dict | str | None:
     """rliable's IQM and probability of improvement of ML-DDPG over each baseline on
-    ``rectangular``'s set; ``agg.MISSING`` without rliable; None without a rectangular set."""
-    rect = rectangular(cells, zero)
+    ``rectangular``'s set, scores normalised between ``zero`` and ``high`` (the arm's
+    ``report.references``); ``agg.MISSING`` without rliable; None without a rectangular set."""
+    rect = rectangular(cells, zero, high)
     if rect is None:
         return None
     names, mats = rect
-    out: dict = {"settings": names, "zero_action_return": zero}
+    out: dict = {"settings": names, "zero_action_return": zero, "upper_reference": high}
     for letter, base in BASELINES.items():
         got = agg.aggregate(mats[ML], mats[base], numpy_rng(0, f"normalisation/aggregate/{letter}"),
                             samples, names=(ML, base))
