@@ -53,6 +53,7 @@ nav:
       - Controls at tau 1e-2: results/controls/tau-report-30000/report.md
       - Fidelity experiments:
           - Overview: results/fidelity.md
+          - The decisive comparison: results/fidelity/normalisation/summary.md
           - The SB3 control: results/fidelity/sb3-control/summary.md
           - Ablations: results/fidelity/ablations/summary.md
           - Batch-norm placement: results/fidelity/ablations-bn/summary.md
