@@ -82,10 +82,15 @@ class BatchNorm(nn.Module):
         return (x - mean) * torch.rsqrt(var + self.eps) * self.weight + self.bias
 
 
+def batch_norms(module: nn.Module) -> list[BatchNorm]:
+    """The batch-norm layers inside ``module``."""
+    return [m for m in module.modules() if isinstance(m, BatchNorm)]
+
+
 @contextlib.contextmanager
 def frozen_stats(module: nn.Module):
     """Batch norm inside uses batch statistics but leaves its running statistics alone."""
-    norms = [m for m in module.modules() if isinstance(m, BatchNorm)]
+    norms = batch_norms(module)
     for m in norms:
         m.update_stats = False
     try:
@@ -99,7 +104,7 @@ def frozen_stats(module: nn.Module):
 def running_stats(module: nn.Module, on: bool = True):
     """With ``on``, batch norm inside uses its running statistics even in training mode (none
     moved); without, nothing changes."""
-    norms = [m for m in module.modules() if isinstance(m, BatchNorm)] if on else []
+    norms = batch_norms(module) if on else []
     for m in norms:
         m.use_running = True
     try:
@@ -107,11 +112,6 @@ def running_stats(module: nn.Module, on: bool = True):
     finally:
         for m in norms:
             m.use_running = False
-
-
-def batch_norms(module: nn.Module) -> list[BatchNorm]:
-    """The batch-norm layers inside ``module``."""
-    return [m for m in module.modules() if isinstance(m, BatchNorm)]
 
 
 def avg_l1_norm(x: torch.Tensor, eps: float = 1e-8) -> torch.Tensor:

@@ -107,8 +107,6 @@ def _beyond(table: dict, cfg: ReportConfig) -> list[str]:
 def _zero_cell(n: dict) -> str:
     """R - R_zero and, in brackets, the gain (R - R_zero) / |R_zero|, or "ratio withheld"
     where |R_zero| is below the returns' spread (``stats.gain_is_meaningful``)."""
-    if n.get("over_zero_action") is None:       # a metrics.json of before the raw difference
-        return _fmt(n["gain_over_zero_action"], 3)
     gain = n["gain_over_zero_action"]
     return f"{n['over_zero_action']:+.1f} ({'ratio withheld' if gain is None else f'{gain:.3f}'})"
 
@@ -243,9 +241,11 @@ def _table(runs: list[RunData], zero: dict, cfg: ReportConfig, skipped: list[str
             raise DataError(f"{r.path}: a second {r.algo} run for {r.key}")
         entry["algos"][r.algo] = numbers
     for key, entry in table.items():
-        entry["paired"] = paired(entry["algos"], cfg, key)
-        if entry["paired"] is None and set(PAIRED) <= set(entry["algos"]):
-            entry["unpaired"] = unlike(entry["algos"][PAIRED[1]], entry["algos"][PAIRED[0]])
+        algos = entry["algos"]
+        why = unlike(algos[PAIRED[1]], algos[PAIRED[0]]) if set(PAIRED) <= set(algos) else None
+        if why:
+            entry["unpaired"] = why
+        entry["paired"] = None if why else paired(algos, cfg, key)
     return table
 
 

@@ -203,15 +203,16 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
                         f"--final-steps N` (report.final_steps, now {cfg.final_steps})") from None
     final = lambda col: run.curve[col][:, -n_final:].mean(axis=1)  # noqa: E731
     raw = final("return")
+    raw_mean, raw_std = float(raw.mean()), sample_std(raw)
     over = final("mean_q") - final("discounted_return")
     return {
         "n_seeds": len(run.seeds), "seeds": run.seeds,
         **m.as_dict(),
         **{f"seed_{k}": interval([p[k] for p in per_seed]) for k in PER_SEED},
-        "raw_final_return": float(raw.mean()), "raw_final_return_std": sample_std(raw),
-        "over_zero_action": float(raw.mean()) - zero_return,
-        "gain_over_zero_action": gain_over_zero_action(float(raw.mean()), zero_return)
-        if gain_is_meaningful(zero_return, sample_std(raw), float(raw.mean()) - zero_return) else None,
+        "raw_final_return": raw_mean, "raw_final_return_std": raw_std,
+        "over_zero_action": raw_mean - zero_return,
+        "gain_over_zero_action": gain_over_zero_action(raw_mean, zero_return)
+        if gain_is_meaningful(zero_return, raw_std, raw_mean - zero_return) else None,
         "final_distance": float(final("final_distance").mean()),
         "saturation_share": float(final("saturation_share").mean()),
         "limit_share": float(final("limit_share").mean()),

@@ -29,10 +29,6 @@ from mlddpg.report.stats import interval_cell, raw_cell
 from mlddpg.report.studies import fidelity
 from mlddpg.runs.folders import load_runs
 
-# metrics.json's top-level keys that are not an env's table
-NOT_ENVS = ("zero_action_return", "eval_episodes", "saturation_limits", "families", "aggregate",
-            "left_out", "headline_percentages", "online", "study", "fqe")
-
 
 def _stage(exp: Path, baseline: Path) -> Path:
     """A runs folder for the report: the experiment's runs, plus for an octopus experiment
@@ -90,10 +86,8 @@ def tables(results: dict) -> list[str]:
     paired = ["| experiment | setting | pairs | ML-DDPG - DDPG raw R | R_f | tip distance |",
               "| --- | --- | --- | --- | --- | --- |"]
     for name, metrics in results.items():
-        for env, by_obs in metrics.items():
-            if not isinstance(by_obs, dict) or env in NOT_ENVS:
-                continue
-            for obs, by_size in by_obs.items():
+        for env in metrics["zero_action_return"]:   # every env the report read; its table, if any
+            for obs, by_size in metrics.get(env, {}).items():
                 for size, node in by_size.items():
                     setting = f"{env} o_{obs} {int(size) // 1000}K"
                     for algo in ("ddpg", "mlddpg"):

@@ -223,7 +223,7 @@ def main() -> None:
     agg_result = nm.aggregates(cells, zero, params.report.aggregate_samples, high)
     head, heads = headline_lines(tables)
     changed = load_why(args.fidelity, zero, cfg)
-    why = nm.why(cells, {k: {"seeds": v["seeds"], "values": v["values"]} for k, v in changed.items()})
+    why = nm.why(cells, changed)
     args.out.mkdir(parents=True, exist_ok=True)
     panels = {nm.setting_name(s): {nm.LABELS[v]: (r.steps, r.curve["return"])
                                    for v, r in runs[s].items()} for s in nm.SETTINGS if s in runs}
@@ -250,7 +250,7 @@ def main() -> None:
            "table2": {nm.setting_name(s): t for s, t in tables.items()}, "primary": fams,
            "secondary": sec, "over_erds": erds, "headline_percentages": heads,
            "aggregate": agg_result, "why": why,
-           "why_runs": {k: v for k, v in changed.items()}}
+           "why_runs": changed}
     write_text(args.out / "summary.json", json.dumps(_jsonable(doc), indent=1) + "\n")
     print("\n".join(md))
 
