@@ -99,7 +99,7 @@ test: $(STAMP)
 	$(VENV)/bin/ruff check mlddpg tests benchmarks studies tools
 	$(VENV)/bin/lint-imports
 	$(VENV)/bin/mkdocs build --strict --site-dir $(CURDIR)/.site-check && rm -rf .site-check
-	$(PY) -m pytest -q --durations=15
+	$(PY) -m pytest -q -n 2 --dist loadgroup --durations=15
 
 # The documentation site (mkdocs.yml, the pages in docs/) into site/; broken links fail.
 # docs/cli.md, the command line reference, is generated from the typer app first

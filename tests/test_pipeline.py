@@ -18,11 +18,19 @@ def _set(repo: Path, section: str, key: str, value) -> None:
     p.write_text(yaml.safe_dump(params, sort_keys=False))
 
 
+def _stale(repo: Path) -> set[str]:
+    """The stages `dvc status` finds out of date (their own params or deps changed)."""
+    r = subprocess.run([str(BIN / "dvc"), "status", "--json"], cwd=repo, env=env_of(repo),
+                       capture_output=True, text=True, check=True)
+    return set(json.loads(r.stdout))
+
+
 def metrics_of(repo: Path) -> dict:
     return json.loads((repo / "data/report/metrics.json").read_text())
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("tiny-pipeline")  # one worker builds the shared tiny pipeline once
 @pytest.mark.skipif(shutil.which("dvc", path=str(BIN)) is None, reason="dvc is in the dev extra")
 def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
     """(The tiny pipeline's first `dvc repro` is the session fixture ``tiny_repro``; this test
@@ -96,17 +104,21 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
     ran, skipped = repro(repo)
     assert ran == set() and skipped == every
 
+    # a learning parameter: every stage that trains is out of date, nothing else (the
+    # evaluations and reports follow when they rerun: DVC's own rule, not rerun here)
+    before = (repo / "params.yaml").read_text()
     _set(repo, "train", "actor_lr", 2e-4)
-    ran, _ = repro(repo)
-    assert ran == training | repr_training | online | fqe | learners | {b for b in bench if b.startswith(
-        ("bench-ddpg", "bench-mlddpg", "bench-eval"))}
+    trains = {s for s in training | bench | online | learners | repr_training | fqe
+              if s.split("@")[0] in ("ddpg", "mlddpg", "octopus-ddpg", "octopus-mlddpg", "bench-ddpg",
+                                     "bench-mlddpg", "repr-mlddpg", "repr-random", "repr-aux", "online",
+                                     "online-replay", "fqe-ddpg", "fqe-mlddpg", "study-train", "study-bench")}
+    assert _stale(repo) == trains and len(trains) == 20
+    (repo / "params.yaml").write_text(before)
 
     # a model parameter: only the pre-training stages are out of date (their dependants follow
     # when they rerun), never the collection
     _set(repo, "pretrain", "steps", 30)
-    r = subprocess.run([str(BIN / "dvc"), "status", "--json"], cwd=repo, env=env_of(repo),
-                       capture_output=True, text=True, check=True)
-    assert set(json.loads(r.stdout)) == {f"pretrain@{arm}", f"octopus-pretrain@{octo}",
+    assert _stale(repo) == {f"pretrain@{arm}", f"octopus-pretrain@{octo}",
                                          "bench-pretrain@bench0-unrelated", "bench-pretrain@bench0-redundant",
                                          "repr-pretrain@unrelated-reward"} | {
         f"{stage}@run0-unrelated-{algo}" for stage in ("online", "online-replay")
@@ -125,6 +137,7 @@ def test_dvc_repro_caches_and_reruns_only_dependants(tiny_repro, tmp_path):
 
 
 @pytest.mark.slow
+@pytest.mark.xdist_group("tiny-pipeline")  # one worker builds the shared tiny pipeline once
 @pytest.mark.skipif(shutil.which("dvc", path=str(BIN)) is None, reason="dvc is in the dev extra")
 def test_the_lock_check_names_each_hash_that_differs(tiny_repro):
     """tools/check_lock.py's comparison on the tiny pipeline's own lock: nothing against

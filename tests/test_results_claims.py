@@ -116,7 +116,27 @@ def test_the_earlier_runs_bullets_are_its_metrics():
          [heads["redundant"]["ours"]["final_performance"]]),
         ("the times do not (-24% against", ["-24"], [heads["redundant"]["ours"]["rise"]]),
     ]
-    _check(claims)
+    _check(claims + _paper_claims(raw))
+
+
+def _paper_claims(raw: dict) -> list:
+    """The paper's own numbers those bullets quote (its Table II and headline percentages) and
+    the count of settings and seeds."""
+    from mlddpg.report.paper_numbers import PAPER_HEADLINE, PAPER_TABLE2
+
+    u, r = PAPER_HEADLINE["unrelated"], PAPER_HEADLINE["redundant"]
+    rf = [PAPER_TABLE2[("arm2", "unrelated", n)][a][2] for a in ALGOS[::-1] for n in (15000, 30000, 90000)]
+    wins = sum(d["ci_low"] > 0 for d in raw.values())
+    seeds = {c["n_seeds"] for c in _arm_cells(EARLIER)}
+    return [
+        ("ML-DDPG beats DDPG in 5 of 6 settings, paired over 5 seeds", ["5", "6", "5"],
+         [wins, len(raw), *seeds]),
+        ("the paper's -0.18/-0.16/-0.13 vs -0.22/-0.24/-0.19)",
+         ["-0.18", "-0.16", "-0.13", "-0.22", "-0.24", "-0.19"], rf),
+        ("the paper +37.8%, -29%, -36.2%)", ["+37.8", "-29", "-36.2"], list(u)),
+        ("(+21.7% against +8.1%)", ["+8.1"], [r[0]]),
+        ("(-24% against +28.7% and +39%)", ["+28.7", "+39"], list(r[1:])),
+    ]
 
 
 RESULTS = ROOT / "docs" / "results"

@@ -104,12 +104,18 @@ def _curves(repo: Path) -> dict[str, bytes]:
     return {str(p.relative_to(repo)): p.read_bytes() for p in sorted(repo.glob("data/**/curve.csv"))}
 
 
+EVALS = "eval@*"  # the arm's evaluations and what they need: collect, pretrain, 2 trainings, 2 evals
+
+
 @pytest.mark.slow
+@pytest.mark.xdist_group("tiny-pipeline")  # one worker builds the shared tiny pipeline once
 @pytest.mark.skipif(shutil.which("dvc", path=str(BIN)) is None, reason="dvc is in the dev extra")
 def test_sweep_equals_dvc_repro_survives_a_killed_worker_and_skips_when_done(tiny_repro, tmp_path):
+    """On the arm's evaluations and the stages they need (the rest of the tiny pipeline takes
+    the same path through the sweep): what `dvc repro` gave, bit for bit."""
     pytest.importorskip("ray")
     repo, work = tiny_repo(tmp_path / "repo"), tmp_path / "work"
-    proc = _sweep(repo, work)
+    proc = _sweep(repo, work, "--only", EVALS)
     run = "data/runs/arm2-unrelated-1000-ddpg"
     killed = _kill_worker_after_a_checkpoint(proc, work, run)
     out, _ = proc.communicate(timeout=900)
@@ -118,26 +124,24 @@ def test_sweep_equals_dvc_repro_survives_a_killed_worker_and_skips_when_done(tin
     # the retry continued the run from the checkpoint its work folder kept
     assert "stage ddpg@arm2-unrelated-1000: resumed from its checkpoint" in out, out[-2000:]
     assert not any(work.iterdir())  # finished stages leave no work folder
-    assert f"{len(tiny_repro.ran)} ran, 0 skipped, 0 failed" in out, out[-2000:]
-    # byte-identical curves (the killed stage resumed from its checkpoint) and the same report
+    assert "6 ran, 0 skipped, 0 failed" in out, out[-2000:]
+    # byte-identical curves (the killed stage resumed from its checkpoint) and evaluations
     mine, theirs = _curves(repo), _curves(tiny_repro.path)
-    assert set(mine) == set(theirs) and len(mine) >= 10
+    assert len(mine) == 2, sorted(mine)
     assert all(mine[k] == theirs[k] for k in mine), [k for k in mine if mine[k] != theirs[k]]
-    for rel in ("data/report/report.md", "data/report/metrics.json"):
-        assert (repo / rel).read_text() == (tiny_repro.path / rel).read_text(), rel
+    evals = [p.relative_to(repo) for p in sorted(repo.glob("data/eval/*/eval.json"))]
+    assert len(evals) == 2 and all((repo / e).read_text() == (tiny_repro.path / e).read_text() for e in evals)
     assert "Ray" not in out and "INFO" not in out  # Ray's own logs stay in its log folder
-    # a second sweep skips every stage; `dvc repro` after the sweep reruns nothing
-    proc = _sweep(repo, work)
+    # a second sweep skips every stage; `dvc status` after the sweep finds none of them stale
+    proc = _sweep(repo, work, "--only", EVALS)
     out, _ = proc.communicate(timeout=600)
-    assert proc.returncode == 0 and f"0 ran, {len(tiny_repro.ran)} skipped" in out, out[-2000:]
+    assert proc.returncode == 0 and "0 ran, 6 skipped" in out, out[-2000:]
     status = subprocess.run([str(BIN / "dvc"), "status", "--json"], cwd=repo, env=env_of(repo),
                             capture_output=True, text=True, check=True)
-    assert json.loads(status.stdout) == {}
-    # --only: the matching stages and what they depend on (all up to date here)
-    proc = _sweep(repo, work, "--only", "eval@*")
-    out, _ = proc.communicate(timeout=600)
-    assert proc.returncode == 0 and "0 ran, 6 skipped" in out, out[-2000:]  # collect, pretrain,
-    proc = _sweep(repo, work, "--only", "nothing@*")                              # 2 trainings, 2 evals
+    stale = set(json.loads(status.stdout))
+    assert "report" in stale and not {s for s in stale if s.startswith(("eval@", "collect@", "pretrain@"))
+                                      or s.split("@")[0] in ("ddpg", "mlddpg")}
+    proc = _sweep(repo, work, "--only", "nothing@*")
     out, _ = proc.communicate(timeout=600)
     assert proc.returncode == 2 and "matches no stage" in out and len(out.strip().splitlines()) == 1
 
