@@ -184,7 +184,8 @@ td3bc:                         # TD3+BC (Fujimoto & Gu 2021), `--learner td3bc`
   alpha: 2.5                   # [found] lambda = alpha / mean |Q|
 
 fqe:                           # fitted Q evaluation, `mlddpg fqe RUN` (docs/fqe.md); gamma: the run's
-  steps: 2000                  # [quick] docs/results/fqe.md: 20000 [ours] regression steps
+  steps: 20000                 # [ours] regression steps, the quick default too (2,000 had not
+                               # converged on the quick ERDs; docs/fqe.md "Convergence")
   lr: 0.001                    # [ours] Adam
   batch: 64                    # [ours] transitions per member per step
   target_update: 100           # [ours] steps between copies of Q into Q' (1000: too few backups

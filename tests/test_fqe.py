@@ -131,8 +131,23 @@ def test_convergence_is_recorded_without_changing_the_fit():
                         start_obs=starts)
         values = fqe.start_values(st, policy, starts)
         np.testing.assert_array_equal(values, fqe.start_values(plain, policy, starts))
-        c = fqe.convergence(values, st.earlier, fqe.convergence_window(cfg))
+        c = fqe.convergence(st.trace, fqe.convergence_window(cfg), steps)
         assert c["window"] == 100 and c["converged"] is converged, c
+        # J read at every copy into Q' of the last two windows, the last reading the final J
+        assert [n for n, _ in st.trace] == [steps - 100, steps]
+        np.testing.assert_array_equal(st.trace[-1][1], values.mean(-1))
+
+
+def test_convergence_compares_the_windows_means_not_two_readings():
+    """A J that jitters +-10% around a level has converged; one that drifts 10% per window has not."""
+    jitter = [(n, np.array([-20.0 * (1 + 0.1 * (-1) ** (n // 100))])) for n in range(100, 2001, 100)]
+    c = fqe.convergence(jitter, 1000, 2000)
+    assert c["samples"] == [10, 10] and c["converged"] and c["max_relative_change"] == 0.0
+    drift = [(n, np.array([-20.0 - 2.0 * n / 1000])) for n in range(100, 2001, 100)]
+    c = fqe.convergence(drift, 1000, 2000)
+    assert not c["converged"] and abs(c["change"][0] + 2.0) < 1e-12
+    assert abs(c["max_relative_change"] - 2.0 / 23.1) < 1e-12
+    assert not fqe.convergence(drift[-1:], 1000, 2000)["converged"]  # one window read: not judged
 
 
 def test_the_unconverged_warning_names_the_run_and_the_change():
@@ -141,8 +156,10 @@ def test_the_unconverged_warning_names_the_run_and_the_change():
     conv = {"window": 200, "max_relative_change": 0.31, "threshold": 0.05, "converged": False}
     doc = {"run": "data/runs/x", "converged": False, "fqe": {"steps": 2000},
            "data": [{"convergence": conv}]}
-    assert unconverged(doc) == ("FQE of data/runs/x had not converged: an estimate moved by 31% over "
-                                "the last 200 of 2,000 regression steps (more than 5%); raise "
-                                "fqe.steps (--steps) before trusting its values")
+    assert unconverged(doc) == ("FQE of data/runs/x had not converged: an estimate's mean over the "
+                                "last 200 of 2,000 regression steps moved by 31% from the 200 before "
+                                "(more than 5%); raise fqe.steps (--steps) before trusting its values")
     assert unconverged(doc | {"converged": True}) is None and unconverged({"run": "old"}) is None
     assert fqe.convergence_window(FQEConfig(steps=20000, target_update=100)) == 2000
+    assert fqe.convergence_window(FQEConfig(steps=40, target_update=20)) == 20
+    assert fqe.convergence_window(FQEConfig(steps=150, target_update=100)) == 75  # two windows fit

@@ -66,7 +66,8 @@ def test_fqe_estimates_every_snapshot_from_the_data_s_episode_starts(snap_run, p
     conv = doc["data"][0].pop("convergence")
     assert doc["data"] == [{"path": doc["data"][0]["path"], "seeds": [0, 1], "transitions": 3000,
                             "episode_starts": 3}]
-    assert conv["window"] == 29 and not conv["converged"] and doc["converged"] is False
+    assert conv["window"] == 15 and conv["samples"] == [1, 1]
+    assert not conv["converged"] and doc["converged"] is False
     for p in doc["policies"]:
         for s in p["seeds"]:
             assert s["ci_low"] <= s["value"] <= s["ci_high"]

@@ -428,3 +428,20 @@ def test_the_redesign_bullet_is_its_table():
         mean, std = float(before[1]), float(before[2])
         assert abs(float(r[5]) - mean) <= int(k[1]) * std and r[6] == "yes", r
     _check([("the quick pipeline's every cell within the earlier code's mean +- 2 std", ["2"], [int(k[1])])])
+
+
+def test_docs_fqe_convergence_table_is_its_fits():
+    """docs/fqe.md's Convergence table: each row's steps / target_update, largest change,
+    converged and median estimate / truth recomputed from its fit's fqe.json."""
+    page = (ROOT / "docs" / "fqe.md").read_text()
+    fits = sorted((RESULTS / "fqe" / "convergence").glob("*.fqe.json"))
+    assert len(fits) == 11
+    for path in fits:
+        doc = json.loads(path.read_text())
+        (group,) = doc["data"]
+        pairs = [(s["value"], s["truth"]) for p in doc["policies"] for s in p["seeds"]]
+        ratio = float(np.median([v / t for v, t in pairs]))
+        row = (f"| {doc['fqe']['steps']:,} / {doc['fqe']['target_update']} | "
+               f"{100 * group['convergence']['max_relative_change']:.1f}% | "
+               f"{'yes' if doc['converged'] else 'no'} | {ratio:.2f} |")
+        assert row in page, f"docs/fqe.md has no row {row} ({path.name})"

@@ -17,7 +17,7 @@ from __future__ import annotations
 import copy
 import sys
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import torch
@@ -68,25 +68,33 @@ class FQEState:
     q_target: Critic
     opt: Adam
     gens: list[torch.Generator]
-    earlier: np.ndarray | None = None   # (members, starts): the start values ``window`` steps before the end
+    trace: list = field(default_factory=list)  # (step, J (members,)): copies into Q' of the last two windows
 
 
-CONVERGED = 0.05   # [ours] a fit has converged where no member's J moved more than 5% over its window
+CONVERGED = 0.05   # [ours] converged: no member's mean J moved more than 5% between the last two windows
 
 
 def convergence_window(cfg: FQEConfig) -> int:
-    """The last regression steps over which a fit's convergence is read: a tenth of the steps,
-    at least one copy into Q' (a whole number of copies), never all of them."""
+    """The regression steps of each of the two windows a fit's convergence compares: a tenth of
+    the steps in whole copies into Q', at least one copy, and both windows within the fit."""
     w = max(cfg.target_update, cfg.steps // 10 // cfg.target_update * cfg.target_update)
-    return min(w, cfg.steps - 1)
+    return max(1, min(w, cfg.steps // 2))
 
 
-def convergence(values: np.ndarray, earlier: np.ndarray, window: int) -> dict:
-    """How much each member's J (the mean of its start values) moved over the last ``window``
-    steps, relative to |J|: the largest such change and whether it is below ``CONVERGED``."""
-    now, before = np.asarray(values).mean(-1), np.asarray(earlier).mean(-1)
-    rel = np.abs(now - before) / np.maximum(np.abs(now), 1e-8)
-    return {"window": int(window), "change": (now - before).tolist(),
+def convergence(trace: Sequence[tuple[int, np.ndarray]], window: int, steps: int) -> dict:
+    """How much each member's J (the mean of its start values, read at every copy into Q') moved
+    between the fit's last two windows: the mean over the last ``window`` steps minus the mean
+    over the ``window`` before, relative to |J|; converged where no member's is above
+    ``CONVERGED``. Means over windows, not two readings, so the regression's step-to-step noise
+    does not read as drift."""
+    after = [j for n, j in trace if n > steps - window]
+    before = [j for n, j in trace if steps - 2 * window < n <= steps - window]
+    if not after or not before:
+        return {"window": int(window), "samples": [len(before), len(after)], "change": [],
+                "max_relative_change": None, "threshold": CONVERGED, "converged": False}
+    now, then = np.mean(after, axis=0), np.mean(before, axis=0)
+    rel = np.abs(now - then) / np.maximum(np.abs(now), 1e-8)
+    return {"window": int(window), "samples": [len(before), len(after)], "change": (now - then).tolist(),
             "max_relative_change": float(rel.max()), "threshold": CONVERGED,
             "converged": bool(rel.max() < CONVERGED)}
 
@@ -143,34 +151,40 @@ def fit(tr: Transitions, policy: Actor, members: Sequence[tuple[int, int]], cfg:
         start_obs: torch.Tensor | None = None) -> tuple[FQEState, np.ndarray]:
     """``cfg.steps`` regression steps of every member at once (discount ``gamma``, the run's);
     the loss (members,) at every copy into Q', stacked (copies, members). With ``start_obs``
-    the start values ``convergence_window`` steps before the end are kept in ``st.earlier``
-    (reading them changes nothing the fit computes)."""
+    J per member is read at every copy into Q' of the last two ``convergence_window``s (and at
+    each window's end) and kept in ``st.trace`` (reading it changes nothing the fit computes)."""
     st = start_state(tr.obs.shape[1], tr.action_dim(), members, cfg, tr.obs)
     step = wrap(engine, sys.modules[__name__], "fqe_step")
     table = next_action_table(policy, tr.next_obs, len(members))
-    split = cfg.steps - convergence_window(cfg) if start_obs is not None else cfg.steps
-    losses = regress(st, step, policy, table, tr, cfg, gamma, range(1, split + 1), progress)
+    watch = None
     if start_obs is not None:
-        st.earlier = start_values(st, policy, start_obs)
-        st.q.train()
-        losses += regress(st, step, policy, table, tr, cfg, gamma, range(split + 1, cfg.steps + 1),
-                          progress)
+        w = convergence_window(cfg)
+
+        def watch(n: int, copied: bool) -> None:
+            if n > cfg.steps - 2 * w and (copied or n in (cfg.steps - w, cfg.steps)):
+                st.trace.append((n, start_values(st, policy, start_obs).mean(-1)))
+                st.q.train()
+    losses = regress(st, step, policy, table, tr, cfg, gamma, range(1, cfg.steps + 1), progress, watch)
     return st, np.array(losses)
 
 
 def regress(st: FQEState, step, policy: Actor, table: torch.Tensor | None, tr: Transitions,
-            cfg: FQEConfig, gamma: float, numbers: range, progress=None) -> list[np.ndarray]:
+            cfg: FQEConfig, gamma: float, numbers: range, progress=None, watch=None) -> list[np.ndarray]:
     """Regression steps ``numbers`` (1-based) of every member with ``step`` (``fqe_step`` under
     an engine): each member's own mini-batch, pi(o') from ``table``, Q copied into Q' every
-    ``cfg.target_update`` steps; the losses (members,) at those copies."""
+    ``cfg.target_update`` steps; ``watch(n, copied)`` after each step; the losses (members,) at
+    the copies."""
     losses = []
     for n in numbers:
         idx = tr.indices(st.gens, cfg.batch)
         batch = tr.batch(idx)
         loss = step(st, next_actions(table, policy, idx, batch), batch, gamma)
-        if n % cfg.target_update == 0:
+        copied = n % cfg.target_update == 0
+        if copied:
             st.q_target.load_state_dict(st.q.state_dict())
             losses.append(loss.numpy())
+        if watch is not None:
+            watch(n, copied)
         if progress is not None:
             progress(1)
     return losses

@@ -12,9 +12,12 @@ def unconverged(doc: dict) -> str | None:
     .convergence``), None where it had or the file predates the record."""
     if doc.get("converged", True):
         return None
-    worst = max((d["convergence"] for d in doc["data"] if "convergence" in d),
-                key=lambda c: c["max_relative_change"])
-    return (f"FQE of {doc['run']} had not converged: an estimate moved by "
-            f"{100 * worst['max_relative_change']:.0f}% over the last {worst['window']:,} of "
-            f"{doc['fqe']['steps']:,} regression steps (more than {100 * worst['threshold']:.0f}%); "
-            "raise fqe.steps (--steps) before trusting its values")
+    convs = [d["convergence"] for d in doc["data"] if "convergence" in d]
+    if any(c["max_relative_change"] is None for c in convs):
+        return (f"FQE of {doc['run']} cannot be judged converged: its {doc['fqe']['steps']:,} "
+                "regression steps hold no two windows with a copy into Q' each; raise fqe.steps (--steps)")
+    worst = max(convs, key=lambda c: c["max_relative_change"])
+    return (f"FQE of {doc['run']} had not converged: an estimate's mean over the last "
+            f"{worst['window']:,} of {doc['fqe']['steps']:,} regression steps moved by "
+            f"{100 * worst['max_relative_change']:.0f}% from the {worst['window']:,} before (more "
+            f"than {100 * worst['threshold']:.0f}%); raise fqe.steps (--steps) before trusting its values")

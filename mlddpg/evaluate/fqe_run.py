@@ -141,7 +141,7 @@ def estimate_group(cands: list[Candidate], g: DataGroup, cfg: FQEConfig, gamma: 
     st, losses = fqe.fit(tr, policy, members, cfg, gamma, engine, progress, tr.obs[starts])
     values = fqe.start_values(st, policy, tr.obs[starts])
     last = losses[-1] if len(losses) else np.full(len(members), np.nan)
-    return values, last, len(starts), fqe.convergence(values, st.earlier, fqe.convergence_window(cfg))
+    return values, last, len(starts), fqe.convergence(st.trace, fqe.convergence_window(cfg), cfg.steps)
 
 
 def _truth(cands: list[Candidate], params: Params, cfg: FQEConfig, gamma: float) -> np.ndarray | None:
