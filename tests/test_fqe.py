@@ -158,7 +158,8 @@ def test_the_unconverged_warning_names_the_run_and_the_change():
            "data": [{"convergence": conv}]}
     assert unconverged(doc) == ("FQE of data/runs/x had not converged: an estimate's mean over the "
                                 "last 200 of 2,000 regression steps moved by 31% from the 200 before "
-                                "(more than 5%); raise fqe.steps (--steps) before trusting its values")
+                                "(more than 5%): do not trust its values as they stand (more "
+                                "fqe.steps, --steps, may help; docs/fqe.md \"Convergence\")")
     assert unconverged(doc | {"converged": True}) is None and unconverged({"run": "old"}) is None
     assert fqe.convergence_window(FQEConfig(steps=20000, target_update=100)) == 2000
     assert fqe.convergence_window(FQEConfig(steps=40, target_update=20)) == 20

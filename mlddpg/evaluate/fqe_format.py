@@ -20,4 +20,5 @@ def unconverged(doc: dict) -> str | None:
     return (f"FQE of {doc['run']} had not converged: an estimate's mean over the last "
             f"{worst['window']:,} of {doc['fqe']['steps']:,} regression steps moved by "
             f"{100 * worst['max_relative_change']:.0f}% from the {worst['window']:,} before (more "
-            f"than {100 * worst['threshold']:.0f}%); raise fqe.steps (--steps) before trusting its values")
+            f"than {100 * worst['threshold']:.0f}%): do not trust its values as they stand (more fqe.steps, "
+            "--steps, may help; docs/fqe.md \"Convergence\")")
