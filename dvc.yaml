@@ -19,6 +19,7 @@ stages:
     deps:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
+      - mlddpg/build/collect_command.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
       - mlddpg/build/requests.py
@@ -69,6 +70,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/pretrain_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -132,7 +134,14 @@ stages:
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -207,7 +216,14 @@ stages:
       - data/erd/${item.env}-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -282,7 +298,7 @@ stages:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
-      - mlddpg/build/inputs.py
+      - mlddpg/build/evaluate_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -343,6 +359,7 @@ stages:
     deps:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
+      - mlddpg/build/collect_command.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
       - mlddpg/build/requests.py
@@ -393,6 +410,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/pretrain_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -456,7 +474,14 @@ stages:
     deps:
       - data/erd/octopus-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -531,7 +556,14 @@ stages:
       - data/erd/octopus-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -606,7 +638,7 @@ stages:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
-      - mlddpg/build/inputs.py
+      - mlddpg/build/evaluate_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -671,6 +703,7 @@ stages:
       deps:
         - mlddpg/__init__.py
         - mlddpg/build/__init__.py
+        - mlddpg/build/collect_command.py
         - mlddpg/build/command_params.py
         - mlddpg/build/inputs.py
         - mlddpg/build/requests.py
@@ -720,6 +753,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/pretrain_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -783,7 +817,14 @@ stages:
     deps:
       - data/erd/${item.bench.name}-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -857,7 +898,14 @@ stages:
       - data/erd/${item.bench.name}-s${collect.seed}.npz
       - data/models/${item.bench.name}-${item.obs}-${item.bench.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -930,7 +978,7 @@ stages:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
-      - mlddpg/build/inputs.py
+      - mlddpg/build/evaluate_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -1000,6 +1048,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/pretrain_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -1064,7 +1113,14 @@ stages:
       - data/erd/arm2-s${collect.seed}.npz
       - data/models/arm2-${item.obs}-${representation.size}-${item.objective}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1136,7 +1192,14 @@ stages:
     deps:
       - data/erd/arm2-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1210,7 +1273,7 @@ stages:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
-      - mlddpg/build/inputs.py
+      - mlddpg/build/evaluate_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -1277,7 +1340,14 @@ stages:
     deps:
       - data/erd/arm2-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1355,7 +1425,7 @@ stages:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
-      - mlddpg/build/inputs.py
+      - mlddpg/build/evaluate_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -1422,7 +1492,7 @@ stages:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
-      - mlddpg/build/inputs.py
+      - mlddpg/build/report_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -1516,7 +1586,14 @@ stages:
       - data/erd/arm2-s${collect.seed}.npz
       - data/models/arm2-${item.obs}-${study.size}${item.cell.model}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1602,7 +1679,14 @@ stages:
       - data/erd/${item.bench.name}-s${collect.seed}.npz
       - data/models/${item.bench.name}-${item.obs}-${item.bench.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1681,7 +1765,7 @@ stages:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
-      - mlddpg/build/inputs.py
+      - mlddpg/build/report_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -1770,7 +1854,14 @@ stages:
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1842,7 +1933,14 @@ stages:
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -1918,7 +2016,15 @@ stages:
     deps:
       - data/erd/${item.env}-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/pretrain_command.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -2009,7 +2115,14 @@ stages:
       - data/erd/${item.env}-s${collect.seed}.npz
       - data/models/${item.env}-${item.obs}-${item.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -2084,7 +2197,7 @@ stages:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
-      - mlddpg/build/inputs.py
+      - mlddpg/build/report_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -2175,7 +2288,14 @@ stages:
     deps:
       - data/erd/arm2-s${collect.seed}.npz
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -2249,7 +2369,14 @@ stages:
       - data/erd/arm2-s${collect.seed}.npz
       - data/models/arm2-${item.obs}-${fqe_study.size}.pt
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -2324,7 +2451,7 @@ stages:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
-      - mlddpg/build/inputs.py
+      - mlddpg/build/evaluate_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -2389,7 +2516,7 @@ stages:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
-      - mlddpg/build/inputs.py
+      - mlddpg/build/evaluate_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
@@ -2452,7 +2579,14 @@ stages:
       --out data/online/runs/${item.run.name}-${item.obs}-${item.algo}
     deps:
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -2536,7 +2670,14 @@ stages:
     deps:
       - data/online/runs/${item.run.name}-${item.obs}-${item.algo}
       - mlddpg/__init__.py
-      - mlddpg/build
+      - mlddpg/build/__init__.py
+      - mlddpg/build/command_params.py
+      - mlddpg/build/inputs.py
+      - mlddpg/build/offline_run.py
+      - mlddpg/build/online_run.py
+      - mlddpg/build/requests.py
+      - mlddpg/build/train_command.py
+      - mlddpg/build/training.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py
       - mlddpg/cli/help.py
@@ -2624,7 +2765,7 @@ stages:
       - mlddpg/__init__.py
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
-      - mlddpg/build/inputs.py
+      - mlddpg/build/report_command.py
       - mlddpg/build/requests.py
       - mlddpg/cli/__init__.py
       - mlddpg/cli/app.py

@@ -16,6 +16,8 @@ from mlddpg.learn import trainer
 from mlddpg.runs import layout
 from mlddpg.runs.spec import TIMING
 
+Resume = trainer.Resume  # how a run starts (afresh or from its checkpoint), for the CLI to fill
+
 RUN_FILES = (layout.POLICY, layout.RUN, TIMING, layout.CURVE, checkpoints.NEWEST, checkpoints.PREVIOUS,
              layout.EVAL, "eval.rrd", "eval.png", "fig4.png", "representation.png")  # `mlddpg eval RUN`'s too
 

@@ -12,30 +12,6 @@ from mlddpg.cli.help import default
 from mlddpg.config.plants import PLANTS
 
 
-def _collect_plant(p, c, out: Path) -> None:
-    from mlddpg.cli.progress import progress_bar
-    from mlddpg.data import collect as collector
-    from mlddpg.data import erd
-    from mlddpg.envs.make import make_builders
-
-    make_builders(c.env, p)  # an env that cannot be built fails here, before the progress bar
-    with progress_bar(f"collect {c.env} seed {c.seed}", c.size, "transitions") as advance:
-        data = collector.collect(p, c.env, c.size, c.seed, progress=advance)
-    erd.save(data, out)
-    err.print(f"wrote {out}: {data.size} transitions, {data.meta['episodes']} episodes")
-
-
-def _collect_minari(p, dataset: str, seed: int, eval_env: str | None, out: Path) -> None:
-    from mlddpg.data import erd
-    from mlddpg.data.minari_io import import_dataset
-
-    data = import_dataset(dataset, p, seed, eval_env)
-    erd.save(data, out)
-    note = "" if data.meta.get("evaluation", True) else "; it names no env: training runs with evaluation off"
-    err.print(f"wrote {out}: {data.size} transitions, {data.meta['episodes']} episodes of Minari "
-              f"dataset {dataset} (plant {data.meta['env']}){note}")
-
-
 @app.command()
 @user_errors
 def collect(
@@ -53,15 +29,19 @@ def collect(
 ) -> None:
     """Collect an Experience Replay Database with the Ornstein-Uhlenbeck random policy (or
     import a Minari dataset as one)."""
-    from mlddpg.build.requests import collect_plan
-    from mlddpg.common.atomic import ensure_parent
+    from mlddpg.build.collect_command import collect_plan, run_collect
+    from mlddpg.cli.progress import progress_bar
 
     p = load_params(params)
     plan = collect_plan(p, env, size, seed, out, minari)
-    out = ensure_parent(plan.out)
-    if plan.minari is not None:
-        return _collect_minari(p, plan.minari, plan.config.seed, eval_env, out)
-    _collect_plant(p, plan.config, out)
+    data, out = run_collect(p, plan, eval_env,
+                            bar=lambda what, total: progress_bar(what, total, "transitions"))
+    if plan.minari is None:
+        err.print(f"wrote {out}: {data.size} transitions, {data.meta['episodes']} episodes")
+        return
+    note = "" if data.meta.get("evaluation", True) else "; it names no env: training runs with evaluation off"
+    err.print(f"wrote {out}: {data.size} transitions, {data.meta['episodes']} episodes of Minari "
+              f"dataset {plan.minari} (plant {data.meta['env']}){note}")
 
 
 @app.command()
@@ -77,13 +57,9 @@ def export(
 ) -> None:
     """Write an ERD as a Minari dataset (under MINARI_DATASETS_PATH) that `collect --minari`
     imports back as the same ERD, evaluated on its own plant."""
-    from mlddpg.build.inputs import load_prefix
+    from mlddpg.build.collect_command import run_export
     from mlddpg.cli.app import checked_obs
-    from mlddpg.data.minari_io import check_id, export_erd
 
-    p = load_params(params)
     obs = checked_obs(obs)
-    check_id(minari)
-    erd_ = load_prefix(data, None, p)
-    where = export_erd(erd_, minari, obs, p, author, author_email)
-    err.print(f"wrote Minari dataset {minari} ({erd_.size} transitions, o_{obs}) at {where}")
+    whole, where = run_export(load_params(params), minari, data, obs, author, author_email)
+    err.print(f"wrote Minari dataset {minari} ({whole.size} transitions, o_{obs}) at {where}")

@@ -4,12 +4,11 @@ recording in Rerun's web viewer, for a machine without a display."""
 
 from __future__ import annotations
 
-import dataclasses
 from pathlib import Path
 
 import typer
 
-from mlddpg.cli.app import ParamsOpt, app, err, load_params, override, threads_opt, user_errors
+from mlddpg.cli.app import ParamsOpt, app, err, load_params, threads_opt, user_errors
 from mlddpg.cli.help import default
 from mlddpg.common.errors import UserError
 
@@ -26,12 +25,9 @@ def eval_(
     params: Path = ParamsOpt,
 ) -> None:
     """Roll out each seed's final policy on the evaluation reference; Rerun .rrd, Fig. 4, JSON."""
-    from mlddpg.evaluate.final import evaluate_run
+    from mlddpg.build.evaluate_command import EvalRequest, run_eval
 
-    p = load_params(params)
-    c = override(p.eval, "eval", record=record, threads=threads)
-    result = evaluate_run(run_dir, dataclasses.replace(p, eval=c), out=out, rrd=rrd, record=c.record)
-    where = Path(out or run_dir)
+    result, where = run_eval(load_params(params), EvalRequest(run_dir, rrd, out, record, threads))
     err.print(f"mean return {result['mean_return']:.1f} over seeds {[s['seed'] for s in result['seeds']]} "
               f"(zero action {result['zero_action_return']:.1f}); wrote {where}/eval.json, fig4.png, "
               "representation.png"
@@ -52,21 +48,19 @@ def fqe(
 ) -> None:
     """Fitted Q evaluation: each policy's discounted value of the data's episode starts, without
     the simulator; checked against true discounted returns where the plant runs."""
+    from mlddpg.build.evaluate_command import FQERequest, run_fqe
     from mlddpg.cli.progress import progress_bar
-    from mlddpg.evaluate.fqe_format import unconverged
-    from mlddpg.evaluate.fqe_run import fqe_run
 
-    p = load_params(params)
-    c = override(p.fqe, "fqe", steps=steps, truth_episodes=truth_episodes, threads=threads)
-    doc = fqe_run(run_dir, p, c, data=data, out=out,
-                  bar=lambda what, total: progress_bar(what, total, "steps"))
+    r = FQERequest(run_dir, data, out, steps, truth_episodes, threads)
+    doc, where, warning = run_fqe(load_params(params), r,
+                                  bar=lambda what, total: progress_bar(what, total, "steps"))
     cmp = doc["comparison"]
-    err.print(f"wrote {Path(out or run_dir)}/fqe.json: discounted estimates of {len(doc['policies'])} "
+    err.print(f"wrote {where}/fqe.json: discounted estimates of {len(doc['policies'])} "
               "policies"
               + ("" if cmp is None else f"; against the truth: Spearman {_num(cmp['spearman']['value'])}, "
                  f"regret@1 {_num(cmp['regret_at_1']['value'])}, mean abs error "
                  f"{_num(cmp['mean_abs_error']['value'])}"), highlight=False, soft_wrap=True)
-    if warning := unconverged(doc):
+    if warning:
         err.print(f"warning: {warning}", markup=False, highlight=False, soft_wrap=True)
 
 
@@ -102,7 +96,7 @@ def view(
     import socket
     import subprocess
 
-    from mlddpg.evaluate.recording import viewer_command, viewer_url
+    from mlddpg.build.evaluate_command import viewer
 
     if not recording.is_file():
         raise UserError(f"{recording}: no such recording")
@@ -111,12 +105,13 @@ def view(
     # the address a browser uses: this machine's name where it listens on every interface
     host = {"127.0.0.1": "localhost", "::1": "localhost", "0.0.0.0": socket.getfqdn(),
             "::": socket.getfqdn()}.get(bind, bind)
-    proc = subprocess.Popen(viewer_command(recording, port, grpc_port, bind),
+    command, url = viewer(recording, port, grpc_port, bind, host)
+    proc = subprocess.Popen(command,
                             env=os.environ | {"RUST_LOG": "warn"}, stdin=subprocess.DEVNULL)
     reach = (f"from another machine: ssh -L {port}:localhost:{port} -L {grpc_port}:localhost:"
              f"{grpc_port} HOST, then the same address" if host == "localhost" else
              f"from any machine that reaches {host} on both ports")
-    err.print(f"serving {recording}: open {viewer_url(host, port, grpc_port)}\n  {reach}; "
+    err.print(f"serving {recording}: open {url}\n  {reach}; "
               "Ctrl-C stops it", highlight=False, soft_wrap=True)
     try:
         code = proc.wait()

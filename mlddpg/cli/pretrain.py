@@ -40,18 +40,15 @@ def pretrain(
     params: Path = ParamsOpt,
 ) -> None:
     """Pre-train the model network with L_m (ML-DDPG step 1)."""
-    from mlddpg.build.requests import PretrainRequest, pretrain_plan
+    from mlddpg.build.pretrain_command import PretrainRequest, pretrain_plan, run_pretrain
     from mlddpg.cli.progress import progress_bar
-    from mlddpg.common.atomic import ensure_parent
-    from mlddpg.learn import pretrain as pre
 
     p = load_params(params)
     plan = pretrain_plan(p, PretrainRequest(data, checked_obs(obs), size, seeds, steps,
                                             checked_objective(objective), out, threads))
-    d, c, out = plan.defaults, plan.config, ensure_parent(plan.out)
+    d, c = plan.defaults, plan.config
     with progress_bar(f"pretrain {c.objective} {d.obs} {d.size} seeds {d.seeds}", c.steps,
                       "steps") as advance:
-        result = pre.fit_and_save(plan.erd, d, c, p.network, out, str(plan.data), progress=advance)
+        result, out, curve = run_pretrain(p, plan, progress=advance)
     last = result.curve[result.curve[:, 0] == result.curve[:, 0].max(), 2]
-    err.print(f"wrote {out} (final {c.objective} loss, mean over seeds, {last.mean():.4g}) and "
-              f"{pre.loss_curve_path(out)}")
+    err.print(f"wrote {out} (final {c.objective} loss, mean over seeds, {last.mean():.4g}) and {curve}")

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import typer
 
-from mlddpg.cli.app import ParamsOpt, app, err, load_params, override, user_errors
+from mlddpg.cli.app import ParamsOpt, app, err, load_params, user_errors
 from mlddpg.cli.help import default
 
 
@@ -29,13 +29,10 @@ def report(
     params: Path = ParamsOpt,
 ) -> None:
     """Table II beside the paper, paired comparison, Fig. 3, the probe: report.md + PNG + JSON."""
-    from mlddpg.report.document import build_report
+    from mlddpg.build.report_command import ReportRequest, make_report
 
-    p = load_params(params)
-    c = override(p.report, "report", runs=runs, out=None if out is None else str(out),
-                 evals=None if evals is None else str(evals),
-                 fqe=None if fqe is None else str(fqe), probe=probe, final_steps=final_steps)
-    metrics = build_report(c.runs, c.out, p, c, probe=c.probe)
+    r = ReportRequest(runs, out, evals, fqe, probe, final_steps)
+    metrics, where = make_report(load_params(params), r)
     for line in metrics.get("left_out", []):
         err.print(f"left out: {line}", markup=False, highlight=False)
-    err.print(f"wrote {c.out}/report.md, metrics.json and figures")
+    err.print(f"wrote {where}/report.md, metrics.json and figures")

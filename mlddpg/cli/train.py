@@ -84,9 +84,8 @@ def train(
     """Train DDPG or ML-DDPG (one loop; --learner td3 | td3bc) on a fixed ERD, or --online while
     collecting."""
     from mlddpg.build.train_command import TrainRequest, train_built, train_out, train_settings
-    from mlddpg.build.training import train_in
+    from mlddpg.build.training import Resume, train_in
     from mlddpg.cli.progress import training_bar
-    from mlddpg.learn.trainer import Resume
     from mlddpg.pipeline.import_graph import code_identity
 
     p = load_params(params)
