@@ -13,6 +13,7 @@ from mlddpg.config.params import ReportConfig, ReportFamily, ScoreReference
 from mlddpg.report import aggregate as agg
 from mlddpg.report import comparisons_section
 from mlddpg.report.families import family, holm, select, sign_count, t_test
+from mlddpg.report.stats import RunNumbers
 
 
 def test_holm_on_three_p_values():
@@ -91,7 +92,7 @@ def test_without_rliable_the_report_says_so(monkeypatch):
 def _table() -> dict:
     """Two settings of two algorithms, seeds 0-2 (the second setting's DDPG also has seed 3)."""
     def numbers(raw, seeds):
-        return {"seeds": seeds, "per_seed": {"raw_final_return": raw}}
+        return RunNumbers.from_json({"seeds": seeds, "per_seed": {"raw_final_return": raw}})
     return {
         ("arm2", "unrelated", 15000): {
             "algos": {"ddpg": numbers([-300.0, -250.0, -400.0], [0, 1, 2]),

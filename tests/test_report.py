@@ -387,6 +387,6 @@ def test_report_pairs_only_like_with_like_and_leaves_out_what_it_cannot_read(tmp
     assert set(m["arm2"]["unrelated"]) == {"30000"}
     assert r.stderr.count("left out: ") == 2
     # seeds that differ are not a pair either
-    numbers = {"ddpg": {"seeds": [0, 1], "protocol": {"steps": 10}},
-               "mlddpg": {"seeds": [0, 2], "protocol": {"steps": 10}}}
+    numbers = {"ddpg": stats.RunNumbers.from_json({"seeds": [0, 1], "protocol": {"steps": 10}}),
+               "mlddpg": stats.RunNumbers.from_json({"seeds": [0, 2], "protocol": {"steps": 10}})}
     assert stats.unlike(numbers["mlddpg"], numbers["ddpg"]) == "seeds [0, 2] against [0, 1]"

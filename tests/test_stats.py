@@ -2,6 +2,7 @@
 bootstrap's coverage at the seed counts the report meets, the small-n rule, the paper's headline
 percentages, and the R_f sign check."""
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -69,9 +70,10 @@ def test_paired_flags_a_sign_flip_between_per_seed_and_seed_averaged_r_f():
     """Per seed ML-DDPG is behind (-0.05 on average) while the seed-averaged curves' R_f says
     ahead (+0.02): the report must say so."""
     def numbers(finals, r_f):
-        return {"seeds": [0, 1, 2], "final_return": r_f,
-                "per_seed": {"raw_final_return": [0.0] * 3, "final_return": finals,
-                             "final_distance": [0.0] * 3}}
+        return stats.RunNumbers.from_json({"seeds": [0, 1, 2], "final_return": r_f,
+                                           "per_seed": {"raw_final_return": [0.0] * 3,
+                                                        "final_return": finals,
+                                                        "final_distance": [0.0] * 3}})
     cfg = ReportConfig(bootstrap_samples=200)
     p = stats.paired({"ddpg": numbers([-0.10, -0.20, -0.30], -0.17),
                       "mlddpg": numbers([-0.15, -0.25, -0.35], -0.15)}, cfg, ("arm2", "x", 1))
@@ -133,7 +135,10 @@ def test_the_gain_ratio_is_withheld_where_r_zero_is_near_0():
         return RunData(Path("/r"), spec, np.arange(1, n + 1) * 100, curve)
     # HalfCheetah-like: R_zero -0.8, final returns 300 and 500 (std 141): the ratio is withheld
     n = stats.run_numbers(run([300.0, 500.0]), -0.8, ReportConfig())
-    assert n["over_zero_action"] == pytest.approx(400.8) and n["gain_over_zero_action"] is None
+    assert n.over_zero_action == pytest.approx(400.8) and n.gain_over_zero_action is None
     # the arm: R_zero -585 against a spread of 14: the ratio stays, (R - R_zero) / |R_zero|
     n = stats.run_numbers(run([-150.0, -170.0]), -585.0, ReportConfig())
-    assert n["gain_over_zero_action"] == pytest.approx(425 / 585)
+    assert n.gain_over_zero_action == pytest.approx(425 / 585)
+    # metrics.json's entry is the record's writer and reader: it reads back to the same record
+    assert stats.RunNumbers.from_json(json.loads(json.dumps(n.as_json()))) == n
+    assert list(n.as_json())[:3] == ["n_seeds", "seeds", "rise_time"] and "data_per_seed" not in n.as_json()

@@ -43,7 +43,7 @@ def scores(table: dict, zero: dict, cfg: ReportConfig) -> tuple[list[str], list[
     keys = [k for k, e in table.items() if k[0] in high and set(PAIRED) <= set(e["algos"])]
     if not keys:
         return None
-    common = sorted(set.intersection(*(set(table[k]["algos"][a]["seeds"]) for k in keys
+    common = sorted(set.intersection(*(set(table[k]["algos"][a].seeds) for k in keys
                                        for a in PAIRED)))
     if not common:
         return None
@@ -52,7 +52,7 @@ def scores(table: dict, zero: dict, cfg: ReportConfig) -> tuple[list[str], list[
         cols = []
         for k in keys:
             n = table[k]["algos"][a]
-            raw = [n["per_seed"]["raw_final_return"][n["seeds"].index(s)] for s in common]
+            raw = [n.per_seed["raw_final_return"][n.seeds.index(s)] for s in common]
             cols.append(agg.normalised(raw, zero[k[0]][0], high[k[0]]))
         mats[a] = np.stack(cols, axis=1)
     return [setting_name(k) for k in keys], common, mats

@@ -37,7 +37,7 @@ from mlddpg.report import (
 from mlddpg.report.figures import fig3, online_curves, size_label
 from mlddpg.report.paper_numbers import PAPER_TABLE2, headline_section, headlines
 from mlddpg.report.policy_sections import order
-from mlddpg.report.stats import interval_cell, method_cell, paired, raw_cell, run_numbers, unlike
+from mlddpg.report.stats import RunNumbers, interval_cell, method_cell, paired, raw_cell, run_numbers, unlike
 from mlddpg.report.stats import number_cell as _fmt
 from mlddpg.runs import layout
 from mlddpg.runs.folders import RunData, load_evals, load_runs
@@ -62,15 +62,15 @@ def _table2(table: dict, cfg: ReportConfig) -> list[str]:
     for key, algos in table.items():
         for algo, n in algos["algos"].items():
             paper = PAPER_TABLE2.get(key, {}).get(algo)
-            cells = [_fmt(n["rise_time"] / 1000, 1), _fmt(n["settling_time"] / 1000, 1),
-                     _fmt(n["final_return"], 2)]
+            cells = [_fmt(n.rise_time / 1000, 1), _fmt(n.settling_time / 1000, 1),
+                     _fmt(n.final_return, 2)]
             if paper:
                 cells = [f"{c} / {v:g}" for c, v in zip(cells, paper)]
-            seeds = [interval_cell(n["seed_rise_time"], 1000, 1),
-                     interval_cell(n["seed_settling_time"], 1000, 1),
-                     interval_cell(n["seed_final_return"], digits=2), method_cell(n["seed_rise_time"])]
-            lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | {n['n_seeds']} | "
-                         + " | ".join(cells) + f" | {_fmt(n['settling_time_robust'] / 1000, 1)} | "
+            seeds = [interval_cell(n.seed_rise_time, 1000, 1),
+                     interval_cell(n.seed_settling_time, 1000, 1),
+                     interval_cell(n.seed_final_return, digits=2), method_cell(n.seed_rise_time)]
+            lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | {n.n_seeds} | "
+                         + " | ".join(cells) + f" | {_fmt(n.settling_time_robust / 1000, 1)} | "
                          + " | ".join(seeds) + " |")
     return lines
 
@@ -97,18 +97,18 @@ def _beyond(table: dict, cfg: ReportConfig) -> list[str]:
         for algo, n in algos["algos"].items():
             lines.append(f"| {key[0]} | {key[1]} | {size_label(key[2])} | {label(algo)} | "
                          f"{raw_cell(n)} | "
-                         f"{_fmt(n['final_distance'], 3)} | {_zero_cell(n)} | "
-                         f"{n['saturation_share']:.3f} | {_fmt(n['limit_share'], 3)} | "
-                         f"{_fmt(n['terminated_share'])} / {_fmt(n['final_terminated_share'])} | "
-                         f"{n['overestimation']:.1f} |")
+                         f"{_fmt(n.final_distance, 3)} | {_zero_cell(n)} | "
+                         f"{n.saturation_share:.3f} | {_fmt(n.limit_share, 3)} | "
+                         f"{_fmt(n.terminated_share)} / {_fmt(n.final_terminated_share)} | "
+                         f"{n.overestimation:.1f} |")
     return lines
 
 
-def _zero_cell(n: dict) -> str:
+def _zero_cell(n: RunNumbers) -> str:
     """R - R_zero and, in brackets, the gain (R - R_zero) / |R_zero|, or "ratio withheld"
     where |R_zero| is below the returns' spread (``stats.gain_is_meaningful``)."""
-    gain = n["gain_over_zero_action"]
-    return f"{n['over_zero_action']:+.1f} ({'ratio withheld' if gain is None else f'{gain:.3f}'})"
+    gain = n.gain_over_zero_action
+    return f"{n.over_zero_action:+.1f} ({'ratio withheld' if gain is None else f'{gain:.3f}'})"
 
 
 def _paired_section(table: dict, zero: dict, cfg: ReportConfig) -> list[str]:
@@ -269,7 +269,7 @@ def _metrics(table: dict, zero: dict, probes: dict) -> dict:
     for key, entry in table.items():
         node = metrics.setdefault(key[0], {}).setdefault(key[1], {}).setdefault(str(key[2]), {})
         for algo, n in entry["algos"].items():
-            node[algo] = dict(n)
+            node[algo] = n.as_json()
             if (key, algo) in probes:
                 node[algo]["probe"] = probes[(key, algo)]
         if entry["paired"] is not None:

@@ -77,7 +77,7 @@ def _rows(key, algos: dict, probes: dict, losses: dict, cfg: ReportConfig) -> li
         d = paired(algos, cfg, key, (BASE, algo)) if algo != BASE else None
         pr = probes.get((key, algo), {})
         loss = losses.get((key, algo))
-        cells = [raw_cell(n), number_cell(n["final_distance"], 3),
+        cells = [raw_cell(n), number_cell(n.final_distance, 3),
                  interval_cell(d and d["raw_final_return"]), method_cell(d and d["raw_final_return"]),
                  "-" if loss is None else f"{np.mean(loss):.4g}"]
         cells += ["-" if pr.get(p) is None else f"{pr[p]:.3g}" if p.startswith("rank") else f"{pr[p]:.3f}"

@@ -10,6 +10,7 @@ paper's Appendix metrics beside ours) and the intervals the same t-intervals ove
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 from mlddpg.common.errors import DataError
@@ -68,7 +69,8 @@ def table(runs: list[RunData], zero: dict, cfg: ReportConfig) -> dict:
             raise DataError(f"{r.path}: a second {_name(r)} run of the same setting as "
                             f"{entry['runs'][_name(r)].path}; report them apart")
         entry["runs"][_name(r)] = r
-        entry["numbers"][_name(r)] = run_numbers(r, zero[r.key[0]][0], cfg) | {"data_per_seed": _data_size(r)}
+        entry["numbers"][_name(r)] = dataclasses.replace(run_numbers(r, zero[r.key[0]][0], cfg),
+                                                         data_per_seed=_data_size(r))
     for key, entry in out.items():
         for a, b in PAIRS:
             if a in entry["runs"] and b in entry["runs"] and _replays_match(entry["runs"], a, b):
@@ -99,11 +101,11 @@ def section(tab: dict, cfg: ReportConfig, figures: list[str]) -> list[str]:
     fmt, notes = number_cell, _notes(tab)
     for key, entry in tab.items():
         for name, n in entry["numbers"].items():
-            lines.append(f"| {key[0]} | {key[1]} | {_describe(name)}{notes[key]} | {n['n_seeds']} | "
-                         f"{n['data_per_seed']:,} | {fmt(n['rise_time'] / 1000, 1)} | "
-                         f"{fmt(n['settling_time'] / 1000, 1)} | {fmt(n['final_return'])} | "
+            lines.append(f"| {key[0]} | {key[1]} | {_describe(name)}{notes[key]} | {n.n_seeds} | "
+                         f"{n.data_per_seed:,} | {fmt(n.rise_time / 1000, 1)} | "
+                         f"{fmt(n.settling_time / 1000, 1)} | {fmt(n.final_return)} | "
                          f"{raw_cell(n)} | "
-                         f"{fmt(n['final_distance'], 3)} | {n['overestimation']:.1f} |")
+                         f"{fmt(n.final_distance, 3)} | {n.overestimation:.1f} |")
     lines += ["", "Paired by seed: mean difference and its 95% t-interval over seeds, n and method "
               "beside it, the values below n = 3 (positive return = the first named better; "
               "negative distance = closer); raw R is mean +- sample std.", "",
@@ -147,6 +149,6 @@ def metrics(tab: dict) -> dict:
         if labels[key]:
             node = node.setdefault(labels[key], {})
         for name, n in entry["numbers"].items():
-            node[name] = dict(n)
+            node[name] = n.as_json()
         node["paired"] = entry["paired"]
     return out

@@ -46,8 +46,8 @@ def headlines(table: dict) -> dict:
         keys = [("arm2", obs, s) for s in PAPER_SIZES]
         if not all(k in table and {"ddpg", "mlddpg"} <= set(table[k]["algos"]) for k in keys):
             continue
-        ours = {(k[2], a): tuple(table[k]["algos"][a][m] for m in ("rise_time", "settling_time",
-                                                                    "final_return"))
+        ours = {(k[2], a): tuple(getattr(table[k]["algos"][a], m) for m in ("rise_time", "settling_time",
+                                                                             "final_return"))
                 for k in keys for a in PAIRED}
         paper = {(k[2], a): PAPER_TABLE2[k][a] for k in keys for a in PAIRED}
         out[obs] = {"ours": headline(ours), "paper_table": headline(paper),

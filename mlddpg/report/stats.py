@@ -8,6 +8,8 @@ at n = 5 it covers about 85% and at n = 3 about 75% (docs/method.md#statistics).
 
 from __future__ import annotations
 
+from dataclasses import dataclass, fields
+
 import numpy as np
 
 from mlddpg.common.errors import DataError
@@ -181,7 +183,53 @@ def gain_is_meaningful(zero: float, spread: float | None, difference: float) -> 
 PER_SEED = ("rise_time", "settling_time", "settling_time_robust", "final_return")
 
 
-def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
+@dataclass(frozen=True)
+class RunNumbers:
+    """One run's numbers in the report (``run_numbers``): its writer (``as_json``, metrics.json's
+    entry, in this field order) and its reader (``from_json``) in one record. Times in learning
+    steps; the ``seed_*`` entries are ``interval``s of the per-seed values; ``per_seed`` holds
+    the raw final return, R_f and the tip distance of every seed, which the paired comparison
+    pairs; ``protocol`` what two runs must share to be paired."""
+
+    n_seeds: int
+    seeds: list
+    rise_time: float
+    settling_time: float
+    final_return: float
+    settling_time_robust: float
+    seed_rise_time: dict
+    seed_settling_time: dict
+    seed_settling_time_robust: dict
+    seed_final_return: dict
+    raw_final_return: float
+    raw_final_return_std: float | None
+    over_zero_action: float
+    gain_over_zero_action: float | None
+    final_distance: float
+    saturation_share: float
+    limit_share: float
+    terminated_share: float
+    final_terminated_share: float
+    overestimation: float
+    protocol: dict | None
+    per_seed: dict
+    data_per_seed: list | None = None   # online runs: transitions each seed's data holds
+
+    def as_json(self) -> dict:
+        """metrics.json's entry (``data_per_seed`` only where it is set)."""
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        if out["data_per_seed"] is None:
+            del out["data_per_seed"]
+        return out
+
+    @classmethod
+    def from_json(cls, entry: dict) -> RunNumbers:
+        """A metrics.json entry read back: what the report added beside (e.g. ``probe``) left
+        out, a number a file written before it was recorded (e.g. ``protocol``) None."""
+        return cls(**{f.name: entry.get(f.name) for f in fields(cls)})
+
+
+def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> RunNumbers:
     """Table II cells of one setting x algorithm plus the per-seed values they rest on.
 
     Paper metrics (the paper's Appendix) on the seed-averaged curve; beside them the same
@@ -205,25 +253,25 @@ def run_numbers(run: RunData, zero_return: float, cfg: ReportConfig) -> dict:
     raw = final("return")
     raw_mean, raw_std = float(raw.mean()), sample_std(raw)
     over = final("mean_q") - final("discounted_return")
-    return {
-        "n_seeds": len(run.seeds), "seeds": run.seeds,
+    return RunNumbers(
+        n_seeds=len(run.seeds), seeds=run.seeds,
         **m.as_dict(),
         **{f"seed_{k}": interval([p[k] for p in per_seed]) for k in PER_SEED},
-        "raw_final_return": raw_mean, "raw_final_return_std": raw_std,
-        "over_zero_action": raw_mean - zero_return,
-        "gain_over_zero_action": gain_over_zero_action(raw_mean, zero_return)
+        raw_final_return=raw_mean, raw_final_return_std=raw_std,
+        over_zero_action=raw_mean - zero_return,
+        gain_over_zero_action=gain_over_zero_action(raw_mean, zero_return)
         if gain_is_meaningful(zero_return, raw_std, raw_mean - zero_return) else None,
-        "final_distance": float(final("final_distance").mean()),
-        "saturation_share": float(final("saturation_share").mean()),
-        "limit_share": float(final("limit_share").mean()),
-        "terminated_share": float(final("terminated_share").mean()),
-        "final_terminated_share": float(run.curve["terminated_share"][:, -1].mean()),
-        "overestimation": float(over.mean()),
-        "protocol": protocol(run),
-        "per_seed": {"raw_final_return": raw.tolist(),
-                     "final_return": [p.final_return for p in per_seed],
-                     "final_distance": final("final_distance").tolist()},
-    }
+        final_distance=float(final("final_distance").mean()),
+        saturation_share=float(final("saturation_share").mean()),
+        limit_share=float(final("limit_share").mean()),
+        terminated_share=float(final("terminated_share").mean()),
+        final_terminated_share=float(run.curve["terminated_share"][:, -1].mean()),
+        overestimation=float(over.mean()),
+        protocol=protocol(run),
+        per_seed={"raw_final_return": raw.tolist(),
+                  "final_return": [p.final_return for p in per_seed],
+                  "final_distance": final("final_distance").tolist()},
+    )
 
 
 def protocol(run: RunData) -> dict:
@@ -233,22 +281,21 @@ def protocol(run: RunData) -> dict:
             "data": str(run.spec.get("data")), "size": int(run.spec["size"])}
 
 
-def unlike(a: dict, b: dict) -> str | None:
-    """Why runs ``a`` and ``b`` (``run_numbers``) cannot be paired: the first ``protocol``
-    entry or the seeds that differ ("steps 2000 against 1000"); None where they match."""
-    pa, pb = a.get("protocol", {}), b.get("protocol", {})
+def unlike(a: RunNumbers, b: RunNumbers) -> str | None:
+    """Why runs ``a`` and ``b`` cannot be paired: the first ``protocol`` entry or the seeds that
+    differ ("steps 2000 against 1000"); None where they match."""
+    pa, pb = a.protocol or {}, b.protocol or {}
     for k in ("steps", "eval_interval", "data", "size"):
         if pa.get(k) != pb.get(k):
             return f"{k.replace('_', ' ')} {pa.get(k)} against {pb.get(k)}"
-    if sorted(a["seeds"]) != sorted(b["seeds"]):
-        return f"seeds {a['seeds']} against {b['seeds']}"
+    if sorted(a.seeds) != sorted(b.seeds):
+        return f"seeds {a.seeds} against {b.seeds}"
     return None
 
 
-def raw_cell(n: dict) -> str:
-    """The raw final return's cell of ``run_numbers`` (or a metrics.json entry): mean +- sample
-    std over seeds (the mean alone for one)."""
-    return mean_std_cell(n["raw_final_return"], n.get("raw_final_return_std"))
+def raw_cell(n: RunNumbers) -> str:
+    """The raw final return's cell: mean +- sample std over seeds (the mean alone for one)."""
+    return mean_std_cell(n.raw_final_return, n.raw_final_return_std)
 
 
 PAIRED_NUMBERS = ("raw_final_return", "final_return", "final_distance")
@@ -268,17 +315,17 @@ def paired(numbers: dict, cfg: ReportConfig, key: tuple, pair: tuple[str, str] =
     d, m = numbers[pair[0]], numbers[pair[1]]
     if alike and unlike(m, d) is not None:   # only like with like (the report says why not)
         return None
-    common = [s for s in m["seeds"] if s in d["seeds"]]
+    common = [s for s in m.seeds if s in d.seeds]
     if not common:
         return None
     out: dict = {"n_pairs": len(common)}
     tag = "" if pair == PAIRED else f"/{pair[1]}-{pair[0]}"
     for i, name in enumerate(PAIRED_NUMBERS):
-        diff = np.array([m["per_seed"][name][m["seeds"].index(s)] - d["per_seed"][name][d["seeds"].index(s)]
+        diff = np.array([m.per_seed[name][m.seeds.index(s)] - d.per_seed[name][d.seeds.index(s)]
                          for s in common])
         rng = numpy_rng(cfg.seed, f"bootstrap/{'/'.join(map(str, key))}/{i}{tag}")
         out[name] = interval(diff, rng, cfg.bootstrap_samples)
-    of_means = m["final_return"] - d["final_return"]
+    of_means = m.final_return - d.final_return
     out["final_return"]["of_seed_averaged_curves"] = of_means
     out["final_return"]["sign_differs"] = bool(np.sign(of_means) * np.sign(out["final_return"]["mean"]) < 0)
     return out

@@ -25,7 +25,7 @@ from mlddpg.data.collect import collect
 from mlddpg.envs.make import with_plant
 from mlddpg.report.document import build_report
 from mlddpg.report.figures import mean_curves
-from mlddpg.report.stats import interval_cell, raw_cell
+from mlddpg.report.stats import RunNumbers, interval_cell, raw_cell
 from mlddpg.report.studies import fidelity
 from mlddpg.runs.folders import load_runs
 
@@ -99,7 +99,7 @@ def tables(results: dict) -> list[str]:
                             f"{_cell(m, 'settling_time', 1000)} | "
                             f"{_cell(m, 'settling_time_robust', 1000)} | "
                             f"{_cell(m, 'final_return', digits=2)} | "
-                            f"{raw_cell(m)} | "
+                            f"{raw_cell(RunNumbers.from_json(m))} | "
                             f"{_cell(m, 'gain_over_zero_action', digits=3)} | "
                             f"{_cell(m, 'final_distance', digits=3)} | "
                             f"{_cell(m, 'limit_share', digits=3)} | "

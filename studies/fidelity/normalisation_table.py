@@ -56,7 +56,7 @@ def load(fid: Path, zero: float, cfg: ReportConfig) -> tuple[dict, dict, dict]:
             s, v = (erd, obs, run.key[2]), _variant(run, fixed)
             n = run_numbers(run, zero, cfg)
             cells.setdefault(s, {})[v] = {"seeds": run.seeds, "values": nm.per_seed(n)}
-            tables.setdefault(s, {})[v] = (n["rise_time"], n["settling_time"], n["final_return"])
+            tables.setdefault(s, {})[v] = (n.rise_time, n.settling_time, n.final_return)
             runs.setdefault(s, {})[v] = run
     return cells, tables, runs
 

@@ -14,18 +14,20 @@ import json
 import sys
 
 from mlddpg.config.algorithms import label
-from mlddpg.report.stats import raw_cell
+from mlddpg.report.stats import RunNumbers, raw_cell
 from mlddpg.report.studies import online_study
 
 NAMES = {"online": "online", "replay": "offline on the online data"}
 
 
-def _row(obs: str, data: str, algo: str, n: dict) -> str:
+def _row(obs: str, data: str, algo: str, entry: dict) -> str:
+    """One run's row from its metrics.json entry (``report.stats.RunNumbers``)."""
     t = lambda v: "-" if v is None else f"{v / 1000:.1f}"  # noqa: E731
-    return (f"| o_{obs} | {data} | {label(algo)} | {n['n_seeds']} | "
-            f"{raw_cell(n)} | {n['final_return']:.3f} | "
-            f"{t(n['rise_time'])} | {t(n['settling_time'])} | {n['final_distance']:.3f} | "
-            f"{n['overestimation']:.1f} |")
+    n = RunNumbers.from_json(entry)
+    return (f"| o_{obs} | {data} | {label(algo)} | {n.n_seeds} | "
+            f"{raw_cell(n)} | {n.final_return:.3f} | "
+            f"{t(n.rise_time)} | {t(n.settling_time)} | {n.final_distance:.3f} | "
+            f"{n.overestimation:.1f} |")
 
 
 def _comparison(obs: str, a: tuple, b: tuple, p: dict) -> str:

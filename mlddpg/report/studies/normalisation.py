@@ -36,13 +36,13 @@ def setting_name(s: tuple) -> str:
     return f"ERD {s[0]} {s[1]} {s[2] // 1000}K"
 
 
-def per_seed(numbers: dict) -> dict[str, np.ndarray]:
+def per_seed(numbers) -> dict[str, np.ndarray]:
     """One run's per-seed values from ``report.stats.run_numbers``: raw final return, the
     per-seed tau_rise and R_f, the final tip distance; keyed by the ``SECONDARY`` names."""
-    return {"raw_final_return": np.array(numbers["per_seed"]["raw_final_return"]),
-            "seed_rise_time": np.array(numbers["seed_rise_time"]["values"]),
-            "seed_final_return": np.array(numbers["per_seed"]["final_return"]),
-            "final_distance": np.array(numbers["per_seed"]["final_distance"])}
+    return {"raw_final_return": np.array(numbers.per_seed["raw_final_return"]),
+            "seed_rise_time": np.array(numbers.seed_rise_time["values"]),
+            "seed_final_return": np.array(numbers.per_seed["final_return"]),
+            "final_distance": np.array(numbers.per_seed["final_distance"])}
 
 
 def differences(cells: dict, name: str) -> dict[str, dict[str, np.ndarray]]:
