@@ -6,6 +6,8 @@ per-seed differences, docs/method.md#statistics)."""
 
 from __future__ import annotations
 
+from mlddpg.config.algorithms import PAIRED
+
 
 def observation_types(m: dict, env: str) -> list[str]:
     """The observation types with offline or online runs of ``env``, o_unrelated first."""
@@ -17,7 +19,7 @@ def offline_cells(m: dict, env: str, obs: str) -> list[tuple[int, str, dict]]:
     """(ERD size, algo, numbers) of the offline runs, by size, DDPG before ML-DDPG."""
     by_size = sorted(m.get(env, {}).get(obs, {}).items(), key=lambda kv: int(kv[0]))
     return [(int(size), algo, cell[algo]) for size, cell in by_size
-            for algo in ("ddpg", "mlddpg") if algo in cell]
+            for algo in PAIRED if algo in cell]
 
 
 def online_cells(m: dict, env: str, obs: str) -> list[tuple[str, str, dict]]:
