@@ -97,6 +97,7 @@ stages:
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
@@ -332,6 +333,7 @@ stages:
       - mlddpg/learn/auxiliary.py
       - mlddpg/learn/ddpg.py
       - mlddpg/learn/engine.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
@@ -437,6 +439,7 @@ stages:
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
@@ -672,6 +675,7 @@ stages:
       - mlddpg/learn/auxiliary.py
       - mlddpg/learn/ddpg.py
       - mlddpg/learn/engine.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
@@ -780,6 +784,7 @@ stages:
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
@@ -1012,6 +1017,7 @@ stages:
       - mlddpg/learn/auxiliary.py
       - mlddpg/learn/ddpg.py
       - mlddpg/learn/engine.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
@@ -1075,6 +1081,7 @@ stages:
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
@@ -1307,6 +1314,7 @@ stages:
       - mlddpg/learn/auxiliary.py
       - mlddpg/learn/ddpg.py
       - mlddpg/learn/engine.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
@@ -1459,6 +1467,7 @@ stages:
       - mlddpg/learn/auxiliary.py
       - mlddpg/learn/ddpg.py
       - mlddpg/learn/engine.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
@@ -1524,6 +1533,7 @@ stages:
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
@@ -1797,6 +1807,7 @@ stages:
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
@@ -2229,6 +2240,7 @@ stages:
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
@@ -2485,6 +2497,7 @@ stages:
       - mlddpg/learn/auxiliary.py
       - mlddpg/learn/ddpg.py
       - mlddpg/learn/engine.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
@@ -2550,6 +2563,7 @@ stages:
       - mlddpg/learn/auxiliary.py
       - mlddpg/learn/ddpg.py
       - mlddpg/learn/engine.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py
@@ -2797,6 +2811,7 @@ stages:
       - mlddpg/evaluate/probe.py
       - mlddpg/evaluate/rollout.py
       - mlddpg/learn/__init__.py
+      - mlddpg/learn/member_values.py
       - mlddpg/learn/nets.py
       - mlddpg/learn/objectives.py
       - mlddpg/learn/optim.py

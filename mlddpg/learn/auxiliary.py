@@ -86,10 +86,10 @@ def attach(learner, model: torch.nn.Module, objective: Objective, cfg: TrainConf
     learner.actor.detach_state = True
     shared = {id(p) for p in layer.parameters()}
     own = [p for p in learner.actor.parameters() if p.requires_grad and id(p) not in shared]
-    learner.actor_opt = Adam(own, cfg.actor_lr)
+    learner.actor_opt = Adam(own, learner.values.actor_lr)
     critics = {id(p): p for k, m in nets.items() if k.startswith("critic")
                for p in m.parameters() if p.requires_grad}  # the shared layer once, in order
-    learner.critic_opt = Adam(list(critics.values()), cfg.critic_lr)
+    learner.critic_opt = Adam(list(critics.values()), learner.values.critic_lr)
     head = [p for p in trainable(model) if id(p) not in shared]
     learner.aux = Auxiliary(objective, model, Adam(head, pcfg.lr), pcfg, cfg.aux_weight)
     return learner

@@ -20,6 +20,7 @@ from mlddpg.common.seeding import torch_generator
 from mlddpg.config.params import NetworkConfig, TrainConfig
 from mlddpg.data.replay import Batch
 from mlddpg.learn.auxiliary import Auxiliary, auxiliary_loss
+from mlddpg.learn.member_values import MemberValues, per_member, uniform
 from mlddpg.learn.nets import Actor, Critic, actor_critic, batch_norms, frozen_stats, running_stats
 from mlddpg.learn.optim import Adam
 
@@ -49,16 +50,19 @@ def actor_loss(actor: Actor, critic: Critic, o: torch.Tensor, weight: float,
     pi = actor(o)
     with frozen_stats(critic), running_stats(critic, critic.actor_loss_running):
         q = critic(o, pi)
-    return (-q + weight * saturation_penalty(pi, bound)).mean(-1)
+    return (-q + per_member(weight, q) * saturation_penalty(pi, bound)).mean(-1)
 
 
 @torch.no_grad()
-def soft_update(target: torch.nn.Module, online: torch.nn.Module, tau: float) -> None:
+def soft_update(target: torch.nn.Module, online: torch.nn.Module, tau: float | torch.Tensor) -> None:
     """w- <- (1 - tau) w- + tau w for every parameter and batch-norm statistic
-    (docs/method.md#soft-target-updates)."""
+    (docs/method.md#soft-target-updates); ``tau`` one rate, or one per member (K,)."""
     t = list(target.parameters()) + list(target.buffers())
     o = list(online.parameters()) + list(online.buffers())
-    torch._foreach_lerp_(t, o, tau)
+    if isinstance(tau, torch.Tensor):
+        torch._foreach_lerp_(t, o, [per_member(tau, x) for x in t])
+    else:
+        torch._foreach_lerp_(t, o, tau)
 
 
 @dataclass
@@ -74,6 +78,7 @@ class Learner:
     critic_opt: Adam
     gens: list[torch.Generator] = field(default_factory=list)
     aux: Auxiliary | None = None  # train.layer1_mode auxiliary (learn/auxiliary.py)
+    values: MemberValues | None = None  # each member's hyperparameters (learn/member_values.py)
 
     def modules(self) -> dict[str, torch.nn.Module]:
         return {"actor": self.actor, "critic": self.critic, "actor_target": self.actor_target,
@@ -126,21 +131,23 @@ def with_target(module: torch.nn.Module, net: NetworkConfig, layer1: dict | None
 
 def make_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkConfig,
                  cfg: TrainConfig, layer1: dict | None = None,
-                 obs: torch.Tensor | None = None) -> Learner:
+                 obs: torch.Tensor | None = None, values: MemberValues | None = None) -> Learner:
     """Initialise per seed; with ``layer1`` (ML-DDPG) copy it into both and freeze it.
 
     DDPG and ML-DDPG of the same seed share the initialisation of every other layer. With
     ``network.bn_init: data`` the observations ``obs`` (N, n) start the batch-norm statistics
     of a layer 1 that is learned here, before the targets are copied (with
-    ``bn_placement: fixed`` they are its fixed standardisation).
+    ``bn_placement: fixed`` they are its fixed standardisation). ``values``: each member's
+    hyperparameters (default: ``cfg``'s for every seed).
     """
+    values = uniform(len(seeds), cfg) if values is None else values
     gens = [torch_generator(s, "agent-init") for s in seeds]
     actor, critic = actor_critic(len(seeds), obs_dim, act_dim, gens, net, cfg.saturation_bound)
     actor, actor_target = with_target(actor, net, layer1, obs)
     critic, critic_target = with_target(critic, net, layer1, obs)
     return Learner(tuple(seeds), actor, critic, actor_target, critic_target,
-                   Adam(_trainable(actor), cfg.actor_lr), Adam(_trainable(critic), cfg.critic_lr),
-                   [torch_generator(s, "train-batches") for s in seeds])
+                   Adam(_trainable(actor), values.actor_lr), Adam(_trainable(critic), values.critic_lr),
+                   [torch_generator(s, "train-batches") for s in seeds], values=values)
 
 
 def critic_update(learner: Learner, closs: torch.Tensor, batch: Batch) -> None:
@@ -166,11 +173,12 @@ def learning_step(learner: Learner, batch: Batch, cfg: TrainConfig) -> tuple[tor
 
     Returns the per-seed losses (K,) before the updates.
     """
+    v = learner.values
     closs = critic_loss(learner.critic, learner.critic_target, learner.actor_target, batch, cfg.gamma,
-                        cfg.critic_l2)
+                        v.critic_l2)
     critic_update(learner, closs, batch)
-    aloss = actor_loss(learner.actor, learner.critic, batch.obs, cfg.saturation_weight, cfg.saturation_bound)
+    aloss = actor_loss(learner.actor, learner.critic, batch.obs, v.saturation_weight, cfg.saturation_bound)
     learner.actor_opt.step(torch.autograd.grad(aloss.sum(), learner.actor_opt.params))
-    soft_update(learner.actor_target, learner.actor, cfg.tau)
-    soft_update(learner.critic_target, learner.critic, cfg.tau)
+    soft_update(learner.actor_target, learner.actor, v.tau)
+    soft_update(learner.critic_target, learner.critic, v.tau)
     return closs.detach(), aloss.detach()

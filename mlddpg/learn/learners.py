@@ -17,6 +17,7 @@ from mlddpg.common.schema import build
 from mlddpg.config.learners import TD3BCConfig, TD3Config
 from mlddpg.learn import ddpg, td3
 from mlddpg.learn.engine import Engine, wrap
+from mlddpg.learn.member_values import MemberValues, uniform
 
 
 @dataclass(frozen=True)
@@ -32,16 +33,23 @@ def _ddpg_stepper(engine: Engine, settings: dict) -> Callable:
 
 def _td3_stepper(engine: Engine, settings: dict, bc: bool = False) -> Callable:
     """TD3's step, TD3+BC's with ``bc`` (``settings``: the run's recorded sections; a missing
-    one takes the defaults, as params do)."""
-    cfg3 = build(TD3Config, settings.get("td3", {}), "td3")
-    alpha = build(TD3BCConfig, settings.get("td3bc", {}), "td3bc").alpha if bc else None
+    one takes the defaults, as params do; each member's values are ``learner.values``, the
+    policy delay, which shapes the graph, is the run's)."""
+    delay = build(TD3Config, settings.get("td3", {}), "td3").policy_delay
     fn = wrap(engine, td3, "learning_step")
 
     def step(learner, batch, cfg, n: int):
-        noise = td3.target_noise(learner, tuple(batch.action.shape[1:]), cfg3.target_noise)
-        return fn(learner, batch, noise, cfg, cfg3, n % cfg3.policy_delay == 0, alpha)
+        noise = td3.target_noise(learner, tuple(batch.action.shape[1:]), learner.values.target_noise)
+        return fn(learner, batch, noise, cfg, n % delay == 0, bc)
 
     return step
+
+
+def run_values(seeds, cfg, settings: dict) -> MemberValues:
+    """Every seed of a run with the run's values: its train settings and its recorded td3 and
+    td3bc sections (a missing one: the defaults)."""
+    return uniform(len(seeds), cfg, build(TD3Config, settings.get("td3", {}), "td3"),
+                   build(TD3BCConfig, settings.get("td3bc", {}), "td3bc"))
 
 
 DDPG = LearnerKind(ddpg.make_learner, _ddpg_stepper)

@@ -14,13 +14,16 @@ from collections.abc import Sequence
 
 import torch
 
+from mlddpg.learn.member_values import per_member
+
 BETAS, EPS = (0.9, 0.999), 1e-8
 
 
 class Adam:
     """Adam state (first and second moments, step count) for ``params``, updated in place."""
 
-    def __init__(self, params: Sequence[torch.Tensor], lr: float):
+    def __init__(self, params: Sequence[torch.Tensor], lr: float | torch.Tensor):
+        """``lr``: one rate, or one per member, (K,) float64 (``learn.member_values``)."""
         self.params, self.lr = list(params), lr
         self.m = [torch.zeros_like(p) for p in self.params]
         self.v = [torch.zeros_like(p) for p in self.params]
@@ -37,7 +40,9 @@ class Adam:
         denom = torch._foreach_sqrt(self.v)
         torch._foreach_div_(denom, torch.sqrt(1 - b2**self.t[0]))
         torch._foreach_add_(denom, EPS)
-        torch._foreach_mul_(denom, (1 - b1**self.t[0]) / -self.lr)  # w += m / denom
+        scale = (1 - b1**self.t[0]) / -self.lr   # float64: 0-dim, or (K,) with a rate per member
+        torch._foreach_mul_(denom, scale if scale.dim() == 0 else      # w += m / denom
+                            [per_member(scale, p).to(p.dtype) for p in self.params])
         torch._foreach_addcdiv_(self.params, self.m, denom)
 
     def state(self) -> dict:

@@ -18,7 +18,6 @@ from dataclasses import dataclass, field
 import torch
 
 from mlddpg.common.seeding import torch_generator
-from mlddpg.config.learners import TD3Config
 from mlddpg.config.params import NetworkConfig, TrainConfig
 from mlddpg.data.replay import Batch
 from mlddpg.learn.ddpg import (
@@ -30,6 +29,7 @@ from mlddpg.learn.ddpg import (
     soft_update,
     with_target,
 )
+from mlddpg.learn.member_values import MemberValues, per_member
 from mlddpg.learn.nets import Actor, Critic, actor_critic, frozen_stats
 from mlddpg.learn.optim import Adam
 
@@ -39,7 +39,8 @@ def smoothed_target_action(actor_target: Actor, next_obs: torch.Tensor, noise: t
     """a' = clip(pi'(o') + clip(eps, -c, c), -bound, bound), eps ~ N(0, sigma^2) drawn by the
     caller (``noise``, (K, B, p)); ``bound`` the saturation penalty's, the actuator's limit in
     scaled units (TD3's target policy smoothing)."""
-    return (actor_target(next_obs) + noise.clamp(-clip, clip)).clamp(-bound, bound)
+    c = per_member(clip, noise)
+    return (actor_target(next_obs) + noise.clamp(-c, c)).clamp(-bound, bound)
 
 
 def twin_critic_loss(critics: Sequence[Critic], targets: Sequence[Critic], actor_target: Actor,
@@ -65,9 +66,11 @@ def td3bc_actor_loss(actor: Actor, critic: Critic, batch: Batch, alpha: float, w
     pi = actor(batch.obs)
     with frozen_stats(critic):
         q = critic(batch.obs, pi)
-    lam = alpha / q.abs().mean(-1, keepdim=True).detach()
+    # alpha times the reciprocal: what ``alpha / tensor`` computes for a number alpha, so a
+    # per-member alpha gives the same bits
+    lam = per_member(alpha, q) * q.abs().mean(-1, keepdim=True).detach().reciprocal()
     bc = (pi - batch.action).square().mean(-1)
-    return (-lam * q + bc + weight * saturation_penalty(pi, bound)).mean(-1)
+    return (-lam * q + bc + per_member(weight, q) * saturation_penalty(pi, bound)).mean(-1)
 
 
 @dataclass
@@ -93,46 +96,50 @@ class TwinLearner(Learner):
 
 def make_twin_learner(obs_dim: int, act_dim: int, seeds: Sequence[int], net: NetworkConfig,
                       cfg: TrainConfig, layer1: dict | None = None,
-                      obs: torch.Tensor | None = None) -> TwinLearner:
+                      obs: torch.Tensor | None = None, values: MemberValues | None = None) -> TwinLearner:
     """DDPG's learner (the same draws for actor and first critic), plus a second critic."""
-    base = make_learner(obs_dim, act_dim, seeds, net, cfg, layer1, obs)
+    base = make_learner(obs_dim, act_dim, seeds, net, cfg, layer1, obs, values)
     gens = [torch_generator(s, "agent-init-critic2") for s in seeds]
     _, critic2 = actor_critic(len(seeds), obs_dim, act_dim, gens, net, cfg.saturation_bound)
     critic2, target2 = with_target(critic2, net, layer1, obs)
     params = base.critic_opt.params + [p for p in critic2.parameters() if p.requires_grad]
     return TwinLearner(base.seeds, base.actor, base.critic, base.actor_target, base.critic_target,
-                       base.actor_opt, Adam(params, cfg.critic_lr), base.gens, critic2=critic2,
+                       base.actor_opt, Adam(params, base.values.critic_lr), base.gens, values=base.values,
+                       critic2=critic2,
                        critic2_target=target2,
                        noise_gens=[torch_generator(s, "target-noise") for s in seeds])
 
 
-def target_noise(learner: TwinLearner, shape: tuple[int, int], sigma: float) -> torch.Tensor:
-    """eps ~ N(0, sigma^2), (K, B, p), seed k from its own "target-noise" stream."""
-    return torch.stack([torch.randn(shape, generator=g) for g in learner.noise_gens]) * sigma
+def target_noise(learner: TwinLearner, shape: tuple[int, int], sigma: float | torch.Tensor) -> torch.Tensor:
+    """eps ~ N(0, sigma^2), (K, B, p), seed k from its own "target-noise" stream (``sigma`` one
+    value, or one per member (K,))."""
+    eps = torch.stack([torch.randn(shape, generator=g) for g in learner.noise_gens])
+    return eps * per_member(sigma, eps)
 
 
 def learning_step(learner: TwinLearner, batch: Batch, noise: torch.Tensor, cfg: TrainConfig,
-                  td3: TD3Config, update_actor: bool, bc_alpha: float | None
-                  ) -> tuple[torch.Tensor, torch.Tensor]:
-    """One TD3 (``bc_alpha`` None: DDPG's ``actor_loss`` on the first critic) or TD3+BC step:
+                  update_actor: bool, bc: bool) -> tuple[torch.Tensor, torch.Tensor]:
+    """One TD3 (DDPG's ``actor_loss`` on the first critic) or, with ``bc``, TD3+BC step (each
+    member's values: ``learner.values``):
     a critic update on both critics; with ``update_actor`` an actor update (with the updated
     first critic) and the soft updates of
     every target. Returns the per-seed losses (K,) before the updates (the actor's 0 when it
     was not updated)."""
+    v = learner.values
     critics, targets = (learner.critic, learner.critic2), (learner.critic_target, learner.critic2_target)
     closs = twin_critic_loss(critics, targets, learner.actor_target, batch, noise, cfg.gamma,
-                             cfg.critic_l2, td3.noise_clip, cfg.saturation_bound)
+                             v.critic_l2, v.noise_clip, cfg.saturation_bound)
     critic_update(learner, closs, batch)
     if not update_actor:
         return closs.detach(), torch.zeros_like(closs).detach()
-    if bc_alpha is None:
-        aloss = actor_loss(learner.actor, learner.critic, batch.obs, cfg.saturation_weight,
+    if not bc:
+        aloss = actor_loss(learner.actor, learner.critic, batch.obs, v.saturation_weight,
                            cfg.saturation_bound)
     else:
-        aloss = td3bc_actor_loss(learner.actor, learner.critic, batch, bc_alpha, cfg.saturation_weight,
+        aloss = td3bc_actor_loss(learner.actor, learner.critic, batch, v.alpha, v.saturation_weight,
                                  cfg.saturation_bound)
     learner.actor_opt.step(torch.autograd.grad(aloss.sum(), learner.actor_opt.params))
-    soft_update(learner.actor_target, learner.actor, cfg.tau)
+    soft_update(learner.actor_target, learner.actor, v.tau)
     for t, c in zip(targets, critics):
-        soft_update(t, c, cfg.tau)
+        soft_update(t, c, v.tau)
     return closs.detach(), aloss.detach()

@@ -32,7 +32,7 @@ from mlddpg.config.learners import learner as learner_entry
 from mlddpg.config.params import NetworkConfig, TrainConfig
 from mlddpg.learn import checkpoint as checkpoints
 from mlddpg.learn import engine as engines
-from mlddpg.learn import learners  # noqa: F401  (the kinds the registry names: train stages depend on them)
+from mlddpg.learn import learners  # the kinds the registry names (train stages depend on them)
 from mlddpg.learn.ddpg import Learner
 from mlddpg.learn.policy_file import save_policy
 from mlddpg.runs import layout
@@ -125,7 +125,7 @@ class Resume:
 def _start(run: Run, tr: Source, out: Path, layer1, how: Resume, attach) -> _State:
     make = learner_entry(run.train.learner).load().make
     learner = make(tr.obs.shape[-1], tr.action_dim(), run.spec.seeds, run.network, run.train,
-              layer1, tr.obs)
+                   layer1, tr.obs, learners.run_values(run.spec.seeds, run.train, run.learner_settings))
     if attach is not None:
         learner = attach(learner)
     if how.resume and checkpoints.exists(out):
