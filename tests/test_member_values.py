@@ -40,10 +40,11 @@ def _member(lr, k: int) -> list[torch.Tensor]:
 
 def test_alike_members_are_numbers_and_differing_ones_tensors():
     same = member_values([(P.train, TD3Config(), TD3BCConfig())] * 3)
-    assert same == uniform(3, P.train) and not same.per_member() and same.tau == P.train.tau
+    assert same == uniform(3, P.train) and not isinstance(same.tau, torch.Tensor) and same.tau == P.train.tau
     mixed = member_values([(P.train, TD3Config(), TD3BCConfig()), (B, TD3Config(noise_clip=0.3),
                                                                    TD3BCConfig(alpha=5.0))])
-    assert mixed.per_member() and mixed.actor_lr.dtype == torch.float64 and mixed.tau.dtype == torch.float32
+    assert all(isinstance(v, torch.Tensor) for v in mixed)
+    assert mixed.actor_lr.dtype == torch.float64 and mixed.tau.dtype == torch.float32
     assert mixed.tau.tolist() == pytest.approx([P.train.tau, 0.01])
     assert mixed.noise_clip.tolist() == pytest.approx([0.5, 0.3]) and mixed.alpha.tolist() == [2.5, 5.0]
 

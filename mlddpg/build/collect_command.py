@@ -35,7 +35,7 @@ def collect_plan(p: Params, env: str | None, size: int | None, seed: int | None,
     return CollectPlan(c, minari, Path(str(c.out).format(env=name, seed=c.seed)))
 
 
-def run_collect(p: Params, plan: CollectPlan, eval_env: str | None = None, bar=None):
+def run_collect(p: Params, plan: CollectPlan, eval_env: str | None, bar):
     """The ERD ``plan`` writes: collected on its plant with the OU policy (``bar(what, total)``: a
     progress context for the transitions), or the Minari dataset imported (``eval_env``: the env
     it is evaluated on, default its own); saved atomically. The ERD and its path."""

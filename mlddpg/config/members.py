@@ -56,6 +56,9 @@ class Member:
         return {k: getattr(self, k) for k in VALUES if getattr(self, k) is not None}
 
 
+MEMBER_KEYS = frozenset(f.name for f in dataclasses.fields(Member))
+
+
 def _shared(key: str) -> str | None:
     """The params key of a setting every member of a batch shares (``policy_delay`` or
     ``td3_policy_delay`` -> ``td3.policy_delay``), None where no section has it."""
@@ -69,18 +72,19 @@ def _shared(key: str) -> str | None:
 
 
 def checked(m: Member, p: Params, where: str) -> Member:
-    """``m`` with its values validated by the config sections they belong to (the range checks
-    of params.yaml; an error names ``where``.key)."""
+    """``m`` with its values validated by the config sections they belong to (``settings``: the
+    range checks of params.yaml; an error names ``where``.key)."""
     if m.seed < 0:
         raise ConfigError(f"{where}.seed must be >= 0, got {m.seed}")
     if m.size is not None and m.size <= 0:
         raise ConfigError(f"{where}.size must be > 0, got {m.size}")
-    for key, value in m.given().items():
-        section, name = VALUES[key]
-        try:
-            dataclasses.replace(getattr(p, section), **{name: value})
-        except ConfigError as exc:
-            raise ConfigError(str(exc).replace(f"{section}.{name}", f"{where}.{key}")) from None
+    try:
+        settings(m, p)
+    except ConfigError as exc:
+        message = str(exc)
+        for key in m.given():
+            message = message.replace(".".join(VALUES[key]), f"{where}.{key}")
+        raise ConfigError(message) from None
     return m
 
 
@@ -94,7 +98,7 @@ def parse_members(raw, p: Params, source: str = "members") -> tuple[Member, ...]
         if not isinstance(entry, dict):
             raise ConfigError(f"{where} must be a mapping (seed and values), got {type(entry).__name__}")
         for key in entry:
-            if key not in {f.name for f in dataclasses.fields(Member)}:
+            if key not in MEMBER_KEYS:
                 shared = _shared(key)
                 if shared is not None:
                     raise ConfigError(f"{where}.{key}: {shared} is shared by every member of a batch; "

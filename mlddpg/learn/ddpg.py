@@ -59,10 +59,7 @@ def soft_update(target: torch.nn.Module, online: torch.nn.Module, tau: float | t
     (docs/method.md#soft-target-updates); ``tau`` one rate, or one per member (K,)."""
     t = list(target.parameters()) + list(target.buffers())
     o = list(online.parameters()) + list(online.buffers())
-    if isinstance(tau, torch.Tensor):
-        torch._foreach_lerp_(t, o, [per_member(tau, x) for x in t])
-    else:
-        torch._foreach_lerp_(t, o, tau)
+    torch._foreach_lerp_(t, o, [per_member(tau, x) for x in t] if isinstance(tau, torch.Tensor) else tau)
 
 
 @dataclass

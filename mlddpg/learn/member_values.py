@@ -28,10 +28,6 @@ class MemberValues(NamedTuple):
     noise_clip: Value         # TD3's c
     alpha: Value              # TD3+BC's alpha
 
-    def per_member(self) -> bool:
-        """Whether the members differ (every value a (K,) tensor)."""
-        return isinstance(self.tau, torch.Tensor)
-
 
 def _row(t: TrainConfig, d: TD3Config, b: TD3BCConfig) -> tuple[float, ...]:
     return (t.actor_lr, t.critic_lr, t.tau, t.critic_l2, t.saturation_weight, d.target_noise,

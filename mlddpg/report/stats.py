@@ -8,11 +8,12 @@ at n = 5 it covers about 85% and at n = 3 about 75% (docs/method.md#statistics).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
 from mlddpg.common.errors import DataError
+from mlddpg.common.schema import OMIT_DEFAULT, to_dict
 from mlddpg.common.seeding import numpy_rng
 from mlddpg.config.algorithms import PAIRED
 from mlddpg.config.params import ReportConfig
@@ -213,14 +214,12 @@ class RunNumbers:
     overestimation: float
     protocol: dict | None
     per_seed: dict
-    data_per_seed: list | None = None   # online runs: transitions each seed's data holds
+    data_per_seed: list | None = field(default=None, metadata={OMIT_DEFAULT: True})  # online runs:
+                                        # transitions each seed's data holds (else not written)
 
     def as_json(self) -> dict:
         """metrics.json's entry (``data_per_seed`` only where it is set)."""
-        out = {f.name: getattr(self, f.name) for f in fields(self)}
-        if out["data_per_seed"] is None:
-            del out["data_per_seed"]
-        return out
+        return to_dict(self)
 
     @classmethod
     def from_json(cls, entry: dict) -> RunNumbers:

@@ -17,7 +17,7 @@ import numpy as np
 from mlddpg.common.seeding import numpy_rng
 from mlddpg.report import aggregate as agg
 from mlddpg.report.families import family
-from mlddpg.report.stats import hierarchical_bootstrap, interval
+from mlddpg.report.stats import RunNumbers, hierarchical_bootstrap, interval
 
 ML = "mlddpg"
 BASELINES = {"a": "ddpg", "b": "ddpg-fixed"}   # the endpoints' (a) and (b)
@@ -36,7 +36,7 @@ def setting_name(s: tuple) -> str:
     return f"ERD {s[0]} {s[1]} {s[2] // 1000}K"
 
 
-def per_seed(numbers) -> dict[str, np.ndarray]:
+def per_seed(numbers: RunNumbers) -> dict[str, np.ndarray]:
     """One run's per-seed values from ``report.stats.run_numbers``: raw final return, the
     per-seed tau_rise and R_f, the final tip distance; keyed by the ``SECONDARY`` names."""
     return {"raw_final_return": np.array(numbers.per_seed["raw_final_return"]),
