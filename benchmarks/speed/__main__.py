@@ -13,12 +13,13 @@ import sys
 
 import numpy as np
 
-from benchmarks.speed import busy, collect, evaluate, floor, fqe, learn, octopus, online, scaling
+from benchmarks.speed import busy, collect, evaluate, floor, fqe, learn, members, octopus, online, scaling
 from benchmarks.speed.harness import pin
 
 SECTIONS = {"collect": collect.section, "octopus": octopus.section, "learn": learn.section,
             "evaluate": evaluate.section, "online": online.section, "busy": busy.section,
-            "fqe": fqe.section, "floor": floor.section, "scaling": scaling.section}
+            "fqe": fqe.section, "floor": floor.section, "scaling": scaling.section,
+            "members": members.section}
 
 # the hidden entry points the sections run in fresh processes: name -> its call on the arguments
 CHILDREN = {
@@ -27,6 +28,7 @@ CHILDREN = {
     "_floor": lambda a: floor.child(int(a[0]), int(a[1]), *a[2:4]),
     "_online": lambda a: online.child(int(a[0]), a[1]),
     "_fqe": lambda a: fqe.child(int(a[0]), int(a[1]), bool(int(a[2])), int(a[3])),
+    "_members": lambda a: members.child(int(a[0]), a[1]),
 }
 
 

@@ -38,6 +38,7 @@ class TrainRequest:
     replay: Path | None = None
     threads: int | None = None
     plant_mismatch_ok: bool = False
+    members: Path | None = None    # --members FILE: a batch of members (build.members_run)
 
 
 def train_settings(p: Params, r: TrainRequest) -> tuple[TrainDefaults, TrainConfig]:
@@ -73,3 +74,18 @@ def train_built(p: Params, d: TrainDefaults, c: TrainConfig, r: TrainRequest):
 def train_out(d: TrainDefaults, r: TrainRequest, fields: dict) -> Path:
     """The run folder: ``--out``, else ``train.out`` filled with the run's fields."""
     return Path(r.out or str(d.out).format(**fields))
+
+
+def members_batch(p: Params, d: TrainDefaults, c: TrainConfig, r: TrainRequest):
+    """`mlddpg train --members FILE`: the members carry their seeds (and prefixes: --size is
+    the prefix of a member without one), and learn offline from a fixed ERD
+    (``build.members_run``)."""
+    from mlddpg.build.members_run import members_built
+
+    clash = [flag for flag, v in (("--seeds", r.seeds), ("--online", r.online),
+                                  ("--replay", r.replay), ("--env", r.env), ("--warmup", r.warmup))
+             if v not in (None, False)]
+    if clash:
+        raise UserError(f"--members gives each member its seed and learns offline: no {', '.join(clash)}")
+    return members_built(p, d, c, r.members, Path(r.data or d.data), r.out, r.objective,
+                         r.plant_mismatch_ok, r.model)

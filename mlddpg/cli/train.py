@@ -41,6 +41,11 @@ SNAPSHOT_OPT = typer.Option(None, help=default("keep the policy every n learning
 
 PLANT_MISMATCH_OPT = typer.Option(False, "--plant-mismatch-ok", help="train although the params file's "
                                   "plant differs from the ERD's (the ERD's is used)")
+MEMBERS_OPT = typer.Option(None, help="a YAML list of members trained as one batch, each a seed "
+                           "and any of size, out, actor_lr, critic_lr, tau, critic_l2, "
+                           "saturation_weight, td3_target_noise, td3_noise_clip, td3bc_alpha; one "
+                           "run folder per out (default train_defaults.out of its size); --out: the "
+                           "batch folder [default: .batch-FILE beside the first]")
 CODE_CHANGE_OPT = typer.Option(False, "--allow-code-change", help="--resume a checkpoint written by "
                                "other learning code (the run then mixes two versions)")
 
@@ -78,6 +83,7 @@ def train(
                                                          "online.warmup")),
     replay: Path | None = typer.Option(None, help=REPLAY_HELP),
     allow_code_change: bool = CODE_CHANGE_OPT,
+    members: Path | None = MEMBERS_OPT,
     threads: int | None = threads_opt("train", automatic=True),
     params: Path = ParamsOpt,
 ) -> None:
@@ -91,16 +97,33 @@ def train(
     p = load_params(params)
     r = TrainRequest(algo, learner, checked_obs(obs), data, size, model, seeds, steps, eval_interval,
                      tau, checkpoint_interval, snapshot_interval, checked_objective(objective),
-                     layer1_mode, out, online, env, warmup, replay, threads, plant_mismatch_ok)
+                     layer1_mode, out, online, env, warmup, replay, threads, plant_mismatch_ok, members)
     d, c = train_settings(p, r)
+    how = Resume(resume, code_identity("train"), allow_code_change,
+                 notify=lambda line: err.print(line, highlight=False, soft_wrap=True))
+    if members is not None:
+        return _train_members(p, d, c, r, how, force)
     b = train_built(p, d, c, r)
     if not b.evaluation:
         err.print(f"{b.run.spec.data} names no env to evaluate on: training with evaluation off")
     out = train_out(d, r, b.fields)
-    how = Resume(resume, code_identity("train"), allow_code_change,
-                 notify=lambda line: err.print(line, highlight=False, soft_wrap=True))
     with training_bar(b.run) as advance:
         train_in(b, out, how, progress=advance, force=force)
     err.print(f"wrote {out}/curve.csv, policy.pt, checkpoint.pt, run.json"
               + (", data-s*.npz" if online else "")
               + (", policies/step-*.pt" if c.snapshot_interval else ""))
+
+
+def _train_members(p, d, c, r, how, force: bool) -> None:
+    """`mlddpg train --members FILE`: one batch, then one run folder per cell."""
+    from mlddpg.build.members_run import train_batch
+    from mlddpg.build.train_command import members_batch
+    from mlddpg.cli.progress import training_bar
+
+    batch = members_batch(p, d, c, r)
+    if not batch.built.evaluation:
+        err.print(f"{batch.built.run.spec.data} names no env to evaluate on: training with evaluation off")
+    with training_bar(batch.built.run) as advance:
+        train_batch(batch, how, progress=advance, force=force)
+    err.print(f"trained {len(batch.built.run.members)} members in {batch.out}; wrote "
+              + ", ".join(str(cell.out) for cell in batch.cells) + " (curve.csv, policy.pt, run.json)")

@@ -1,5 +1,5 @@
-"""Members of a batched run (`mlddpg train --members FILE`, being built): each member is a seed,
-optionally its own ERD prefix size and its own values of the hyperparameters that do not change
+"""Members of a batched run (`mlddpg train --members FILE`): each member is a seed, optionally
+its own ERD prefix size, its own run folder and its own values of the hyperparameters that do not change
 the update's graph. What changes the graph (network shapes, batch-norm placement,
 `td3.policy_delay`, the learner, the layer-1 mode, the batch size) is shared by every member of
 a batch and stays in the params file.
@@ -8,7 +8,7 @@ The file is a YAML list, one mapping per member:
 
     - {seed: 0}
     - {seed: 1, actor_lr: 3.0e-4, tau: 0.005}
-    - {seed: 2, size: 15000, td3bc_alpha: 5.0}
+    - {seed: 2, size: 15000, td3bc_alpha: 5.0, out: data/runs/trial-2}
 
 Every value is checked as params.yaml's is (type, then range, by the config section it belongs
 to); an error names the member and the key.
@@ -50,6 +50,8 @@ class Member:
     td3_target_noise: float | None = None
     td3_noise_clip: float | None = None
     td3bc_alpha: float | None = None
+    out: str | None = None   # its run folder (None: train.out filled with its size): members
+                             # with one folder form one run, so they share size and values
 
     def given(self) -> dict:
         """The values this member sets (by member key)."""
@@ -102,7 +104,7 @@ def parse_members(raw, p: Params, source: str = "members") -> tuple[Member, ...]
                 shared = _shared(key)
                 if shared is not None:
                     raise ConfigError(f"{where}.{key}: {shared} is shared by every member of a batch; "
-                                      "set it in the params file (a member sets seed, size, "
+                                      "set it in the params file (a member sets seed, size, out, "
                                       f"{', '.join(VALUES)})")
         out.append(checked(build(Member, entry, where), p, where))
     return tuple(out)

@@ -103,3 +103,65 @@ class Transitions:
         """The transitions at ``idx`` (K, B), or windows of them at (K, B, H)."""
         return Batch(self.obs[idx], self.action[idx], self.reward[idx], self.next_obs[idx],
                      self.terminal[idx])
+
+
+@dataclass(frozen=True)
+class MemberPrefixes:
+    """Mini-batches for a batch of members, each learning from its own ERD prefix (a batched
+    run's members, ``config.members``): member k draws its rows uniformly from the first
+    ``sizes[k]`` transitions with its own generator, and its actions are scaled by its own
+    prefix's statistics (the paper's Sec. III-D). Every prefix is the same rows of one ERD, so
+    the observations, rewards and terminals are held once; the scaled actions once per distinct
+    prefix. Member k's mini-batches are those a run on its prefix alone draws, bit for bit."""
+
+    rows: Transitions            # the largest prefix (its observations serve every member)
+    sizes: tuple[int, ...]       # (K,) each member's prefix
+    scaled: torch.Tensor         # (G, N, p): the actions scaled by each distinct prefix's statistics
+    group: torch.Tensor          # (K,) int64: member k's row of ``scaled``
+    action_mean: np.ndarray      # (K, p) each member's prefix's action mean
+    action_std: np.ndarray       # (K, p)
+
+    @classmethod
+    def from_erd(cls, erd: ERD, obs_type: str, sizes: Sequence[int]) -> MemberPrefixes:
+        """Members of these prefix sizes of ``erd`` (each at most its size)."""
+        distinct = sorted(set(sizes))
+        whole = erd.prefix(max(distinct))
+        rows = Transitions.from_erd(whole, obs_type)
+        stats = {n: (whole.prefix(n).action_mean, whole.prefix(n).action_std) for n in distinct}
+        raw = whole.arrays["action"]
+        scaled = torch.stack([as_f32((raw - stats[n][0]) / stats[n][1]) for n in distinct])
+        return cls(rows, tuple(int(n) for n in sizes), scaled,
+                   torch.tensor([distinct.index(n) for n in sizes], dtype=torch.int64),
+                   np.stack([stats[n][0] for n in sizes]), np.stack([stats[n][1] for n in sizes]))
+
+    @property
+    def obs(self) -> tuple[torch.Tensor, ...]:
+        """Each member's prefix of observations (views of one tensor): its batch-norm
+        statistics (``network.bn_init: data``, ``bn_placement: fixed``) come from its own."""
+        return tuple(self.rows.obs[:n] for n in self.sizes)
+
+    def action_dim(self) -> int:
+        return self.rows.action_dim()
+
+    def indices(self, gens: Sequence[torch.Generator], batch_size: int) -> torch.Tensor:
+        """(K, B): row k uniform in member k's prefix, from its own generator."""
+        return torch.stack([torch.randint(n, (batch_size,), generator=g)
+                            for n, g in zip(self.sizes, gens, strict=True)])
+
+    def sample(self, gens: Sequence[torch.Generator], batch_size: int) -> Batch:
+        idx = self.indices(gens, batch_size)
+        r = self.rows
+        return Batch(r.obs[idx], self.scaled[self.group.unsqueeze(1), idx], r.reward[idx],
+                     r.next_obs[idx], r.terminal[idx])
+
+    def advance(self, learner, step: int) -> None:
+        """A fixed ERD does not grow."""
+
+    def save(self, out) -> None:
+        """The ERD stays where it is."""
+
+    def state(self) -> dict:
+        return {}
+
+    def load_state(self, state: dict) -> None:
+        pass

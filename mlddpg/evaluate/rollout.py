@@ -146,8 +146,13 @@ class Evaluator:
         self.episodes = len(self.batch.tasks) // len(self.seeds)
         for task in self.tasks:
             task.episode_steps += warmup
-        self.mean = np.asarray(action_mean, dtype=np.float64)
-        self.std = np.asarray(action_std, dtype=np.float64)
+        self.mean, self.std = (self._per_episode(x) for x in (action_mean, action_std))
+
+    def _per_episode(self, x) -> np.ndarray:
+        """The action scaling: (p,) for every policy, or (K, p) one per policy (a batch of
+        members on their own prefixes, ``data.replay.MemberPrefixes``), as (K E, p)."""
+        x = np.asarray(x, dtype=np.float64)
+        return x if x.ndim == 1 else np.repeat(x, self.episodes, axis=0)
 
     @property
     def tasks(self) -> list:
@@ -180,7 +185,8 @@ class Evaluator:
         the same values; never in the random warm-up, never past an episode's end)."""
         task = self.tasks[0]
         b.valid[:] = np.arange(b.valid.shape[1]) < length[:, None]
-        raw = self.mean + self.std * b.act
+        mean, std = (x if x.ndim == 1 else x[:, None] for x in (self.mean, self.std))
+        raw = mean + std * b.act
         b.clipped[:] = ((raw < task.action_low) | (raw > task.action_high)) & b.valid[..., None]
         b.clipped[:, :self.warmup] = False
 

@@ -44,6 +44,12 @@ class Linear(nn.Module):
         self.bias = nn.Parameter(_uniform((1, n_out), bound, gens))
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
+        if self.weight.shape[0] == 1 and self.weight.shape[2] == 1:
+            # One seed and one output (a Q or reward head): baddbmm takes a matrix-vector path
+            # there that rounds otherwise than the batched one of K >= 2. Computed as a batch of
+            # two (the copy dropped), a seed's numbers are the same at every K (mlddpg train
+            # --seeds 0 and seed 0 of --seeds 0-6 give one curve; tests/test_batch_members.py).
+            return torch.baddbmm(*(torch.cat((t, t)) for t in (self.bias, x, self.weight)))[:1]
         return torch.baddbmm(self.bias, x, self.weight)
 
 
@@ -163,11 +169,16 @@ class Layer1(nn.Module):
     def start_stats(self, obs: torch.Tensor) -> None:
         """Start batch norm's running statistics at the mean and (unbiased) variance of the
         observations instead of (0, 1) (``network.bn_init: data``): ``obs`` (N, n) for every
-        seed, or (K, N, n), seed k from its own."""
+        seed, or (K, N, n), seed k from its own, or a sequence of K (N_k, n), member k from its
+        own prefix (``data.replay.MemberPrefixes``)."""
         if self.norm is not None:
             k = self.norm.running_mean.shape[0]
-            self.norm.running_mean.copy_(obs.mean(-2).reshape(-1, 1, obs.shape[-1]).expand(k, 1, -1))
-            self.norm.running_var.copy_(obs.var(-2).reshape(-1, 1, obs.shape[-1]).expand(k, 1, -1))
+            if isinstance(obs, (tuple, list)):
+                mean, var = torch.stack([o.mean(-2) for o in obs]), torch.stack([o.var(-2) for o in obs])
+            else:
+                mean, var = obs.mean(-2), obs.var(-2)
+            self.norm.running_mean.copy_(mean.reshape(-1, 1, mean.shape[-1]).expand(k, 1, -1))
+            self.norm.running_var.copy_(var.reshape(-1, 1, var.shape[-1]).expand(k, 1, -1))
 
     def freeze(self) -> None:
         """Fix the map o -> s: no gradients, and batch norm always on its running statistics."""

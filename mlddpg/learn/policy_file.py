@@ -6,6 +6,7 @@ Version 2 records the run's identity once (``run``), its hyperparameters (``trai
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,7 +18,7 @@ from mlddpg.common.atomic import read_torch, save_torch
 from mlddpg.common.errors import DataError
 from mlddpg.common.schema import build
 from mlddpg.config.params import NetworkConfig
-from mlddpg.learn.nets import Actor, Critic, actor_critic
+from mlddpg.learn.nets import Actor, Critic, actor_critic, select_seeds
 from mlddpg.runs import layout
 from mlddpg.runs.spec import RunSpec
 
@@ -68,11 +69,33 @@ def load_policy(run_dir: str | Path, file: str | Path | None = None) -> PolicyFi
     spec = RunSpec.from_dict(blob["run"])
     net = build(NetworkConfig, blob["network"], "policy.network")
     k = len(spec.seeds)
-    gens = [torch.Generator().manual_seed(0) for _ in range(k)]  # overwritten by the weights
     bound = float(blob["train"].get("saturation_bound", 5.0))
-    actor, critic = actor_critic(k, blob["obs_dim"], blob["action_dim"], gens, net, bound)
-    actor.load_state_dict(blob["actor"])
-    critic.load_state_dict(blob["critic"])
-    return PolicyFile(spec, blob["train"], blob["plant"], actor.eval(), critic.eval(),
+    actor, critic = _networks(k, blob["obs_dim"], blob["action_dim"], net, bound,
+                              blob["actor"], blob["critic"])
+    return PolicyFile(spec, blob["train"], blob["plant"], actor, critic,
                       np.asarray(blob["action_mean"]), np.asarray(blob["action_std"]),
                       blob.get("step"))
+
+
+def _networks(k: int, obs_dim: int, act_dim: int, net: NetworkConfig, bound: float,
+              actor_state: dict, critic_state: dict) -> tuple[Actor, Critic]:
+    gens = [torch.Generator().manual_seed(0) for _ in range(k)]  # overwritten by the weights
+    actor, critic = actor_critic(k, obs_dim, act_dim, gens, net, bound)
+    actor.load_state_dict(actor_state)
+    critic.load_state_dict(critic_state)
+    return actor.eval(), critic.eval()
+
+
+def save_members(src: Path, index: Sequence[int], path: Path, spec: RunSpec, record: dict) -> None:
+    """The policy of members ``index`` of a batch's policy file ``src`` (a final policy or a
+    snapshot) as a policy file of their own, with its run's ``spec`` and ``record``: their
+    weights, bit for bit, and each one's action scaling (``data.replay.MemberPrefixes``: the
+    members of one run share one prefix, so one scaling)."""
+    pol = load_policy(src.parent, src)
+    net = build(NetworkConfig, record["network"], "policy.network")
+    bound = float(record["train"].get("saturation_bound", 5.0))
+    actor, critic = _networks(len(index), pol.actor.state.linear.weight.shape[1],
+                              pol.actor.out.weight.shape[2], net, bound,
+                              select_seeds(pol.actor, index), select_seeds(pol.critic, index))
+    mean, std = (x if x.ndim == 1 else x[index[0]] for x in (pol.action_mean, pol.action_std))
+    save_policy(path, spec, record, actor, critic, mean, std, pol.step)

@@ -34,6 +34,7 @@ from mlddpg.learn import checkpoint as checkpoints
 from mlddpg.learn import engine as engines
 from mlddpg.learn import learners  # the kinds the registry names (train stages depend on them)
 from mlddpg.learn.ddpg import Learner
+from mlddpg.learn.member_values import MemberValues
 from mlddpg.learn.policy_file import save_policy
 from mlddpg.runs import layout
 from mlddpg.runs.curve import write_curve
@@ -46,8 +47,8 @@ class Source(Protocol):
     A source that learns as well (online ML-DDPG's model network) may have ``set_engine``,
     called with the run's engine before the first step."""
 
-    obs: torch.Tensor            # the initial observations, (N, n) or per seed (K, N, n)
-                                 # (batch-norm statistics, shapes)
+    obs: object                  # the initial observations, (N, n), per seed (K, N, n) or per
+                                 # member a tuple of (N_k, n) (batch-norm statistics, shapes)
     action_mean: object
     action_std: object
 
@@ -77,10 +78,18 @@ class Run:
     plant: dict
     online: dict | None = None   # learning while collecting: its settings (learn/online_learning.py)
     learner_settings: dict = field(default_factory=dict)  # the learner's params sections (td3, td3bc)
+    members: tuple[dict, ...] | None = None  # a batch of members (config.members): each one's record
+    values: MemberValues | None = field(default=None, compare=False)  # the members' values
+
+    def labels(self) -> tuple[int, ...]:
+        """What curve.csv's seed column holds: the seeds, or for a batch of members (whose
+        seeds may repeat) each member's index."""
+        return tuple(range(len(self.members))) if self.members is not None else self.spec.seeds
 
     def _extras(self) -> dict:
         """The online settings and the learner's sections, where the run has them."""
-        return ({} if self.online is None else {"online": self.online}) | self.learner_settings
+        return (({} if self.online is None else {"online": self.online}) | self.learner_settings
+                | ({} if self.members is None else {"members": list(self.members)}))
 
     def identity(self) -> dict:
         """What a checkpoint must match to be resumed (where evaluations run and which policies
@@ -124,8 +133,11 @@ class Resume:
 
 def _start(run: Run, tr: Source, out: Path, layer1, how: Resume, attach) -> _State:
     make = learner_entry(run.train.learner).load().make
-    learner = make(tr.obs.shape[-1], tr.action_dim(), run.spec.seeds, run.network, run.train,
-                   layer1, tr.obs, learners.run_values(run.spec.seeds, run.train, run.learner_settings))
+    values = run.values if run.values is not None else \
+        learners.run_values(run.spec.seeds, run.train, run.learner_settings)
+    obs_dim = (tr.obs[0] if isinstance(tr.obs, tuple) else tr.obs).shape[-1]
+    learner = make(obs_dim, tr.action_dim(), run.spec.seeds, run.network, run.train, layer1,
+                   tr.obs, values)
     if attach is not None:
         learner = attach(learner)
     if how.resume and checkpoints.exists(out):
@@ -161,7 +173,7 @@ def _loop(run: Run, st: _State, tr: Source, evaluator: CurveEvaluation, out: Pat
           code: dict | None) -> None:
     """Learning steps until ``run.train.steps``; a stop signal ends it at the next step with a
     checkpoint of that step (``Interrupted``)."""
-    cfg, seeds = run.train, run.spec.seeds
+    cfg, seeds, labels = run.train, run.spec.seeds, run.labels()
     step_fn = learner_entry(cfg.learner).load().stepper(st.engine, run.learner_settings)
     if hasattr(tr, "set_engine"):   # a source that learns too (online ML-DDPG's model)
         tr.set_engine(st.engine)
@@ -179,7 +191,7 @@ def _loop(run: Run, st: _State, tr: Source, evaluator: CurveEvaluation, out: Pat
             or stop.signum is not None
         latest = None
         for at, summary in evaluator.results(wait=checkpoint):
-            st.rows += [[at, s, *v] for s, v in zip(seeds, summary.tolist())]
+            st.rows += [[at, s, *v] for s, v in zip(labels, summary.tolist())]
             latest = float(summary[:, 0].mean())
         if checkpoint:
             _save(run, st, tr, out, code)

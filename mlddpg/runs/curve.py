@@ -82,3 +82,16 @@ def read_curve(path: Path) -> tuple[np.ndarray, list[int], dict[str, np.ndarray]
         raise DataError(f"{path}: evaluations are not evenly spaced")
     cols = {c: np.stack([r[:, 2 + i] for r in per_seed]) for i, c in enumerate(CURVE_COLUMNS)}
     return steps, seeds, cols
+
+
+def write_members(src: Path, dst: Path, seeds: dict[int, int]) -> None:
+    """The curve of some members of a batch: the rows of the batch's curve.csv ``src`` (its
+    seed column holds each member's index) whose member is a key of ``seeds``, that column
+    rewritten as the member's seed; every other cell as it was written (written atomically)."""
+    lines = src.read_text().splitlines()
+    out = [lines[0]]
+    for line in lines[1:]:
+        step, member, rest = line.split(",", 2)
+        if int(member) in seeds:
+            out.append(f"{step},{seeds[int(member)]},{rest}")
+    write_text(dst, "\n".join(out) + "\n")

@@ -1,0 +1,78 @@
+"""``members``: a batch of members with their own values (and prefixes) against K seeds of one
+configuration: DDPG's compiled learning step with its mini-batches drawn, on one thread, each
+case in a fresh process (child ``_members``), interleaved rounds, medians."""
+
+from __future__ import annotations
+
+import statistics
+import time
+from dataclasses import replace
+
+from benchmarks.speed.harness import listed, run_child
+from mlddpg.config.params import Params
+
+CASES = ("seeds", "values", "prefixes")   # K seeds alike; K distinct values; and 3 prefixes
+SIZES = (10_000, 20_000, 30_000)
+
+
+def _source(case: str, k: int):
+    from mlddpg.data import collect
+    from mlddpg.data.replay import MemberPrefixes, Transitions
+
+    erd = collect.collect(Params(), "arm2", 30_000, seed=0)
+    if case == "prefixes":
+        return MemberPrefixes.from_erd(erd, "redundant", [SIZES[i % 3] for i in range(k)])
+    return Transitions.from_erd(erd, "redundant")
+
+
+def _values(case: str, k: int, cfg):
+    """Distinct actor and critic rates, tau and lambda_c per member (``values``, ``prefixes``)."""
+    from mlddpg.config.learners import TD3BCConfig, TD3Config
+    from mlddpg.learn.member_values import member_values, uniform
+
+    if case == "seeds":
+        return uniform(k, cfg)
+    f = [1 + i / k for i in range(k)]
+    return member_values([(replace(cfg, actor_lr=cfg.actor_lr * f[i], critic_lr=cfg.critic_lr * f[i],
+                                   tau=cfg.tau * f[i], critic_l2=cfg.critic_l2 * f[i]),
+                           TD3Config(), TD3BCConfig()) for i in range(k)])
+
+
+def child(k: int, case: str) -> None:
+    """``_members K CASE``: prints the seed-updates/s, sampling included."""
+    from mlddpg.common.threads import setup_threads
+    from mlddpg.learn import ddpg, engine
+
+    setup_threads(1)
+    p = Params()
+    tr = _source(case, k)
+    lr = ddpg.make_learner(24, 2, tuple(range(k)), p.network, p.train, None, tr.obs,
+                           _values(case, k, p.train))
+    step = engine.step_function(engine.Engine(True, 1))
+
+    def run(n: int) -> None:
+        for _ in range(n):
+            step(lr, tr.sample(lr.gens, p.train.batch_size), p.train)
+
+    run(50)  # compile
+    rates, steps = [], max(40, 4000 // k)
+    for _ in range(7):
+        t = time.perf_counter()
+        run(steps)
+        rates.append(k * steps / (time.perf_counter() - t))
+    print(statistics.median(rates))
+
+
+def section(rounds: int = 3, ks: tuple[int, ...] = (10, 30)) -> None:
+    """K = 10 and 30: seeds of one configuration, members with distinct values, and members with
+    distinct values on three ERD prefixes; ``rounds`` interleaved rounds of every case."""
+    seen: dict = {}
+    for _ in range(rounds):
+        for k in ks:
+            for case in CASES:
+                seen.setdefault((k, case), []).append(run_child("_members", str(k), case))
+    print("== members: DDPG's compiled step with its sampling, one thread (obs 24, act 2, batch 64) ==")
+    for (k, case), rates in seen.items():
+        r, base = statistics.median(rates), statistics.median(seen[(k, "seeds")])
+        print(f"K = {k:2d} {case:8s}: {r:8,.0f} seed-updates/s  {r / base:5.3f}x the seeds' "
+              f"(rounds: {listed(rates)})")
