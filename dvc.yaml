@@ -138,6 +138,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -153,6 +154,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -220,6 +222,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -235,6 +238,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -480,6 +484,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -495,6 +500,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -562,6 +568,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -577,6 +584,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -825,6 +833,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -840,6 +849,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -906,6 +916,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -921,6 +932,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -1123,6 +1135,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -1138,6 +1151,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -1202,6 +1216,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -1217,6 +1232,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -1351,6 +1367,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -1366,6 +1383,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -1599,6 +1617,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -1614,6 +1633,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -1692,6 +1712,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -1707,6 +1728,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -1868,6 +1890,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -1883,6 +1906,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -1947,6 +1971,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -1962,6 +1987,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -2030,6 +2056,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/pretrain_command.py
@@ -2047,6 +2074,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -2129,6 +2157,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -2144,6 +2173,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -2303,6 +2333,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -2318,6 +2349,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -2384,6 +2416,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -2399,6 +2432,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -2596,6 +2630,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -2611,6 +2646,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
@@ -2687,6 +2723,7 @@ stages:
       - mlddpg/build/__init__.py
       - mlddpg/build/command_params.py
       - mlddpg/build/inputs.py
+      - mlddpg/build/members_run.py
       - mlddpg/build/offline_run.py
       - mlddpg/build/online_run.py
       - mlddpg/build/requests.py
@@ -2702,6 +2739,7 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py

@@ -37,6 +37,7 @@ nav:
       - Objectives: objectives.md
       - Online: online.md
       - Fitted Q evaluation: fqe.md
+      - Members: members.md
       - Pipeline and cluster: pipeline.md
   - Reference:
       - The method: method.md

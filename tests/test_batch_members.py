@@ -169,16 +169,23 @@ def test_an_interrupted_batch_resumes_to_the_same_bits(arm_erd_file, tmp_path, m
         assert all(torch.equal(wa[k], wb[k]) for k in wa)
 
 
+S = ["--size", "3000"]
+
+
 @pytest.mark.parametrize("rows, extra, says", [
-    (["seed: 0, size: 5000"], [], "larger than the ERD"),
-    (["seed: 0, hidden: 50"], [], "network.hidden is shared by every member"),
-    (["seed: 0, colour: red"], [], "colour"),
-    (["seed: 0, tau: -1"], [], "tau"),
-    (["seed: 0, out: x", "seed: 1, tau: 0.01, out: x"], [], "give each its own `out`"),
-    (["seed: 0"], ["--seeds", "0-1"], "no --seeds"),
+    (["seed: 0, size: 5000"], [], "size 5000 is larger than the ERD"),
+    (["seed: 0"], [], "has no size; the default 30000 is larger than the ERD"),
+    (["seed: 0, hidden: 50"], S, "network.hidden is shared by every member"),
+    (["seed: 0, colour: red"], S, "colour"),
+    (["seed: 0, tau: -1"], S, "tau"),
+    (["seed: 0, out: x", "seed: 1, tau: 0.01, out: x"], S, "give each its own `out`"),
+    (["seed: 0, out: x", "seed: 0, out: x"], S, "both seed 0"),
+    (["seed: 0, out: x"], [*S, "--out", "x"], "is a member's run folder"),
+    (["seed: 0"], [*S, "--seeds", "0-1"], "no --seeds"),
 ])
 def test_bad_members_are_one_line_and_exit_2(arm_erd_file, params_file, tmp_path, rows, extra, says):
     file = _members(tmp_path / "m.yaml", [r.replace("out: x", f"out: {tmp_path}/x") for r in rows])
+    extra = [str(tmp_path / a) if a == "x" else a for a in extra]
     r = runner.invoke(app, ["train", *BASE, "--params", str(params_file), "--data", str(arm_erd_file),
                             "--algo", "ddpg", "--members", str(file), *extra])
     assert r.exit_code == 2, r.output

@@ -19,7 +19,7 @@ from benchmarks.speed.harness import pin
 SECTIONS = {"collect": collect.section, "octopus": octopus.section, "learn": learn.section,
             "evaluate": evaluate.section, "online": online.section, "busy": busy.section,
             "fqe": fqe.section, "floor": floor.section, "scaling": scaling.section,
-            "members": members.section}
+            "members": members.section, "members-bits": members.agreement}
 
 # the hidden entry points the sections run in fresh processes: name -> its call on the arguments
 CHILDREN = {

@@ -76,3 +76,42 @@ def section(rounds: int = 3, ks: tuple[int, ...] = (10, 30)) -> None:
         r, base = statistics.median(rates), statistics.median(seen[(k, "seeds")])
         print(f"K = {k:2d} {case:8s}: {r:8,.0f} seed-updates/s  {r / base:5.3f}x the seeds' "
               f"(rounds: {listed(rates)})")
+
+
+def _trained(tr, values, k: int, compiled: bool, steps: int = 200):
+    from mlddpg.learn import ddpg, engine
+
+    p = Params()
+    lr = ddpg.make_learner(24, 2, tuple(range(k)), p.network, p.train, None, tr.obs, values)
+    step = engine.step_function(engine.Engine(compiled, 1))
+    for _ in range(steps):
+        step(lr, tr.sample(lr.gens, p.train.batch_size), p.train)
+    return lr
+
+
+def _gap(a, b, i: int = 0) -> float:
+    """The largest difference of member i's weights in two learners, relative to the largest
+    weight of its tensor."""
+    return max(float((x[i] - y[i]).abs().max() / y[i].abs().max().clamp_min(1e-30))
+               for ma, mb in zip(a.modules().values(), b.modules().values())
+               for x, y in zip(ma.state_dict().values(), mb.state_dict().values()) if x.dim() > 0)
+
+
+def agreement() -> None:
+    """Seed 0 after 200 learning steps, eager and compiled, in three pairs of batches: K = 1
+    against K = 3 seeds alike; 3 seeds alike (numbers) against 3 members with their own values
+    (seed 0 default, (K,) tensors); 3 such members against 7."""
+    from mlddpg.common.threads import setup_threads
+    from mlddpg.learn.member_values import uniform
+
+    setup_threads(1)
+    p, tr = Params(), _source("seeds", 1)
+    print("== members' independence: seed 0's weights after 200 steps, largest relative gap ==")
+    for compiled in (False, True):
+        seeds3 = _trained(tr, uniform(3, p.train), 3, compiled)
+        own3, own7 = (_trained(tr, _values("values", k, p.train), k, compiled) for k in (3, 7))
+        pairs = {"K = 1 vs K = 3, seeds alike": (_trained(tr, uniform(1, p.train), 1, compiled), seeds3),
+                 "3 alike (numbers) vs 3 members (tensors)": (seeds3, own3),
+                 "3 members vs 7 members (tensors)": (own3, own7)}
+        for name, (a, b) in pairs.items():
+            print(f"{'compiled' if compiled else 'eager   '} {name:42s}: {_gap(a, b):.2e}")

@@ -68,10 +68,14 @@ def _cells(members: tuple[Member, ...], d: TrainDefaults, fields: Callable[[int]
     for out, index in groups.items():
         first = members[index[0]]
         size = first.size or d.size
-        for i in index[1:]:
+        for n, i in enumerate(index[1:], 1):
             if ((members[i].size or d.size), members[i].given()) != (size, first.given()):
                 raise ConfigError(f"members {index[0]} and {i} share run folder {out} but differ in "
                                   "size or values: give each its own `out`")
+            twin = next((j for j in index[:n] if members[j].seed == members[i].seed), None)
+            if twin is not None:
+                raise ConfigError(f"members {twin} and {i} are both seed {members[i].seed} in run "
+                                  f"folder {out}: give each its own `out`")
         path = None
         if pretrained:
             path = Path(model or str(d.model).format(**fields(size)))
@@ -116,7 +120,7 @@ def members_built(p: Params, d: TrainDefaults, c: TrainConfig, members_file: Pat
     p = dataclasses.replace(p, train=c)
     members = load_members(members_file, p)
     whole = load_prefix(data, None, p)
-    within(members, whole.size, str(members_file))
+    within(members, whole.size, str(members_file), d.size)
     if c.layer1_mode == "auxiliary":
         raise UserError("--members trains a frozen layer 1 (train.layer1_mode: frozen); "
                         "--layer1-mode auxiliary runs one configuration (--seeds)")
@@ -142,6 +146,8 @@ def members_built(p: Params, d: TrainDefaults, c: TrainConfig, members_file: Pat
     built = Built(run, run_params, source, weights, fields(max(sizes)),
                   evaluation=whole.meta.get("evaluation", True))
     batch_out = Path(out) if out is not None else cells[0].out.parent / f".batch-{members_file.stem}"
+    if any(batch_out.resolve() == cell.out.resolve() for cell in cells):
+        raise UserError(f"--out {batch_out} is a member's run folder: the batch needs a folder of its own")
     return Batch(built, cells, batch_out, p)
 
 

@@ -103,6 +103,8 @@ def seeds_label(seeds) -> str:
 def training_bar(run) -> Iterator[Callable[[int, float | None], None]]:
     """A training run's bar: steps, rate and the latest evaluation return."""
     what = f"{run.spec.algo} {run.spec.obs_type} {run.spec.size} seeds {seeds_label(run.spec.seeds)}"
+    if run.members is not None:
+        what = f"{run.spec.algo} {run.spec.obs_type} {len(run.members)} members"
     if not err.is_terminal:
         log = LogLines(what, run.train.steps, "steps")
 

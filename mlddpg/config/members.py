@@ -122,11 +122,15 @@ def load_members(path: str | Path, p: Params) -> tuple[Member, ...]:
     return parse_members(raw, p, str(path))
 
 
-def within(members: tuple[Member, ...], erd_size: int, where: str = "members") -> None:
-    """Every member's prefix fits the ERD of ``erd_size`` transitions."""
+def within(members: tuple[Member, ...], erd_size: int, where: str = "members",
+           default: int | None = None) -> None:
+    """Every member's prefix (its own ``size``, else ``default``: --size or
+    train_defaults.size) fits the ERD of ``erd_size`` transitions."""
     for i, m in enumerate(members):
-        if m.size is not None and m.size > erd_size:
-            raise ConfigError(f"{where}[{i}].size {m.size} is larger than the ERD ({erd_size} transitions)")
+        size = m.size or default
+        if size is not None and size > erd_size:
+            own = f"{where}[{i}].size {size}" if m.size else f"{where}[{i}] has no size; the default {size}"
+            raise ConfigError(f"{own} is larger than the ERD ({erd_size} transitions)")
 
 
 def settings(m: Member, p: Params) -> tuple[TrainConfig, TD3Config, TD3BCConfig]:
