@@ -15,11 +15,23 @@ CASES = ("seeds", "values", "prefixes")   # K seeds alike; K distinct values; an
 SIZES = (10_000, 20_000, 30_000)
 
 
+def _erd():
+    """The arm's 30K ERD of seed 0, collected once per machine into the temp folder."""
+    import tempfile
+    from pathlib import Path
+
+    from mlddpg.data import collect, erd
+
+    path = Path(tempfile.gettempdir()) / "mlddpg-bench-arm2-30000-s0.npz"
+    if not path.is_file():
+        erd.save(collect.collect(Params(), "arm2", 30_000, seed=0), path)
+    return erd.load(path)
+
+
 def _source(case: str, k: int):
-    from mlddpg.data import collect
     from mlddpg.data.replay import MemberPrefixes, Transitions
 
-    erd = collect.collect(Params(), "arm2", 30_000, seed=0)
+    erd = _erd()
     if case == "prefixes":
         return MemberPrefixes.from_erd(erd, "redundant", [SIZES[i % 3] for i in range(k)])
     return Transitions.from_erd(erd, "redundant")
@@ -55,7 +67,7 @@ def child(k: int, case: str) -> None:
             step(lr, tr.sample(lr.gens, p.train.batch_size), p.train)
 
     run(50)  # compile
-    rates, steps = [], max(40, 4000 // k)
+    rates, steps = [], max(80, 8000 // k)
     for _ in range(7):
         t = time.perf_counter()
         run(steps)
@@ -63,10 +75,11 @@ def child(k: int, case: str) -> None:
     print(statistics.median(rates))
 
 
-def section(rounds: int = 3, ks: tuple[int, ...] = (10, 30)) -> None:
+def section(rounds: int = 5, ks: tuple[int, ...] = (10, 30)) -> None:
     """K = 10 and 30: seeds of one configuration, members with distinct values, and members with
     distinct values on three ERD prefixes; ``rounds`` interleaved rounds of every case."""
     seen: dict = {}
+    _erd()
     for _ in range(rounds):
         for k in ks:
             for case in CASES:

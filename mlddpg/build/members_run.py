@@ -151,14 +151,17 @@ def members_built(p: Params, d: TrainDefaults, c: TrainConfig, members_file: Pat
     return Batch(built, cells, batch_out, p)
 
 
-def train_batch(b: Batch, how: trainer.Resume, progress=None, force: bool = False) -> None:
+def train_batch(b: Batch, how: trainer.Resume, progress=None, force: bool = False,
+                evaluator: Callable[[Built], object] | None = None) -> None:
     """Train the batch in its folder, then write each cell's run folder from the batch's files.
     A cell folder holding an earlier run is replaced only with ``force`` (or ``--resume``,
-    which rewrites what the batch wrote before)."""
+    which rewrites what the batch wrote before). ``evaluator``: the learning curve's, for the
+    batch's ``Built`` (default: the evaluation reference's, ``training.train_in``)."""
     for cell in b.cells:
         if (cell.out / layout.RUN).exists() and not (force or how.resume):
             raise UserError(f"{cell.out} holds a finished run: --force replaces it")
-    train_in(b.built, b.out, how, progress=progress, force=force)
+    train_in(b.built, b.out, how, progress=progress, force=force,
+             **({} if evaluator is None else {"evaluator": evaluator}))
     write_cells(b)
 
 

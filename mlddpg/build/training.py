@@ -43,10 +43,12 @@ def prepare_run_folder(out: Path, resume: bool, force: bool) -> None:
 
 
 def train_in(b: Built, out: Path, how: trainer.Resume,
-             progress: Callable[[int, float | None], None] | None = None, force: bool = False) -> None:
+             progress: Callable[[int, float | None], None] | None = None, force: bool = False,
+             evaluator: Callable[[Built], object] = curve_evaluator) -> None:
     """Train ``b`` in folder ``out`` (curve.csv, checkpoint.pt, policy.pt, run.json), holding
-    the folder's lock from before its first file is touched to the end."""
+    the folder's lock from before its first file is touched to the end; ``evaluator`` makes
+    the learning curve's (default the evaluation reference's, ``curve_evaluator``)."""
     with hold(out, "train"):
         prepare_run_folder(out, how.resume, force)
-        trainer.train(b.run, b.source, curve_evaluator(b), out, b.layer1, resume=how,
+        trainer.train(b.run, b.source, evaluator(b), out, b.layer1, resume=how,
                       progress=progress, attach=b.attach)

@@ -25,14 +25,8 @@ import yaml
 from mlddpg.common.errors import ConfigError
 from mlddpg.common.schema import build
 from mlddpg.config.learners import TD3BCConfig, TD3Config
+from mlddpg.config.member_keys import VALUES
 from mlddpg.config.params import NetworkConfig, Params, TrainConfig
-
-# member key -> (params section, the section's field): the per-member values
-VALUES = {"actor_lr": ("train", "actor_lr"), "critic_lr": ("train", "critic_lr"),
-          "tau": ("train", "tau"), "critic_l2": ("train", "critic_l2"),
-          "saturation_weight": ("train", "saturation_weight"),
-          "td3_target_noise": ("td3", "target_noise"), "td3_noise_clip": ("td3", "noise_clip"),
-          "td3bc_alpha": ("td3bc", "alpha")}
 
 
 @dataclass(frozen=True)

@@ -35,6 +35,7 @@ from mlddpg.config.learners import LEARNERS, TD3BCConfig, TD3Config
 from mlddpg.config.observation_types import check
 from mlddpg.config.plant_constants import Arm2Config, GymConfig, OctopusConfig, OUConfig  # noqa: F401 (re-exported)
 from mlddpg.config.plants import plant
+from mlddpg.config.tuning import TuneConfig
 
 DEFAULT_PARAMS = Path("params.yaml")
 _OMIT = {OMIT_DEFAULT: True}  # a field added later: records written before it still load
@@ -341,6 +342,7 @@ class Params:
     online_grid: OnlineGridConfig = field(default_factory=OnlineGridConfig)
     pretrain_defaults: PretrainDefaults = field(default_factory=PretrainDefaults)
     train_defaults: TrainDefaults = field(default_factory=TrainDefaults)
+    tune: TuneConfig = field(default_factory=TuneConfig)
 
 
 # params.yaml keeps a stage's selections beside its hyperparameters; they parse apart

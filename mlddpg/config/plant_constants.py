@@ -70,6 +70,8 @@ class Arm2Config:
     reference_period: float = 3.0
     reference_angle_range: float = 0.5
     eval_reference_seed: int = 20160912
+    # [ours] `mlddpg tune`'s validation targets, a sequence of their own (never the evaluation's)
+    validation_reference_seed: int = field(default=20161213, metadata={OMIT_DEFAULT: True})
     initial_angle_range: float = 0.0
     velocity_weight: float = 0.05
     n_noise: int = 12
@@ -82,6 +84,9 @@ class Arm2Config:
                   physics_dt=self.physics_dt, episode_seconds=self.episode_seconds,
                   reference_period=self.reference_period, n_noise=self.n_noise,
                   angle_frames=self.angle_frames, action_frames=self.action_frames)
+        if self.validation_reference_seed == self.eval_reference_seed:
+            raise ConfigError("arm2.validation_reference_seed must differ from eval_reference_seed "
+                              "(validation never sees the evaluation's targets)")
         for name in ("link_length", "link_mass", "gear", "damping"):
             if any(v < 0 for v in getattr(self, name)) or (
                 name != "damping" and any(v == 0 for v in getattr(self, name))
@@ -151,8 +156,14 @@ class GymConfig:
     eval_episodes: int = 5          # the curve's value averages this many episodes per seed
     eval_seed: int = 20160912       # episode e of every evaluation resets with eval_seed + e
     max_episode_steps: int = 0      # 0: the env's own time limit
+    # [ours] `mlddpg tune`'s validation episode e resets with validation_seed + e (never an
+    # evaluation's seed)
+    validation_seed: int = field(default=21160912, metadata={OMIT_DEFAULT: True})
 
     def __post_init__(self) -> None:
         positive("gym", frames=self.frames, eval_episodes=self.eval_episodes)
+        if abs(self.validation_seed - self.eval_seed) < self.eval_episodes:
+            raise ConfigError(f"gym.validation_seed {self.validation_seed} shares reset seeds with the "
+                              f"evaluation's ({self.eval_seed} .. {self.eval_seed + self.eval_episodes - 1})")
         if min(self.noise_per_dim, self.action_frames, self.max_episode_steps) < 0:
             raise ConfigError("gym.noise_per_dim, action_frames and max_episode_steps must be >= 0")

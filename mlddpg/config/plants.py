@@ -32,7 +32,7 @@ class Plant:
 
 
 PLANTS: dict[str, Plant] = {}
-GYM_EVAL_KEYS = ("eval_episodes", "eval_seed")
+GYM_EVAL_KEYS = ("eval_episodes", "eval_seed", "validation_seed")
 
 
 def register(plant: Plant) -> None:
@@ -56,6 +56,6 @@ def file_safe(name: str) -> str:
 
 
 register(Plant("arm2", "mlddpg.envs.arm2", "arm2", "mlddpg/TwoLinkArm-v0", "TwoLinkArm",
-               eval_keys=("eval_reference_seed",)))
+               eval_keys=("eval_reference_seed", "validation_reference_seed")))
 register(Plant("octopus", "mlddpg.envs.octopus", "octopus", "mlddpg/OctopusArm-v0", "OctopusArm",
                eval_keys=("eval_actions", "random_actions")))

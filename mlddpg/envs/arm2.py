@@ -28,7 +28,8 @@ from mlddpg.envs.task import ConfiguredExploration
 ASSET = "arm2.xml"
 JOINTS = ("shoulder", "elbow")
 ACTUATORS = ("shoulder_motor", "elbow_motor")
-REFERENCES = ("train", "eval")
+REFERENCES = ("train", "eval", "validation")
+FIXED = ("eval", "validation")   # references whose targets are one fixed sequence (their own seeds)
 
 
 def _as_slice(index: np.ndarray):
@@ -162,22 +163,22 @@ class TwoLinkArmTask(ConfiguredExploration):
 
     def __init__(self, cfg: Arm2Config, reference: str = "train"):
         if reference not in REFERENCES:
-            raise ConfigError(f"unknown reference {reference!r}; choose train or eval")
+            raise ConfigError(f"unknown reference {reference!r}; choose train, eval or validation")
         self.cfg, self.reference = cfg, reference
         self.plant = TwoLinkArmPlant(cfg)
         self.episode_steps = cfg.episode_steps
         # the schedule's counts once (each a division and a rounding of the config's)
         self.substeps, self.reference_steps = cfg.substeps, cfg.reference_steps
         n_refs = -(-self.episode_steps // cfg.reference_steps)
-        self.eval_references = reference_sequence(
-            cfg, np.random.default_rng(cfg.eval_reference_seed), n_refs)
+        seed = cfg.validation_reference_seed if reference == "validation" else cfg.eval_reference_seed
+        self.eval_references = reference_sequence(cfg, np.random.default_rng(seed), n_refs)
         self.t = 0
         self.p_ref = np.zeros(2)
         self._distance = 0.0
         self._rng: np.random.Generator | None = None
 
     def _next_reference(self) -> np.ndarray:
-        if self.reference == "eval":
+        if self.reference in FIXED:
             return self.eval_references[self.t // self.reference_steps]
         return reference_sequence(self.cfg, self._rng, 1)[0]
 
@@ -274,7 +275,7 @@ class TwoLinkArmBatch(SeedBatch):
             task.reset(rng)
         self._references()
         # on the evaluation reference the tasks never draw again: the noise may read ahead
-        noise = RowsAhead(rngs) if all(t.reference == "eval" for t in self.tasks) else rngs
+        noise = RowsAhead(rngs) if all(t.reference in FIXED for t in self.tasks) else rngs
         buf = np.empty((len(self.tasks), 6))
         for task, row in zip(self.tasks, buf):
             task.plant.read(row)

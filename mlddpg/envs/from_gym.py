@@ -49,13 +49,14 @@ def make_env(cfg: GymConfig) -> gym.Env:
 
 class GymTask(ConfiguredExploration):
     """One episode at a time of a Gymnasium env (``reference`` "train": reset seeds drawn from
-    the collection's stream; "eval": the fixed reset seed ``eval_seed + episode``)."""
+    the collection's stream; "eval": the fixed reset seed ``eval_seed + episode``; "validation":
+    ``validation_seed + episode``, disjoint from the evaluation's)."""
 
     tail_dim = 0
 
     def __init__(self, cfg: GymConfig, reference: str = "train", episode: int = 0):
-        if reference not in ("train", "eval"):
-            raise ConfigError(f"unknown reference {reference!r}; choose train or eval")
+        if reference not in ("train", "eval", "validation"):
+            raise ConfigError(f"unknown reference {reference!r}; choose train, eval or validation")
         self.cfg, self.reference, self.episode = cfg, reference, episode
         self.env = make_env(cfg)
         space = self.env.action_space
@@ -75,7 +76,8 @@ class GymTask(ConfiguredExploration):
         return (self.action_low + self.action_high) / 2
 
     def reset(self, rng: np.random.Generator) -> None:
-        seed = self.cfg.eval_seed + self.episode if self.reference == "eval" else \
+        fixed = {"eval": self.cfg.eval_seed, "validation": self.cfg.validation_seed}
+        seed = fixed[self.reference] + self.episode if self.reference in fixed else \
             int(rng.integers(2**31 - 1))
         obs, _ = self.env.reset(seed=seed)
         self._obs, self._t = np.asarray(obs, dtype=np.float64), 0

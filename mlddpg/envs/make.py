@@ -41,6 +41,14 @@ def eval_episodes(name: str, params: Params) -> int:
     return int(getattr(plant_config(params, name), "eval_episodes", 1))
 
 
+def validation_warmup(name: str, params: Params) -> int:
+    """Random actions before a validation episode's policy acts (`mlddpg tune`): the octopus,
+    which starts at rest before one fixed food, validates after a random excitation of its own
+    (``octopus.random_actions`` long); a plant whose validation reference has its own targets or
+    reset seeds starts as its evaluation does (0)."""
+    return int(getattr(plant_config(params, name), "random_actions", 0))
+
+
 def make_task(name: str, params: Params, reference: str = "train", episode: int = 0) -> Task:
     """The plant + target + reward of benchmark ``name`` (no observation model); ``episode``
     picks one of an evaluation's episodes where a plant has several."""
@@ -56,7 +64,8 @@ def make_batch(name: str, params: Params, obs_type: str, k: int, reference: str 
     """K x E episodes of benchmark ``name`` seen through ``obs_type``, stepped together (the
     evaluator's rollouts; row k * E + e is seed k's episode e, E = ``eval_episodes``); a
     plant's own vectorised batch where it has one."""
-    module, e = plant(name).load(), eval_episodes(name, params) if reference == "eval" else 1
+    module = plant(name).load()
+    e = eval_episodes(name, params) if reference in ("eval", "validation") else 1
     tasks = [make_task(name, params, reference, i % e) for i in range(k * e)]
     if hasattr(module, "make_batch"):
         return module.make_batch(tasks, make_builders(name, params)[obs_type])

@@ -255,14 +255,16 @@ def inside(point: np.ndarray, quads: np.ndarray) -> np.ndarray:
 class OctopusTask(ConfiguredExploration):
     """Plant + food + reward: r = (B - 2) - D, D the distance from the food to the nearest
     compartment centre, B = 2 when the food lies inside a compartment (which ends the episode).
-    ``reference`` "train" gives data episodes of ``episode_actions``, "eval" ``eval_actions``."""
+    ``reference`` "train" gives data episodes of ``episode_actions``, "eval" ``eval_actions``;
+    "validation" is "eval" (the octopus has one start and one food; `mlddpg tune` validates
+    after a random excitation of its own, ``validation_warmup``)."""
 
     state_dim, action_dim, core_dim, frame_dim, tail_dim = 96, 36, 96, 50, 0
     action_low, action_high = 0.0, 1.0
 
     def __init__(self, cfg: OctopusConfig, reference: str = "train"):
-        if reference not in ("train", "eval"):
-            raise ConfigError(f"unknown reference {reference!r}; choose train or eval")
+        if reference not in ("train", "eval", "validation"):
+            raise ConfigError(f"unknown reference {reference!r}; choose train, eval or validation")
         self.cfg, self.reference = cfg, reference
         self.plant = OctopusPlant(cfg)
         self.episode_steps = cfg.episode_actions if reference == "train" else cfg.eval_actions

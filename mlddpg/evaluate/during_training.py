@@ -81,13 +81,14 @@ class CurveEvaluator:
 
     def __init__(self, env: str, params: Params, obs_type: str, seeds: Sequence[int],
                  action_mean: np.ndarray, action_std: np.ndarray, gamma: float, bound: float,
-                 workers: int = 0, threads: int = EVALUATION_THREADS):
+                 workers: int = 0, threads: int = EVALUATION_THREADS, reference: str = "eval",
+                 warmup: int = 0):
         self.gamma, self.bound = gamma, bound
         self.done: list[tuple[int, np.ndarray]] = []
         self.waiting: list[int] = []  # steps handed to the worker, oldest first
         self.here = self.sent = 0     # evaluations the trainer ran itself / handed over
         self.proc = None
-        self.inline = Evaluator(env, params, obs_type, seeds, action_mean, action_std)
+        self.inline = Evaluator(env, params, obs_type, seeds, action_mean, action_std, reference, warmup)
         if workers == 0:
             return
         import multiprocessing as mp
@@ -96,7 +97,7 @@ class CurveEvaluator:
         # Queues write from a feeder thread: handing over a snapshot never blocks training.
         self.jobs, self.finished = ctx.Queue(), ctx.Queue()
         args = (env, params, obs_type, list(seeds), np.asarray(action_mean), np.asarray(action_std),
-                gamma, bound)
+                reference, warmup, gamma, bound)
         self.proc = ctx.Process(target=_evaluation_worker,
                                 args=(self.jobs, self.finished, args, threads), daemon=True)
         self.proc.start()

@@ -134,7 +134,8 @@ class Evaluator:
     the plant's ``eval_episodes``, 1 for the arm and the octopus).
 
     With ``warmup`` > 0 (the octopus generalisation test of the paper's octopus results) the
-    first ``warmup`` actions are uniform random activations from the stream "eval-warmup", then
+    first ``warmup`` actions are uniform random activations from the stream "eval-warmup"
+    ("validation-warmup" on the validation reference, ``reference='validation'``), then
     the policy acts for the task's usual episode length.
     """
 
@@ -142,6 +143,8 @@ class Evaluator:
                  action_mean: np.ndarray, action_std: np.ndarray, reference: str = "eval",
                  warmup: int = 0):
         self.seeds, self.warmup = list(seeds), warmup
+        # the streams' prefix: validation (`mlddpg tune`) draws its noise and warm-up of its own
+        self.streams = "validation" if reference == "validation" else "eval"
         self.batch = make_batch(env, params, obs_type, len(self.seeds), reference)
         self.episodes = len(self.batch.tasks) // len(self.seeds)
         for task in self.tasks:
@@ -194,8 +197,8 @@ class Evaluator:
         n, task = len(self.tasks), self.tasks[0]
         t_max = task.episode_steps
         b = _Buffers.empty(n, t_max, self.obs_dim, task.action_dim, task.state_dim)
-        warm = self._streams("eval-warmup")
-        b.current[:], b.state[:, 0] = self.batch.reset(self._streams("eval-noise"))
+        warm = self._streams(f"{self.streams}-warmup")
+        b.current[:], b.state[:, 0] = self.batch.reset(self._streams(f"{self.streams}-noise"))
         current_t = torch.from_numpy(b.current).view(len(self.seeds), self.episodes, -1)  # a view
         alive, length = np.arange(n), np.full(n, t_max)
         for t in range(t_max):
