@@ -31,13 +31,14 @@ from mlddpg.config.params import (
     TrainConfig,
     TrainDefaults,
 )
+from mlddpg.config.tuning import TuneConfig
 
 # params.yaml section -> the dataclasses whose fields it holds
 SECTIONS: dict[str, tuple[type, ...]] = {
     "collect": (CollectConfig,), "network": (NetworkConfig,),
     "pretrain": (PretrainConfig, PretrainDefaults), "train": (TrainConfig, TrainDefaults),
     "td3": (TD3Config,), "td3bc": (TD3BCConfig,), "online": (OnlineConfig,), "eval": (EvalConfig,),
-    "fqe": (FQEConfig,), "report": (ReportConfig,),
+    "fqe": (FQEConfig,), "report": (ReportConfig,), "tune": (TuneConfig,),
 }
 
 # the pretrain settings an auxiliary objective reads (one-step objectives only: no horizon)
@@ -61,6 +62,10 @@ FLAGS: dict[str, dict[str, str]] = {
     "eval": {"--record": "eval.record", "--no-record": "eval.record", "--threads": "eval.threads"},
     "fqe": {"--steps": "fqe.steps", "--truth-episodes": "fqe.truth_episodes",
             "--threads": "fqe.threads"},
+    "tune": {"--algo": "train.algo", "--learner": "train.learner", "--obs": "train.obs",
+             "--data": "train.data", "--size": "train.size", "--steps": "train.steps",
+             "--trials": "tune.trials", "--seeds-per-trial": "tune.seeds_per_trial",
+             "--rounds": "tune.rounds", "--out": "tune.out"},
     "report": {"--runs": "report.runs", "--out": "report.out", "--evals": "report.evals",
                "--fqe": "report.fqe", "--probe": "report.probe", "--no-probe": "report.probe",
                "--final-steps": "report.final_steps"},

@@ -199,10 +199,9 @@ class FinalWindow:
 def score(run: Path) -> float:
     """A trial's score: the mean raw return of its validation evaluations (the final window),
     over its seeds."""
-    from mlddpg.runs.curve import read_curve
+    from mlddpg.runs.curve import CURVE_COLUMNS, read_rows
 
-    _, _, cols = read_curve(run / layout.CURVE)
-    return float(np.mean(cols["return"]))
+    return float(np.mean(read_rows(run / layout.CURVE)[:, 2 + CURVE_COLUMNS.index("return")]))
 
 
 def _model(s: Search, gp: Params, folder: Path, seeds: list[int]) -> Path | None:

@@ -9,6 +9,6 @@ them so). The commands keep their library imports inside the command function, s
 # isort: skip_file
 
 from mlddpg.cli.app import app
-from mlddpg.cli import collect, pretrain, train, evaluate, report, sweep  # noqa: F401 (registers)
+from mlddpg.cli import collect, pretrain, train, tune, evaluate, report, sweep  # noqa: F401 (registers)
 
 __all__ = ["app"]

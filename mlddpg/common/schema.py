@@ -58,6 +58,10 @@ def coerce(tp: Any, value: Any, where: str) -> Any:
         if not isinstance(value, str):
             raise ConfigError(f"{where} must be a string, got {value!r}")
         return value
+    if tp is dict:   # a mapping its section checks itself (e.g. tune.space)
+        if not isinstance(value, dict):
+            raise ConfigError(f"{where} must be a mapping, got {type(value).__name__}")
+        return dict(value)
     raise TypeError(f"unsupported config type {tp!r} at {where}")
 
 

@@ -77,15 +77,13 @@ def make_batch(name: str, params: Params, obs_type: str, k: int, reference: str 
 def with_plant(params: Params, name: str, constants: dict) -> Params:
     """``params`` with plant ``name``'s constants replaced by ``constants`` (e.g. an ERD's);
     the evaluation's own keys (``Plant.eval_keys``) stay those of ``params``."""
-    from mlddpg.common.schema import build, to_dict
+    from mlddpg.common.schema import build
     from mlddpg.config.plant_constants import upgrade_recorded
 
     p = plant(name)
-    section, mine = p.section, to_dict(plant_config(params, name))
-    merged = upgrade_recorded(type(plant_config(params, name)), constants) \
-        | {k: mine[k] for k in p.eval_keys}
-    cfg = build(type(plant_config(params, name)), merged, f"{section} (recorded)")
-    return dataclasses.replace(params, **{section: cfg})
+    section, cfg = p.section, plant_config(params, name)
+    merged = upgrade_recorded(type(cfg), constants) | {k: getattr(cfg, k) for k in p.eval_keys}
+    return dataclasses.replace(params, **{section: build(type(cfg), merged, f"{section} (recorded)")})
 
 
 def plant_differences(params: Params, name: str, constants: dict) -> list[str]:

@@ -40,7 +40,9 @@ def write_curve(rows: list, path: Path) -> None:
     write_text(path, "\n".join(lines) + "\n")
 
 
-def _rows(path: Path) -> np.ndarray:
+def read_rows(path: Path) -> np.ndarray:
+    """Every row of curve.csv as numbers (step, seed, the measures; NaN where an older file
+    lacks a column); DataError for a missing, foreign or empty file."""
     if not path.is_file():
         raise DataError(f"{path.parent}: run folder has no curve.csv (was it trained?)")
     lines = path.read_text().strip().splitlines()
@@ -69,7 +71,7 @@ def is_empty(path: Path) -> bool:
 
 def read_curve(path: Path) -> tuple[np.ndarray, list[int], dict[str, np.ndarray]]:
     """curve.csv -> (steps, seeds, column -> (n_seeds, n_evals)); DataError if ragged."""
-    rows = _rows(path)
+    rows = read_rows(path)
     seeds = sorted({int(s) for s in rows[:, 1]})
     per_seed = [rows[rows[:, 1] == s] for s in seeds]
     if len({len(r) for r in per_seed}) != 1:
