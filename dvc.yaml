@@ -39,10 +39,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -89,10 +91,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -154,11 +158,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -238,11 +244,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -315,10 +323,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -385,10 +395,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -435,10 +447,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -500,11 +514,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -584,11 +600,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -661,10 +679,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -735,10 +755,12 @@ stages:
         - mlddpg/config/algorithms.py
         - mlddpg/config/grids.py
         - mlddpg/config/learners.py
+        - mlddpg/config/member_keys.py
         - mlddpg/config/observation_types.py
         - mlddpg/config/params.py
         - mlddpg/config/plant_constants.py
         - mlddpg/config/plants.py
+        - mlddpg/config/tuning.py
         - mlddpg/data/__init__.py
         - mlddpg/data/collect.py
         - mlddpg/data/erd.py
@@ -784,10 +806,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -849,11 +873,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -932,11 +958,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -1007,10 +1035,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -1085,10 +1115,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -1151,11 +1183,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -1232,11 +1266,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -1308,10 +1344,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -1383,11 +1421,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -1463,10 +1503,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -1537,10 +1579,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -1633,11 +1677,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -1728,11 +1774,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -1815,10 +1863,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -1906,11 +1956,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -1987,11 +2039,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -2074,11 +2128,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -2173,11 +2229,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -2256,10 +2314,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -2349,11 +2409,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -2432,11 +2494,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -2509,10 +2573,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -2575,10 +2641,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py
@@ -2646,11 +2714,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -2739,11 +2809,13 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/members.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/collect.py
       - mlddpg/data/erd.py
@@ -2835,10 +2907,12 @@ stages:
       - mlddpg/config/algorithms.py
       - mlddpg/config/grids.py
       - mlddpg/config/learners.py
+      - mlddpg/config/member_keys.py
       - mlddpg/config/observation_types.py
       - mlddpg/config/params.py
       - mlddpg/config/plant_constants.py
       - mlddpg/config/plants.py
+      - mlddpg/config/tuning.py
       - mlddpg/data/__init__.py
       - mlddpg/data/erd.py
       - mlddpg/data/replay.py

@@ -38,6 +38,7 @@ nav:
       - Online: online.md
       - Fitted Q evaluation: fqe.md
       - Members: members.md
+      - Tuning: tuning.md
       - Pipeline and cluster: pipeline.md
   - Reference:
       - The method: method.md
