@@ -12,7 +12,7 @@ import yaml
 from killing import Kill
 from typer.testing import CliRunner
 
-from mlddpg.build.tune_command import TuneRequest, run_search, tune_search
+from mlddpg.build.tune_command import TuneRequest, rank_correlation, run_search, tune_search
 from mlddpg.cli import app
 from mlddpg.config.params import Params, load_params
 from mlddpg.envs.make import make_task
@@ -54,13 +54,13 @@ def test_a_search_scores_every_trial_on_the_validation_reference(search):
     validation reference; the trials' groups follow the graph's key."""
     tmp, _ = search
     rows = (tmp / "search/trials.csv").read_text().splitlines()
-    assert rows[0] == "round,trial,train.actor_lr,train.tau,network.bn_placement,score"
+    assert rows[0] == "round,trial,train.actor_lr,train.tau,network.bn_placement,validation,score"
     table = [r.split(",") for r in rows[1:]]
     assert [(int(r[0]), int(r[1])) for r in table] == [(0, 0), (0, 1), (1, 2), (1, 3), (1, 4)]
     for r in table:
         curve = np.loadtxt(tmp / f"search/trials/t{r[1]}/curve.csv", delimiter=",", skiprows=1, ndmin=2)
         assert sorted(set(curve[:, 0])) == [200.0, 300.0]      # the final window only
-        assert float(r[-1]) == pytest.approx(curve[:, 2].mean(), rel=1e-7)
+        assert float(r[-1]) == float(r[-2]) == pytest.approx(curve[:, 2].mean(), rel=1e-7)
         run = json.loads((tmp / f"search/trials/t{r[1]}/run.json").read_text())
         assert run["train"]["actor_lr"] == pytest.approx(float(r[2]))
         assert run["network"].get("bn_placement", "input") == r[4]
@@ -133,3 +133,31 @@ def test_the_validation_references_are_not_the_evaluations():
     g = p.gym
     assert set(range(g.validation_seed, g.validation_seed + g.eval_episodes)).isdisjoint(
         range(g.eval_seed, g.eval_seed + g.eval_episodes))
+
+
+def test_fqe_selection_scores_on_the_data_and_reports_its_agreement(arm_erd_file, tmp_path):
+    """--select fqe: each trial is scored by fitted Q evaluation of its final policy on the ERD
+    alone (its fqe.json's value), the validation return beside it, and report.md gives their
+    rank correlation over the trials."""
+    params = _params(tmp_path, trials=3, rounds=1)
+    params.write_text(params.read_text() + "fqe:\n  steps: 300\n")
+    r = runner.invoke(app, ["tune", "--params", str(params), "--data", str(arm_erd_file), "--select", "fqe",
+                            "--out", str(tmp_path / "s")])
+    assert r.exit_code == 0, r.output
+    lines = (tmp_path / "s/trials.csv").read_text().splitlines()
+    assert lines[0].endswith(",validation,fqe,score")
+    rows = [line.split(",") for line in lines[1:]]
+    for row in rows:
+        doc = json.loads((tmp_path / f"s/trials/t{row[1]}/fqe.json").read_text())
+        assert float(row[-1]) == float(row[-2]) == pytest.approx(doc["policies"][-1]["value_mean"], rel=1e-7)
+    rho = rank_correlation([float(r[-2]) for r in rows], [float(r[-3]) for r in rows])
+    text = (tmp_path / "s/report.md").read_text()
+    assert f"over the 3 trials: {'n/a' if rho is None else f'{rho:.3f}'} (n = 3" in text
+
+
+def test_rank_correlation_against_known_answers():
+    assert rank_correlation([1, 2, 3, 4], [10, 20, 30, 40]) == pytest.approx(1.0)
+    assert rank_correlation([1, 2, 3, 4], [4, 3, 2, 1]) == pytest.approx(-1.0)
+    # ranks (1, 2.5, 2.5, 4) against (1, 2, 3, 4): r = 4.5 / sqrt(4.5 * 5)
+    assert rank_correlation([1, 2, 2, 3], [1, 2, 3, 4]) == pytest.approx(4.5 / np.sqrt(4.5 * 5))
+    assert rank_correlation([1, 2], [1, 2]) is None and rank_correlation([1, 1, 1], [1, 2, 3]) is None

@@ -65,7 +65,7 @@ FLAGS: dict[str, dict[str, str]] = {
     "tune": {"--algo": "train.algo", "--learner": "train.learner", "--obs": "train.obs",
              "--data": "train.data", "--size": "train.size", "--steps": "train.steps",
              "--trials": "tune.trials", "--seeds-per-trial": "tune.seeds_per_trial",
-             "--rounds": "tune.rounds", "--out": "tune.out"},
+             "--rounds": "tune.rounds", "--select": "tune.select", "--out": "tune.out"},
     "report": {"--runs": "report.runs", "--out": "report.out", "--evals": "report.evals",
                "--fqe": "report.fqe", "--probe": "report.probe", "--no-probe": "report.probe",
                "--final-steps": "report.final_steps"},

@@ -53,6 +53,7 @@ class TuneRequest:
     trials: int | None = None
     seeds_per_trial: int | None = None
     rounds: int | None = None
+    select: str | None = None
     resume: bool = False
     out: Path | None = None
     params_file: Path | None = None   # the params file in effect (best.yaml starts from it)
@@ -86,7 +87,8 @@ def tune_search(p: Params, r: TuneRequest) -> Search:
     """Every default of `mlddpg tune` resolved and the space checked against the params."""
     d = configured(p.train_defaults, "train", algo=r.algo, obs=r.obs, size=r.size)
     c = configured(p.train, "train", steps=r.steps, learner=r.learner)
-    t = configured(p.tune, "tune", trials=r.trials, seeds_per_trial=r.seeds_per_trial, rounds=r.rounds)
+    t = configured(p.tune, "tune", trials=r.trials, seeds_per_trial=r.seeds_per_trial, rounds=r.rounds,
+                   select=r.select)
     dims = t.dimensions()
     if not dims:
         raise UserError("tune.space is empty: give it at least one params key to search")
@@ -196,9 +198,32 @@ class FinalWindow:
         self.inner.close()
 
 
-def score(run: Path) -> float:
-    """A trial's score: the mean raw return of its validation evaluations (the final window),
-    over its seeds."""
+def scores(s: Search, run: Path) -> dict:
+    """A trial's validation score (``validation_score``) and, with ``tune.select: fqe``, its
+    fitted Q evaluation on the ERD alone (``fqe_score``); ``score`` is the one selection uses."""
+    out = {"validation": validation_score(run)}
+    if s.tune.select == "fqe":
+        out["fqe"] = fqe_score(s, run)
+    return out | {"score": out[s.tune.select if s.tune.select == "fqe" else "validation"]}
+
+
+def fqe_score(s: Search, run: Path) -> float:
+    """The trial's final policy judged from the data alone: FQE's estimate of its discounted
+    value of the ERD's episode starts (`mlddpg fqe`, no simulator: no truth rollouts), over its
+    seeds; kept as the trial's fqe.json, so a resumed search reads it back."""
+    from mlddpg.evaluate.fqe_run import fqe_run
+
+    path = run / layout.FQE
+    if path.is_file():
+        doc = json.loads(path.read_text())
+    else:
+        doc = fqe_run(run, s.params, dataclasses.replace(s.params.fqe, truth_episodes=0))
+    return float(doc["policies"][-1]["value_mean"])
+
+
+def validation_score(run: Path) -> float:
+    """A trial's validation score: the mean raw return of its validation evaluations (the
+    final window), over its seeds."""
     from mlddpg.runs.curve import CURVE_COLUMNS, read_rows
 
     return float(np.mean(read_rows(run / layout.CURVE)[:, 2 + CURVE_COLUMNS.index("return")]))
@@ -249,25 +274,47 @@ def run_search(s: Search, resume: bool, progress: Callable[[str], None] | None =
                          + ", ".join(str(t[0]) for t in group))
             train_group(s, r, g, values, group)
         for number, values, told in trials:
-            value = score(s.out / "trials" / f"t{number}")
+            row = {"round": r, "trial": number, **values} | scores(s, s.out / "trials" / f"t{number}")
             if told is None:
-                study.tell(number, value)
-            rows.append({"round": r, "trial": number, **values, "score": value})
+                study.tell(number, row["score"])
+            rows.append(row)
     write_outputs(s, rows)
     return max(rows, key=lambda row: (row["score"], -row["trial"]))
 
 
+def _measures(rows: list[dict]) -> list[str]:
+    """The score columns of trials.csv: validation, fqe (with ``--select fqe``), score."""
+    return [k for k in ("validation", "fqe", "score") if k in rows[0]]
+
+
 def write_outputs(s: Search, rows: list[dict]) -> None:
-    """trials.csv (one row per trial: round, values, score; no times), best.yaml (the params
+    """trials.csv (one row per trial: round, values, scores; no times), best.yaml (the params
     file with the best trial's values written in) and report.md."""
-    keys = [d.key for d in s.dims]
-    lines = [",".join(["round", "trial", *keys, "score"])]
-    lines += [",".join(str(row[k]) for k in ["round", "trial", *keys]) + f",{row['score']:.8g}"
-              for row in rows]
+    keys, measures = [d.key for d in s.dims], _measures(rows)
+    lines = [",".join(["round", "trial", *keys, *measures])]
+    lines += [",".join([str(row[k]) for k in ["round", "trial", *keys]]
+                       + [f"{row[m]:.8g}" for m in measures]) for row in rows]
     write_text(ensure_parent(s.out / TRIALS), "\n".join(lines) + "\n")
     best = max(rows, key=lambda row: (row["score"], -row["trial"]))
     write_text(s.out / BEST, best_params_yaml(s, {k: best[k] for k in keys}))
     write_text(s.out / REPORT, report_md(s, rows, best))
+
+
+def rank_correlation(x, y) -> float | None:
+    """Spearman's rank correlation (average ranks for ties); None below 3 values or where
+    either side is constant."""
+    def ranks(v: np.ndarray) -> np.ndarray:
+        order = np.argsort(v, kind="stable")
+        r = np.empty(len(v))
+        r[order] = np.arange(len(v), dtype=float)
+        for value in np.unique(v):
+            r[v == value] = r[v == value].mean()
+        return r
+
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    if len(x) < 3 or np.ptp(x) == 0 or np.ptp(y) == 0:
+        return None
+    return float(np.corrcoef(ranks(x), ranks(y))[0, 1])
 
 
 def best_params_yaml(s: Search, values: dict) -> str:
@@ -298,10 +345,16 @@ def report_md(s: Search, rows: list[dict], best: dict) -> str:
     for k in keys:
         section, _, name = k.partition(".")
         out.append(f"| {k} | {best[k]} | {getattr(getattr(s.params, section), name)} |")
-    out += ["", f"Best: trial {best['trial']} (round {best['round']}), score {best['score']:.2f}.", "",
-            "| trial | round | " + " | ".join(keys) + " | score |",
-            "| --- | --- | " + " | ".join("---" for _ in keys) + " | --- |"]
+    out += ["", f"Best: trial {best['trial']} (round {best['round']}), score {best['score']:.2f}."]
+    if "fqe" in rows[0]:
+        rho = rank_correlation([r["fqe"] for r in rows], [r["validation"] for r in rows])
+        out += ["", "Selected by fitted Q evaluation on the ERD alone (the score); the validation "
+                f"return beside it. Spearman's rank correlation of the two over the {len(rows)} "
+                f"trials: {'n/a' if rho is None else f'{rho:.3f}'} (n = {len(rows)}, no interval)."]
+    measures = _measures(rows)
+    out += ["", "| trial | round | " + " | ".join(keys + measures) + " |",
+            "| --- | --- | " + " | ".join("---" for _ in keys + measures) + " |"]
     for row in sorted(rows, key=lambda x: (-x["score"], x["trial"])):
         out.append(f"| {row['trial']} | {row['round']} | " + " | ".join(str(row[k]) for k in keys)
-                   + f" | {row['score']:.2f} |")
+                   + "".join(f" | {row[m]:.2f}" for m in measures) + " |")
     return "\n".join(out) + "\n"

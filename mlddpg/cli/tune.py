@@ -27,6 +27,9 @@ def tune(
     seeds_per_trial: int | None = typer.Option(None, help=default("seeds per trial", "tune.seeds_per_trial")),
     rounds: int | None = typer.Option(None, help=default("rounds (each asks trials / rounds)",
                                                          "tune.rounds")),
+    select: str | None = typer.Option(None, help=default("rollout | fqe: what scores a trial (fqe: "
+                                                         "fitted Q evaluation on the ERD alone; the "
+                                                         "validation return beside it)", "tune.select")),
     resume: bool = typer.Option(False, "--resume", help="continue the search in --out (no finished "
                                 "trial is repeated; a running group resumes from its checkpoint)"),
     out: Path | None = typer.Option(None, help=default("search folder", "tune.out")),
@@ -38,7 +41,7 @@ def tune(
     from mlddpg.build.tune_command import TuneRequest, run_search, tune_search
 
     r = TuneRequest(algo, learner, checked_obs(obs), data, size, steps, trials, seeds_per_trial,
-                    rounds, resume, out, params)
+                    rounds, select, resume, out, params)
     s = tune_search(load_params(params), r)
     best = run_search(s, resume, progress=lambda line: err.print(line, highlight=False))
     err.print(f"best: trial {best['trial']} (score {best['score']:.2f}); wrote {s.out}/trials.csv, "
