@@ -239,3 +239,17 @@ report:                        # `mlddpg report`
   references:                  # [ours] the reward's upper bound per env (the aggregate's score 1)
     - {env: arm2, high: 0.0}
   aggregate_samples: 2000      # the rliable aggregate's stratified bootstrap
+
+tune:                          # `mlddpg tune` (docs/tuning.md): the budget, the same for every algorithm compared
+  trials: 48                   # [ours] trials in all
+  rounds: 4                    # [ours] round r asks trials / rounds
+  seeds_per_trial: 1           # [ours]
+  first_seed: 1000             # [ours] trial n's seeds start at first_seed + n * seeds_per_trial
+  sampler_seed: 0              # [ours] trial n is asked by TPE seeded sampler_seed + n
+  select: rollout              # rollout (the validation reference) | fqe (fitted Q evaluation, the ERD alone)
+  space:                       # dotted params key -> {low, high[, log]} or {choices: [...]}
+    train.actor_lr: {low: 1.0e-5, high: 1.0e-3, log: true}
+    train.critic_lr: {low: 1.0e-4, high: 1.0e-2, log: true}
+    train.tau: {low: 0.0005, high: 0.01, log: true}
+    network.bn_placement: {choices: [input, every-layer, fixed]}
+  out: "data/tune/{env}-{obs}-{size}-{algo}{learner}"

@@ -89,9 +89,7 @@ class TuneConfig:
     first_seed: int = 1000        # [ours] trial t's seeds start at first_seed + t * seeds_per_trial
     sampler_seed: int = 0         # [ours] the TPE sampler's seed
     select: Literal["rollout", "fqe"] = "rollout"
-    final_seeds: str = "100-109"  # [ours] the winners' fresh seeds, disjoint from every trial's
-    group_size: int = 0           # [ours] members per batch (0: the largest group's), so one compile
-    space: dict = field(default_factory=dict)
+    space: dict = field(default_factory=dict, hash=False)  # key -> range or choices (module doc)
     out: str = "data/tune/{env}-{obs}-{size}-{algo}{learner}"
 
     def __post_init__(self) -> None:
@@ -100,8 +98,8 @@ class TuneConfig:
                 raise ConfigError(f"tune.{name} must be >= 1, got {getattr(self, name)}")
         if self.rounds > self.trials:
             raise ConfigError(f"tune.rounds ({self.rounds}) must be at most tune.trials ({self.trials})")
-        if self.first_seed < 0 or self.group_size < 0:
-            raise ConfigError("tune.first_seed and tune.group_size must be >= 0")
+        if self.first_seed < 0:
+            raise ConfigError(f"tune.first_seed must be >= 0, got {self.first_seed}")
         if not isinstance(self.space, dict):
             raise ConfigError("tune.space must be a mapping of params keys to ranges or choices")
         for key, raw in self.space.items():
