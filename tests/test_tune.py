@@ -88,8 +88,8 @@ def test_best_yaml_trains_the_winner(search, arm_erd_file):
 
 
 def test_an_interrupted_search_resumes_to_the_same_trials(search, arm_erd_file, tmp_path):
-    """Stopped as round 2's second group starts, then resumed: the same trials.csv, byte for
-    byte, as the uninterrupted search (no finished trial trained again)."""
+    """Stopped as round 2 starts its groups, then resumed: the same trials.csv, byte for byte,
+    as the uninterrupted search (no finished trial trained again)."""
     tmp, params = search
 
     def stop(line: str) -> None:

@@ -260,6 +260,27 @@ def train_group(s: Search, r: int, g: int, values: dict, trials: list, progress=
                 evaluator=validation_evaluator(s.params.report.final_steps))
 
 
+def train_groups(s: Search, r: int, groups: list, progress=None) -> None:
+    """Round r's groups, ``tune.workers`` at a time (each a process on the engine rule's one
+    thread; one group, or one worker: here). What a group learns does not depend on where it
+    ran or which ran beside it."""
+    for g, (_, group) in enumerate(groups):
+        if progress is not None:
+            progress(f"round {r + 1}/{s.tune.rounds}, group {g + 1}: trials "
+                     + ", ".join(str(t[0]) for t in group))
+    if s.tune.workers == 1 or len(groups) == 1:
+        for g, (values, group) in enumerate(groups):
+            train_group(s, r, g, values, group)
+        return
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+
+    with ProcessPoolExecutor(min(s.tune.workers, len(groups)), mp_context=mp.get_context("spawn")) as pool:
+        for f in [pool.submit(train_group, s, r, g, values, group)
+                  for g, (values, group) in enumerate(groups)]:
+            f.result()
+
+
 def run_search(s: Search, resume: bool, progress: Callable[[str], None] | None = None) -> dict:
     """The whole search, round by round (``tune_search``); returns the best trial."""
     optuna = optuna_module()
@@ -268,11 +289,7 @@ def run_search(s: Search, resume: bool, progress: Callable[[str], None] | None =
     rows = []
     for r, n in enumerate(s.tune.round_sizes()):
         trials = _round_trials(optuna, study, s, r, n)
-        for g, (values, group) in enumerate(_groups(trials, keys)):
-            if progress is not None:
-                progress(f"round {r + 1}/{s.tune.rounds}, group {g + 1}: trials "
-                         + ", ".join(str(t[0]) for t in group))
-            train_group(s, r, g, values, group)
+        train_groups(s, r, _groups(trials, keys), progress)
         for number, values, told in trials:
             row = {"round": r, "trial": number, **values} | scores(s, s.out / "trials" / f"t{number}")
             if told is None:

@@ -89,11 +89,12 @@ class TuneConfig:
     first_seed: int = 1000        # [ours] trial t's seeds start at first_seed + t * seeds_per_trial
     sampler_seed: int = 0         # [ours] the TPE sampler's seed
     select: Literal["rollout", "fqe"] = "rollout"
+    workers: int = 2              # [ours] groups trained at a time, each in a process of one thread
     space: dict = field(default_factory=dict, hash=False)  # key -> range or choices (module doc)
     out: str = "data/tune/{env}-{obs}-{size}-{algo}{learner}"
 
     def __post_init__(self) -> None:
-        for name in ("trials", "rounds", "seeds_per_trial"):
+        for name in ("trials", "rounds", "seeds_per_trial", "workers"):
             if getattr(self, name) < 1:
                 raise ConfigError(f"tune.{name} must be >= 1, got {getattr(self, name)}")
         if self.rounds > self.trials:

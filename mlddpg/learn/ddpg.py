@@ -59,7 +59,13 @@ def soft_update(target: torch.nn.Module, online: torch.nn.Module, tau: float | t
     (docs/method.md#soft-target-updates); ``tau`` one rate, or one per member (K,)."""
     t = list(target.parameters()) + list(target.buffers())
     o = list(online.parameters()) + list(online.buffers())
-    torch._foreach_lerp_(t, o, [per_member(tau, x) for x in t] if isinstance(tau, torch.Tensor) else tau)
+    if not isinstance(tau, torch.Tensor):
+        torch._foreach_lerp_(t, o, tau)
+        return
+    # one lerp per tensor: compiled, these fuse into the generated kernels (a _foreach_lerp_ of
+    # tensor weights runs outside them, through inductor's fallback); eager, the same kernel
+    for x, y in zip(t, o, strict=True):
+        x.lerp_(y, per_member(tau, x))
 
 
 @dataclass

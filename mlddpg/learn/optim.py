@@ -41,8 +41,10 @@ class Adam:
         torch._foreach_div_(denom, torch.sqrt(1 - b2**self.t[0]))
         torch._foreach_add_(denom, EPS)
         scale = (1 - b1**self.t[0]) / -self.lr   # float64: 0-dim, or (K,) with a rate per member
+        if scale.dim() > 0:   # one conversion to the weights' dtype, then a view per tensor
+            scale = scale.to(self.params[0].dtype)
         torch._foreach_mul_(denom, scale if scale.dim() == 0 else      # w += m / denom
-                            [per_member(scale, p).to(p.dtype) for p in self.params])
+                            [per_member(scale, p) for p in self.params])
         torch._foreach_addcdiv_(self.params, self.m, denom)
 
     def state(self) -> dict:
