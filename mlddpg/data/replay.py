@@ -36,8 +36,25 @@ class Batch(NamedTuple):
     terminal: torch.Tensor   # 1.0 where the episode terminated (not where it was cut)
 
 
+class FixedData:
+    """What a trainer's data source does between steps when it is a fixed ERD: nothing (it does
+    not grow, keeps no state, and the ERD stays where it is)."""
+
+    def advance(self, learner, step: int) -> None:
+        """A fixed ERD does not grow."""
+
+    def save(self, out) -> None:
+        """The ERD stays where it is."""
+
+    def state(self) -> dict:
+        return {}
+
+    def load_state(self, state: dict) -> None:
+        pass
+
+
 @dataclass(frozen=True)
-class Transitions:
+class Transitions(FixedData):
     obs: torch.Tensor        # (N, n) float32
     action: torch.Tensor     # (N, p) float32, scaled
     reward: torch.Tensor     # (N,)
@@ -87,17 +104,6 @@ class Transitions:
         """A uniform mini-batch per seed (the trainer's ``Source``)."""
         return self.batch(self.indices(gens, batch_size))
 
-    def advance(self, learner, step: int) -> None:
-        """A fixed ERD does not grow."""
-
-    def save(self, out) -> None:
-        """The ERD stays where it is."""
-
-    def state(self) -> dict:
-        return {}
-
-    def load_state(self, state: dict) -> None:
-        pass
 
     def batch(self, idx: torch.Tensor) -> Batch:
         """The transitions at ``idx`` (K, B), or windows of them at (K, B, H)."""
@@ -106,7 +112,7 @@ class Transitions:
 
 
 @dataclass(frozen=True)
-class MemberPrefixes:
+class MemberPrefixes(FixedData):
     """Mini-batches for a batch of members, each learning from its own ERD prefix (a batched
     run's members, ``config.members``): member k draws its rows uniformly from the first
     ``sizes[k]`` transitions with its own generator, and its actions are scaled by its own
@@ -154,14 +160,3 @@ class MemberPrefixes:
         return Batch(r.obs[idx], self.scaled[self.group.unsqueeze(1), idx], r.reward[idx],
                      r.next_obs[idx], r.terminal[idx])
 
-    def advance(self, learner, step: int) -> None:
-        """A fixed ERD does not grow."""
-
-    def save(self, out) -> None:
-        """The ERD stays where it is."""
-
-    def state(self) -> dict:
-        return {}
-
-    def load_state(self, state: dict) -> None:
-        pass
