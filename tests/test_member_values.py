@@ -1,7 +1,7 @@
 """Each member's own hyperparameters in the learning step (mlddpg/learn/member_values.py): a
 member's numbers do not depend on its batch mates' values, a member's values act on it alone,
 and a batch whose members differ computes, member by member, what a batch of numbers computes
-(eager); compiled, changing a member's value never recompiles the step."""
+(eager and compiled); compiled, changing a member's value never recompiles the step."""
 
 import dataclasses
 
@@ -94,3 +94,16 @@ def test_changing_a_member_s_value_does_not_recompile(tr):
     step(lr, tr.batch(tr.indices(gens, 64)), P.train)
     assert dynamo_utils.counters["stats"]["unique_graphs"] == frames
     assert not all(torch.equal(a, b) for a, b in zip(before, lr.actor_target.parameters()))
+
+
+def test_compiled_a_member_among_tensors_learns_what_it_learns_among_numbers(tr):
+    """Compiled too, member 0 (default values) beside a member with values B (so every value a
+    (K,) tensor) ends bit-identical to member 0 of a batch of defaults (numbers)."""
+    def compiled(values):
+        step = engine.step_function(engine.Engine(compiled=True, threads=1))
+        return _train(tr, values, step=lambda lr, batch: step(lr, batch, P.train))
+
+    mixed = compiled(member_values([(P.train, TD3Config(), TD3BCConfig()), (B, TD3Config(), TD3BCConfig())]))
+    numbers = compiled(None)
+    for a, b in zip(_member(mixed, 0), _member(numbers, 0), strict=True):
+        assert torch.equal(a, b)
