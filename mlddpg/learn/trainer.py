@@ -187,16 +187,17 @@ def _loop(run: Run, st: _State, tr: Source, evaluator: CurveEvaluation, out: Pat
             _snapshot(run, st, tr, out)
         if st.step % cfg.eval_interval == 0:
             evaluator.submit(st.step, st.learner.actor, st.learner.critic)
+        signum = stop.signum   # read once: a signal between two reads would skip the checkpoint
         checkpoint = st.step % cfg.checkpoint_interval == 0 or st.step == cfg.steps \
-            or stop.signum is not None
+            or signum is not None
         latest = None
         for at, summary in evaluator.results(wait=checkpoint):
             st.rows += [[at, s, *v] for s, v in zip(labels, summary.tolist())]
             latest = float(summary[:, 0].mean())
         if checkpoint:
             _save(run, st, tr, out, code)
-        if stop.signum is not None and st.step < cfg.steps:
-            raise Interrupted(st.step, stop.signum)
+        if signum is not None and st.step < cfg.steps:
+            raise Interrupted(st.step, signum)
         if progress is not None:
             progress(1, latest)
 
