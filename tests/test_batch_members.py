@@ -161,8 +161,6 @@ def test_an_interrupted_batch_resumes_to_the_same_bits(arm_erd_file, tmp_path, m
     assert not any((tmp_path / "runs" / cell / "run.json").exists() for cell in "abc")
     train_batch(members_built(p, d, c, file, Path(arm_erd_file), None, None, False), Resume(resume=True))
     for cell in "abc":
-        for name in ("curve.csv", "policy.pt"):
-            assert (tmp_path / "runs" / cell / name).read_bytes() != b""
         assert (tmp_path / "runs" / cell / "curve.csv").read_bytes() == \
             (mixed / "runs" / cell / "curve.csv").read_bytes()
         wa, wb = _weights(tmp_path / "runs" / cell), _weights(mixed / "runs" / cell)

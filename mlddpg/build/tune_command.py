@@ -131,8 +131,7 @@ def _round_trials(optuna, study, s: Search, r: int, n: int) -> list:
     while len(have) < n:
         number = len(study.get_trials(deepcopy=False))
         study.sampler = optuna.samplers.TPESampler(seed=s.tune.sampler_seed + number)
-        trial = study.ask(dist)
-        study._storage.set_trial_user_attr(trial._trial_id, "round", r)
+        study.ask(dist).set_user_attr("round", r)
         have = [t for t in study.get_trials(deepcopy=False) if t.user_attrs.get("round") == r]
     return sorted(((t.number, dict(t.params), t.value) for t in have), key=lambda x: x[0])
 
@@ -244,7 +243,7 @@ def _model(s: Search, gp: Params, folder: Path, seeds: list[int]) -> Path | None
     return path
 
 
-def train_group(s: Search, r: int, g: int, values: dict, trials: list, progress=None) -> None:
+def train_group(s: Search, r: int, g: int, values: dict, trials: list) -> None:
     """One group of round r: its trials' seeds as members of one batched run (the group's
     values of the graph's keys in its params), scored on the validation reference; a group
     whose trials all finished is skipped, one that was running resumes from its checkpoint."""
@@ -256,7 +255,7 @@ def train_group(s: Search, r: int, g: int, values: dict, trials: list, progress=
     model = _model(s, gp, folder, seeds)
     batch = members_built(gp, s.defaults, gp.train, _members_file(s, folder, trials), s.data,
                           folder / "batch", None, False, model)
-    train_batch(batch, Resume(resume=True), progress=progress, force=True,
+    train_batch(batch, Resume(resume=True), force=True,
                 evaluator=validation_evaluator(s.params.report.final_steps))
 
 
@@ -295,8 +294,7 @@ def run_search(s: Search, resume: bool, progress: Callable[[str], None] | None =
             if told is None:
                 study.tell(number, row["score"])
             rows.append(row)
-    write_outputs(s, rows)
-    return max(rows, key=lambda row: (row["score"], -row["trial"]))
+    return write_outputs(s, rows)
 
 
 def _measures(rows: list[dict]) -> list[str]:
@@ -304,9 +302,10 @@ def _measures(rows: list[dict]) -> list[str]:
     return [k for k in ("validation", "fqe", "score") if k in rows[0]]
 
 
-def write_outputs(s: Search, rows: list[dict]) -> None:
+def write_outputs(s: Search, rows: list[dict]) -> dict:
     """trials.csv (one row per trial: round, values, scores; no times), best.yaml (the params
-    file with the best trial's values written in) and report.md."""
+    file with the best trial's values written in) and report.md; returns the best trial's row
+    (ties: the earlier trial)."""
     keys, measures = [d.key for d in s.dims], _measures(rows)
     lines = [",".join(["round", "trial", *keys, *measures])]
     lines += [",".join([str(row[k]) for k in ["round", "trial", *keys]]
@@ -315,6 +314,7 @@ def write_outputs(s: Search, rows: list[dict]) -> None:
     best = max(rows, key=lambda row: (row["score"], -row["trial"]))
     write_text(s.out / BEST, best_params_yaml(s, {k: best[k] for k in keys}))
     write_text(s.out / REPORT, report_md(s, rows, best))
+    return best
 
 
 def rank_correlation(x, y) -> float | None:
